@@ -1,0 +1,243 @@
+//! The chief (reference) orbit in hybrid elements `[r, v_x, h, Omega, i, theta]` under J2 and
+//! optional drag (Morgan et al., App. A, Eqs. 45-50 and 55-61), and the LVLH frame quantities
+//! that the relative dynamics need: rotation rates `omega_x`, `omega_z` (Eqs. 51-53, 61) and
+//! their time derivatives `alpha_x`, `alpha_z`, which the paper uses in Eq. 62 but never gives.
+//! They are derived here by differentiating Eq. 61 and `omega_z = h/r^2` exactly along the
+//! chief's motion (chain rule through r, v_x, h, i, theta and the density); docs/MODELS.md.
+
+use super::drag::Drag;
+use super::gravity::GravityField;
+use super::DynamicsError;
+use crate::constants::{OMEGA_EARTH_RAD_S, R_EARTH_M};
+use crate::integrate::OdeSystem;
+
+/// The chief's equations of motion.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChiefDynamics {
+    /// Gravity field (point mass or with J2).
+    pub field: GravityField,
+    /// The chief's drag, if any.
+    pub drag: Option<Drag>,
+}
+
+/// The chief state with every derived quantity of its LVLH frame at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ChiefFrame {
+    /// The hybrid elements `[r, v_x, h, Omega, i, theta]`.
+    pub x: [f64; 6],
+    /// Their time derivatives (Eqs. 45-50).
+    pub xdot: [f64; 6],
+    /// sin i.
+    pub sin_i: f64,
+    /// cos i.
+    pub cos_i: f64,
+    /// sin theta.
+    pub sin_th: f64,
+    /// cos theta.
+    pub cos_th: f64,
+    /// Earth's polar axis Z_hat in LVLH: `(sin th sin i, cos th sin i, cos i)` (Eq. 57).
+    pub z_hat: [f64; 3],
+    /// Rotation rate about x, omega_x [rad/s] (Eq. 61).
+    pub omega_x: f64,
+    /// Rotation rate about z, omega_z = h/r^2 [rad/s] (Eq. 53).
+    pub omega_z: f64,
+    /// d omega_x / dt [rad/s^2].
+    pub alpha_x: f64,
+    /// d omega_z / dt [rad/s^2].
+    pub alpha_z: f64,
+    /// eta^2 of the chief [1/s^2] (Eq. 63).
+    pub eta2: f64,
+    /// zeta of the chief [m/s^2] (Eq. 63).
+    pub zeta: f64,
+    /// Chief velocity relative to the atmosphere in LVLH [m/s] (Eq. 58).
+    pub v_atm: [f64; 3],
+    /// `C |V_a|` of the chief [1/s] (Eq. 55 with `C = 1/2 C_d A/m rho`); 0 without drag.
+    pub c_va: f64,
+}
+
+impl ChiefDynamics {
+    /// Derivative and frame quantities at hybrid state `x`.
+    ///
+    /// # Errors
+    /// [`DynamicsError::BelowSurface`] when drag is on and the chief is below the surface;
+    /// [`DynamicsError::Degenerate`] for r <= 0 or h <= 0.
+    #[inline]
+    pub fn frame(&self, x: &[f64; 6]) -> Result<ChiefFrame, DynamicsError> {
+        let [r, vx, h, _raan, inc, th] = *x;
+        if !(r > 0.0 && h > 0.0) {
+            return Err(DynamicsError::Degenerate { r_m: r, h_m2_s: h });
+        }
+        let k = self.field.k_j2;
+        let mu = self.field.mu;
+        let (si, ci) = inc.sin_cos();
+        let (st, ct) = th.sin_cos();
+        let s2i = 2.0 * si * ci; // sin 2i
+        let c2i = ci * ci - si * si; // cos 2i
+        let s2t = 2.0 * st * ct; // sin 2theta
+        let r2 = r * r;
+        let r3 = r2 * r;
+        let r4 = r2 * r2;
+        let we = OMEGA_EARTH_RAD_S;
+
+        // Velocity relative to the rotating atmosphere (Eq. 58) and drag factor C |V_a|.
+        let v_atm = [vx, h / r - we * r * ci, we * r * ct * si];
+        let va = (v_atm[0] * v_atm[0] + v_atm[1] * v_atm[1] + v_atm[2] * v_atm[2]).sqrt();
+        let (c_va, drho_dr_over_rho, b_rho) = match &self.drag {
+            Some(d) => {
+                let alt = r - R_EARTH_M;
+                if alt < 0.0 {
+                    return Err(DynamicsError::BelowSurface { altitude_m: alt });
+                }
+                let (rho, drho) = d.atmosphere.density(alt);
+                let b_rho = d.half_cd_a_over_m_m2_kg * rho;
+                (b_rho * va, drho / rho, b_rho)
+            }
+            None => (0.0, 0.0, 0.0),
+        };
+
+        // Eqs. 45-50.
+        let rdot = vx;
+        let vxdot = -mu / r2 + h * h / r3 - k / r4 * (1.0 - 3.0 * si * si * st * st) - c_va * vx;
+        let hdot = -k * si * si * s2t / r3 - c_va * (h - we * r2 * ci);
+        let raandot = -2.0 * k * ci * st * st / (h * r3) - c_va * we * r2 * s2t / (2.0 * h);
+        let incdot = -k * s2i * s2t / (2.0 * h * r3) - c_va * we * r2 * si * ct * ct / h;
+        let thdot =
+            h / r2 + 2.0 * k * ci * ci * st * st / (h * r3) + c_va * we * r2 * ci * s2t / (2.0 * h);
+
+        // Frame rates (Eqs. 53, 61).
+        let omega_z = h / r2;
+        let t1 = -k * s2i * st / (h * r3);
+        let t2 = -c_va * we * r2 * ct * si / h;
+        let omega_x = t1 + t2;
+
+        // Their derivatives along the motion.
+        let alpha_z = hdot / r2 - 2.0 * h * rdot / r3;
+        let dt1 = -k / (h * r3) * (2.0 * c2i * incdot * st + s2i * ct * thdot)
+            - t1 * (hdot / h + 3.0 * rdot / r);
+        let dt2 = if self.drag.is_some() {
+            // d|V_a|/dt from the LVLH components of V_a (Eq. 58).
+            let dva = [
+                vxdot,
+                hdot / r - h * rdot / r2 - we * (rdot * ci - r * si * incdot),
+                we * (rdot * ct * si - r * st * thdot * si + r * ct * ci * incdot),
+            ];
+            let dva_norm = (v_atm[0] * dva[0] + v_atm[1] * dva[1] + v_atm[2] * dva[2]) / va;
+            // C|V_a| = b rho |V_a|, d/dt = b (rho' rdot |V_a| + rho d|V_a|/dt).
+            let dc_va = b_rho * (drho_dr_over_rho * rdot * va + dva_norm);
+            let g = r2 * ct * si / h; // t2 = -c_va * we * g
+            let dg = (2.0 * r * rdot * ct * si - r2 * st * thdot * si + r2 * ct * ci * incdot) / h
+                - g * hdot / h;
+            -we * (dc_va * g + c_va * dg)
+        } else {
+            0.0
+        };
+        let alpha_x = dt1 + dt2;
+
+        let (eta2, zeta) = self.field.eta2_zeta(r, r * si * st);
+        Ok(ChiefFrame {
+            x: *x,
+            xdot: [rdot, vxdot, hdot, raandot, incdot, thdot],
+            sin_i: si,
+            cos_i: ci,
+            sin_th: st,
+            cos_th: ct,
+            z_hat: [st * si, ct * si, ci],
+            omega_x,
+            omega_z,
+            alpha_x,
+            alpha_z,
+            eta2,
+            zeta,
+            v_atm,
+            c_va,
+        })
+    }
+
+    /// Specific energy `v^2/2 + U` of the chief [m^2/s^2] (Morgan Eqs. 6 and 36).
+    pub fn energy(&self, x: &[f64; 6]) -> f64 {
+        let [r, vx, h, _, inc, th] = *x;
+        let v2 = vx * vx + (h / r) * (h / r);
+        0.5 * v2 + self.field.potential(r, r * inc.sin() * th.sin())
+    }
+}
+
+impl OdeSystem for ChiefDynamics {
+    type Error = DynamicsError;
+
+    fn dim(&self) -> usize {
+        6
+    }
+
+    #[inline]
+    fn rhs(&self, _t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), DynamicsError> {
+        let x: &[f64; 6] = y.try_into().map_err(|_| DynamicsError::Dimension)?;
+        let f = self.frame(x)?;
+        dydt.copy_from_slice(&f.xdot);
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::atmosphere::Atmosphere;
+    use crate::dynamics::drag::DragProperties;
+    use crate::dynamics::gravity::Gravity;
+
+    fn models() -> [ChiefDynamics; 3] {
+        let j2 = GravityField::earth(Gravity::J2);
+        [
+            ChiefDynamics { field: GravityField::earth(Gravity::Kepler), drag: None },
+            ChiefDynamics { field: j2, drag: None },
+            ChiefDynamics {
+                field: j2,
+                drag: Some(Drag::new(&DragProperties::MORGAN_FEMTOSAT, Atmosphere::ExponentialSmooth)),
+            },
+        ]
+    }
+
+    /// alpha_x and alpha_z equal the derivatives of omega_x, omega_z along the flow, checked by
+    /// central differences of the frame rates along `x +- dt * xdot` (second-order accurate).
+    #[test]
+    fn alpha_is_the_derivative_of_omega() {
+        let x0 = [6.88e6, 12.0, 5.24e10, 0.3, 0.8, 0.7];
+        for m in models() {
+            let f = m.frame(&x0).unwrap();
+            let dt = 1e-2;
+            let step = |s: f64| {
+                let mut x = x0;
+                for k in 0..6 {
+                    x[k] += s * dt * f.xdot[k];
+                }
+                m.frame(&x).unwrap()
+            };
+            let (fp, fm) = (step(1.0), step(-1.0));
+            let ax = (fp.omega_x - fm.omega_x) / (2.0 * dt);
+            let az = (fp.omega_z - fm.omega_z) / (2.0 * dt);
+            assert!((ax - f.alpha_x).abs() <= 1e-7 * f.alpha_x.abs() + 1e-22, "{ax} {}", f.alpha_x);
+            assert!((az - f.alpha_z).abs() <= 1e-7 * f.alpha_z.abs() + 1e-22, "{az} {}", f.alpha_z);
+        }
+    }
+
+    /// omega_y = -i' sin th + Omega' cos th sin i vanishes (Eq. 52) and
+    /// omega_x = i' cos th + Omega' sin th sin i (Eq. 51), omega_z = th' + Omega' cos i (Eq. 53).
+    #[test]
+    fn frame_rates_satisfy_eqs_51_to_53() {
+        let x0 = [6.9e6, -3.0, 5.25e10, 1.0, 0.6, 2.2];
+        for m in models() {
+            let f = m.frame(&x0).unwrap();
+            let [_, _, _, od, id, td] = f.xdot;
+            let (si, st, ct, ci) = (f.sin_i, f.sin_th, f.cos_th, f.cos_i);
+            assert!((-id * st + od * ct * si).abs() < 1e-20);
+            assert!((id * ct + od * st * si - f.omega_x).abs() < 1e-20);
+            assert!((td + od * ci - f.omega_z).abs() < 1e-18);
+        }
+    }
+
+    #[test]
+    fn below_surface_is_an_error_with_drag() {
+        let m = models()[2];
+        let x = [6.3e6, 0.0, 5.0e10, 0.0, 0.5, 0.0];
+        assert!(matches!(m.frame(&x), Err(DynamicsError::BelowSurface { .. })));
+    }
+}

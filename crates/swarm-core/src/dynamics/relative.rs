@@ -1,0 +1,178 @@
+//! Nonlinear relative dynamics of a deputy in the chief's LVLH frame: Keplerian, J2 (Xu & Wang,
+//! Morgan et al. Eqs. 62-63 without drag) and J2 + drag (Eqs. 62-64), each deputy with its
+//! own `1/2 C_d A/m`.
+//!
+//! The equations are evaluated in the vector form they come from,
+//! `l'' = a_j(R_j) - a(r) - 2 w x l' - alpha x l - w x (w x l)` with `R_j = r x_hat + l`,
+//! `w = (omega_x, 0, omega_z)`, `alpha = (alpha_x, 0, alpha_z)`: expanding it term by term gives
+//! Eq. 62 exactly (docs/MODELS.md). Two corrections to the printed paper, both proven against the
+//! inertial truth model in `tests/relative_vs_inertial.rs`:
+//! - `eta_j^2` has `5 k_J2 r_jZ^2 / r_j^7`, not `/ r_j^5` (see [`super::gravity`]);
+//! - the deputy's velocity relative to the atmosphere is
+//!   `V_aj = V_a + l' + w x l - w_e x l` (Eq. 70 omits `- w_e x l`; [`DragVelocity::PaperEq70`]
+//!   keeps the printed form for comparison).
+
+use super::chief::ChiefFrame;
+use super::gravity::GravityField;
+use super::DynamicsError;
+use crate::atmosphere::Atmosphere;
+use crate::constants::{OMEGA_EARTH_RAD_S, R_EARTH_M};
+use serde::{Deserialize, Serialize};
+
+/// Which deputy velocity relative to the atmosphere the drag term uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DragVelocity {
+    /// `V_aj = V_a + l' + w x l - w_e x l`: the deputy's inertial velocity minus the
+    /// atmosphere's velocity at the deputy (the default).
+    #[default]
+    Exact,
+    /// Morgan Eq. 70 as printed: `V_aj = V_a + l' + w x l` (the atmosphere's velocity is taken
+    /// at the chief, not at the deputy).
+    PaperEq70,
+}
+
+/// Drag settings of the relative model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RelativeDrag {
+    /// Density model (the same one the chief uses).
+    pub atmosphere: Atmosphere,
+    /// Form of the deputy's atmosphere-relative velocity.
+    pub velocity: DragVelocity,
+}
+
+/// The nonlinear relative model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RelativeModel {
+    /// Gravity field.
+    pub field: GravityField,
+    /// Differential drag, if any (the chief then has drag too; see [`ChiefFrame::c_va`]).
+    pub drag: Option<RelativeDrag>,
+}
+
+impl RelativeModel {
+    /// The relative acceleration `l''` [m/s^2] of a deputy at LVLH state `s = [x, y, z, x', y', z']`
+    /// [m, m/s] with `1/2 C_d A/m = half_b` [m^2/kg] (ignored without drag), given the chief's
+    /// frame `f`.
+    ///
+    /// # Errors
+    /// [`DynamicsError::BelowSurface`] if drag is on and the deputy is below the surface.
+    #[inline]
+    pub fn acceleration(
+        &self,
+        f: &ChiefFrame,
+        half_b: f64,
+        s: &[f64],
+    ) -> Result<[f64; 3], DynamicsError> {
+        let (x, y, z) = (s[0], s[1], s[2]);
+        let (xd, yd, zd) = (s[3], s[4], s[5]);
+        let r = f.x[0];
+        let (wx, wz, ax, az) = (f.omega_x, f.omega_z, f.alpha_x, f.alpha_z);
+
+        // Deputy position from the Earth's centre, in LVLH.
+        let rx = r + x;
+        // r_j^2 - r^2 = 2 r x + |l|^2, computed without cancellation.
+        let l2 = x * x + y * y + z * z;
+        let dr2 = 2.0 * r * x + l2;
+        let rj2 = r * r + dr2;
+        let rj = rj2.sqrt();
+        let zj = rx * f.z_hat[0] + y * f.z_hat[1] + z * f.z_hat[2];
+        let (eta2_j, zeta_j) = self.field.eta2_zeta(rj, zj);
+
+        // Point-mass part of eta_j^2 - eta^2 without cancellation:
+        // mu (1/rj^3 - 1/r^3) = -mu (rj^3 - r^3) / (r^3 rj^3), rj^3 - r^3 = (rj - r)(rj^2 + rj r + r^2).
+        let mu = self.field.mu;
+        let r3 = r * r * r;
+        let rj3 = rj2 * rj;
+        let drj = dr2 / (rj + r);
+        let d_mu = -mu * drj * (rj2 + rj * r + r * r) / (r3 * rj3);
+        // J2 part of eta_j^2 - eta^2 (small; direct difference).
+        let d_j2 = (eta2_j - mu / rj3) - (f.eta2 - mu / r3);
+        let d_eta2 = d_mu + d_j2;
+        let d_zeta = zeta_j - f.zeta;
+
+        // Gravity difference -(eta_j^2 R_j + zeta_j Z) + (eta^2 r x_hat + zeta Z).
+        let mut a = [
+            -eta2_j * x - d_eta2 * r - d_zeta * f.z_hat[0],
+            -eta2_j * y - d_zeta * f.z_hat[1],
+            -eta2_j * z - d_zeta * f.z_hat[2],
+        ];
+
+        // Frame terms -2 w x l' - alpha x l - w x (w x l).
+        a[0] += 2.0 * wz * yd + az * y - wx * wz * z + wz * wz * x;
+        a[1] += -2.0 * wz * xd + 2.0 * wx * zd - az * x + ax * z + (wx * wx + wz * wz) * y;
+        a[2] += -2.0 * wx * yd - ax * y - wx * wz * x + wx * wx * z;
+
+        if let Some(d) = &self.drag {
+            // V_aj = V_a + l' + w x l (- w_e x l).
+            let mut v = [
+                f.v_atm[0] + xd - wz * y,
+                f.v_atm[1] + yd + wz * x - wx * z,
+                f.v_atm[2] + zd + wx * y,
+            ];
+            if d.velocity == DragVelocity::Exact {
+                let we = [
+                    OMEGA_EARTH_RAD_S * f.z_hat[0],
+                    OMEGA_EARTH_RAD_S * f.z_hat[1],
+                    OMEGA_EARTH_RAD_S * f.z_hat[2],
+                ];
+                v[0] -= we[1] * z - we[2] * y;
+                v[1] -= we[2] * x - we[0] * z;
+                v[2] -= we[0] * y - we[1] * x;
+            }
+            let alt = rj - R_EARTH_M;
+            if alt < 0.0 {
+                return Err(DynamicsError::BelowSurface { altitude_m: alt });
+            }
+            let (rho, _) = d.atmosphere.density(alt);
+            let vn = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            let cj = half_b * rho * vn;
+            for k in 0..3 {
+                a[k] += -cj * v[k] + f.c_va * f.v_atm[k];
+            }
+        }
+        Ok(a)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::chief::ChiefDynamics;
+    use crate::dynamics::gravity::Gravity;
+
+    /// Eq. 62 of the paper, transcribed term by term (with the corrected r_j^7 and without drag),
+    /// agrees with the vector form used here.
+    #[test]
+    fn matches_eq_62_transcribed() {
+        let field = GravityField::earth(Gravity::J2);
+        let chief = ChiefDynamics { field, drag: None };
+        let f = chief.frame(&[6.9e6, 3.0, 5.25e10, 0.2, 0.9, 1.3]).unwrap();
+        let model = RelativeModel { field, drag: None };
+        let s = [120.0, -340.0, 75.0, 0.05, -0.2, 0.1];
+        let a = model.acceleration(&f, 0.0, &s).unwrap();
+
+        let (x, y, z, xd, yd, zd) = (s[0], s[1], s[2], s[3], s[4], s[5]);
+        let (r, si, ci, st, ct) = (f.x[0], f.sin_i, f.cos_i, f.sin_th, f.cos_th);
+        let k = field.k_j2;
+        let mu = field.mu;
+        let rj = ((r + x).powi(2) + y * y + z * z).sqrt();
+        let rjz = (r + x) * si * st + y * si * ct + z * ci;
+        let zeta = 2.0 * k * si * st / r.powi(4);
+        let zeta_j = 2.0 * k * rjz / rj.powi(5);
+        let eta2 = mu / r.powi(3) + k / r.powi(5) - 5.0 * k * si * si * st * st / r.powi(5);
+        let eta2_j = mu / rj.powi(3) + k / rj.powi(5) - 5.0 * k * rjz * rjz / rj.powi(7);
+        let (wx, wz, ax, az) = (f.omega_x, f.omega_z, f.alpha_x, f.alpha_z);
+        let xdd = 2.0 * yd * wz - x * (eta2_j - wz * wz) + y * az - z * wx * wz
+            - (zeta_j - zeta) * si * st
+            - r * (eta2_j - eta2);
+        let ydd = -2.0 * xd * wz + 2.0 * zd * wx - x * az - y * (eta2_j - wz * wz - wx * wx) + z * ax
+            - (zeta_j - zeta) * si * ct;
+        let zdd = -2.0 * yd * wx - x * wx * wz - y * ax - z * (eta2_j - wx * wx) - (zeta_j - zeta) * ci;
+        // The transcription differences r (eta_j^2 - eta^2) directly and so carries a rounding
+        // error of about 1e-16 * mu / r^2 ~ 1e-15 m/s^2; the vector form avoids that cancellation.
+        for (got, want) in a.iter().zip([xdd, ydd, zdd]) {
+            assert!((got - want).abs() < 1e-12 * want.abs() + 1e-14, "{got} vs {want}");
+        }
+    }
+}

@@ -1,0 +1,707 @@
+//! The generic explicit Runge-Kutta stepper and its driver.
+//!
+//! All work buffers are allocated once, in [`Integrator::new`]; stepping, dense output and
+//! event location do not allocate.
+
+use super::event::{brent_root, Event};
+use super::options::{ErrorNorm, IntegratorOptions, Method, OptionsError};
+use super::outcome::{Outcome, Stats};
+use super::tableau::{ErrorEstimator, Tableau};
+use super::OdeSystem;
+
+/// Unit round-off used by Hairer's codes to detect step-size underflow.
+const UROUND: f64 = 2.3e-16;
+/// Consecutive non-finite error estimates tolerated (each shrinks the step) before giving up.
+const MAX_NON_FINITE_RETRIES: u32 = 30;
+
+/// An explicit Runge-Kutta integrator for one [`OdeSystem`]: configuration, the current state
+/// and preallocated work space (stages, dense-output coefficients).
+pub struct Integrator<S: OdeSystem> {
+    system: S,
+    tab: &'static Tableau,
+    opts: IntegratorOptions,
+    dim: usize,
+    t: f64,
+    t_prev: f64,
+    y: Vec<f64>,
+    y_prev: Vec<f64>,
+    y_new: Vec<f64>,
+    y_stage: Vec<f64>,
+    /// Stage derivatives, `total_stages * dim`.
+    k: Vec<f64>,
+    /// Dense-output coefficients of the last accepted step, `dense_coefficients * dim`.
+    dense: Vec<f64>,
+    /// Event function values at the current time (scratch of [`Integrator::advance`]).
+    g_prev: Vec<f64>,
+    h: f64,
+    err_old: f64,
+    rejected_last: bool,
+    /// `k[fsal_stage]` holds f(t, y) and must move to `k[0]` before the next step.
+    fsal_pending: bool,
+    dense_valid: bool,
+    has_step: bool,
+    stats: Stats,
+}
+
+/// Result of one step attempt loop.
+type StepResult<E> = Result<(), Outcome<E>>;
+
+impl<S: OdeSystem> Integrator<S> {
+    /// A new integrator for `system`; call [`Integrator::reset`] to give it an initial state.
+    ///
+    /// # Errors
+    /// An option out of range for this method and system.
+    pub fn new(system: S, method: Method, opts: IntegratorOptions) -> Result<Self, OptionsError> {
+        Self::with_tableau(system, method.tableau(), opts)
+    }
+
+    /// A new integrator with an explicit tableau.
+    ///
+    /// # Errors
+    /// An option out of range for this tableau and system.
+    pub fn with_tableau(
+        system: S,
+        tab: &'static Tableau,
+        opts: IntegratorOptions,
+    ) -> Result<Self, OptionsError> {
+        let dim = system.dim();
+        opts.validate(tab, dim)?;
+        Ok(Integrator {
+            system,
+            tab,
+            opts,
+            dim,
+            t: 0.0,
+            t_prev: 0.0,
+            y: vec![0.0; dim],
+            y_prev: vec![0.0; dim],
+            y_new: vec![0.0; dim],
+            y_stage: vec![0.0; dim],
+            k: vec![0.0; tab.total_stages * dim],
+            dense: vec![0.0; tab.dense_coefficients() * dim],
+            g_prev: Vec::new(),
+            h: 0.0,
+            err_old: 1e-4,
+            rejected_last: false,
+            fsal_pending: false,
+            dense_valid: false,
+            has_step: false,
+            stats: Stats::default(),
+        })
+    }
+
+    /// The system being integrated.
+    pub fn system(&self) -> &S {
+        &self.system
+    }
+
+    /// Mutable access to the system (e.g. to change a parameter between driver calls).
+    /// Call [`Integrator::reset_state`] afterwards if the right-hand side changed.
+    pub fn system_mut(&mut self) -> &mut S {
+        &mut self.system
+    }
+
+    /// The options.
+    pub fn options(&self) -> &IntegratorOptions {
+        &self.opts
+    }
+
+    /// The tableau.
+    pub fn tableau(&self) -> &'static Tableau {
+        self.tab
+    }
+
+    /// Current time.
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// Current state.
+    pub fn y(&self) -> &[f64] {
+        &self.y
+    }
+
+    /// Start of the last accepted step (equal to [`Integrator::t`] before the first step).
+    pub fn t_prev(&self) -> f64 {
+        self.t_prev
+    }
+
+    /// The step size the next attempt will use.
+    pub fn next_step(&self) -> f64 {
+        self.h
+    }
+
+    /// Work counters since construction.
+    pub fn stats(&self) -> Stats {
+        self.stats
+    }
+
+    /// Sets the initial time and state, evaluates `f(t0, y0)` and chooses the initial step
+    /// (Hairer's `hinit` unless `h_init > 0`).
+    ///
+    /// # Errors
+    /// [`Outcome::NonFinite`] for a non-finite `y0` or wrong length, or the system's error.
+    pub fn reset(&mut self, t0: f64, y0: &[f64]) -> StepResult<S::Error> {
+        if y0.len() != self.dim || !t0.is_finite() || y0.iter().any(|v| !v.is_finite()) {
+            return Err(Outcome::NonFinite { t_s: t0 });
+        }
+        self.t = t0;
+        self.t_prev = t0;
+        self.y.copy_from_slice(y0);
+        self.y_prev.copy_from_slice(y0);
+        self.err_old = 1e-4;
+        self.rejected_last = false;
+        self.has_step = false;
+        self.dense_valid = false;
+        self.fsal_pending = false;
+        self.eval(t0, Slot::State, 0)?;
+        self.h = if self.opts.h_init > 0.0 {
+            self.opts.h_init
+        } else {
+            self.initial_step()?
+        };
+        Ok(())
+    }
+
+    /// Replaces the state at the current time (an impulsive manoeuvre), keeping the step size.
+    /// The dense output of the previous step is no longer available afterwards.
+    ///
+    /// # Errors
+    /// As [`Integrator::reset`].
+    pub fn reset_state(&mut self, y: &[f64]) -> StepResult<S::Error> {
+        if y.len() != self.dim || y.iter().any(|v| !v.is_finite()) {
+            return Err(Outcome::NonFinite { t_s: self.t });
+        }
+        self.y.copy_from_slice(y);
+        self.y_prev.copy_from_slice(y);
+        self.t_prev = self.t;
+        self.has_step = false;
+        self.dense_valid = false;
+        self.fsal_pending = false;
+        self.eval(self.t, Slot::State, 0)
+    }
+
+    /// Evaluates the system into stage `slot` of `k`, from the state named by `src`.
+    #[inline]
+    fn eval(&mut self, t: f64, src: Slot, slot: usize) -> StepResult<S::Error> {
+        let dim = self.dim;
+        let y: &[f64] = match src {
+            Slot::State => &self.y,
+            Slot::Stage => &self.y_stage,
+            Slot::New => &self.y_new,
+        };
+        self.stats.rhs_evaluations += 1;
+        self.system
+            .rhs(t, y, &mut self.k[slot * dim..(slot + 1) * dim])
+            .map_err(|error| Outcome::SystemError { t_s: t, error })
+    }
+
+    /// Hairer's initial step-size estimate (`hinit` of `dopri5.f` / `dop853.f`).
+    fn initial_step(&mut self) -> Result<f64, Outcome<S::Error>> {
+        let dim = self.dim;
+        let (mut dnf, mut dny) = (0.0, 0.0);
+        for i in 0..dim {
+            let sk = self.opts.atol.at(i) + self.opts.rtol.at(i) * self.y[i].abs();
+            dnf += (self.k[i] / sk).powi(2);
+            dny += (self.y[i] / sk).powi(2);
+        }
+        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+            1e-6
+        } else {
+            (dny / dnf).sqrt() * 0.01
+        };
+        h = h.min(self.opts.h_max);
+        for i in 0..dim {
+            self.y_stage[i] = self.y[i] + h * self.k[i];
+        }
+        // Use the last stage slot as scratch for f1.
+        let scratch = self.tab.total_stages - 1;
+        self.eval(self.t + h, Slot::Stage, scratch)?;
+        let mut der2 = 0.0;
+        for i in 0..dim {
+            let sk = self.opts.atol.at(i) + self.opts.rtol.at(i) * self.y[i].abs();
+            der2 += ((self.k[scratch * dim + i] - self.k[i]) / sk).powi(2);
+        }
+        der2 = der2.sqrt() / h;
+        let der12 = der2.abs().max(dnf.sqrt());
+        let h1 = if der12 <= 1e-15 {
+            (h.abs() * 1e-3).max(1e-6)
+        } else {
+            (0.01 / der12).powf(1.0 / f64::from(self.tab.hinit_order))
+        };
+        let h = (100.0 * h.abs()).min(h1).min(self.opts.h_max);
+        if h.is_finite() && h > 0.0 {
+            Ok(h)
+        } else {
+            Err(Outcome::NonFinite { t_s: self.t })
+        }
+    }
+
+    /// `y_stage = y + h * sum_j a_sj k_j`.
+    #[inline]
+    fn stage_state(&mut self, s: usize, h: f64, from_prev: bool) {
+        let dim = self.dim;
+        let base: &[f64] = if from_prev { &self.y_prev } else { &self.y };
+        self.y_stage.copy_from_slice(base);
+        for j in 0..s {
+            let a = self.tab.a(s, j);
+            if a != 0.0 {
+                let ha = h * a;
+                let kj = &self.k[j * dim..(j + 1) * dim];
+                for (ys, kv) in self.y_stage.iter_mut().zip(kj) {
+                    *ys += ha * kv;
+                }
+            }
+        }
+    }
+
+    /// The scaled error norm of the step from `y` to `y_new` with step `h`.
+    fn error_norm(&self, h: f64) -> f64 {
+        let (group, groups) = match self.opts.norm {
+            ErrorNorm::Rms => (self.dim, 1),
+            ErrorNorm::MaxGroupRms { group } => (group, self.dim / group),
+        };
+        let mut worst: f64 = 0.0;
+        for g in 0..groups {
+            let range = g * group..(g + 1) * group;
+            let e = match self.tab.error {
+                ErrorEstimator::None => 0.0,
+                ErrorEstimator::Embedded { e } => {
+                    let mut sum = 0.0;
+                    for i in range {
+                        let sk = self.scale(i);
+                        let mut ei = 0.0;
+                        for (j, w) in e.iter().enumerate() {
+                            if *w != 0.0 {
+                                ei += w * self.k[j * self.dim + i];
+                            }
+                        }
+                        sum += (h * ei / sk).powi(2);
+                    }
+                    (sum / group as f64).sqrt()
+                }
+                ErrorEstimator::Dop853 { e5, e3 } => {
+                    let (mut s5, mut s3) = (0.0, 0.0);
+                    for i in range {
+                        let sk = self.scale(i);
+                        let (mut a5, mut a3) = (0.0, 0.0);
+                        for j in 0..self.tab.step_stages {
+                            let kv = self.k[j * self.dim + i];
+                            a5 += e5[j] * kv;
+                            a3 += e3[j] * kv;
+                        }
+                        s5 += (a5 / sk).powi(2);
+                        s3 += (a3 / sk).powi(2);
+                    }
+                    let mut deno = s5 + 0.01 * s3;
+                    if deno <= 0.0 {
+                        deno = 1.0;
+                    }
+                    h.abs() * s5 * (1.0 / (group as f64 * deno)).sqrt()
+                }
+            };
+            // NaN must win the maximum so that it is seen.
+            if e.is_nan() || e > worst {
+                worst = e;
+                if e.is_nan() {
+                    break;
+                }
+            }
+        }
+        worst
+    }
+
+    #[inline]
+    fn scale(&self, i: usize) -> f64 {
+        self.opts.atol.at(i) + self.opts.rtol.at(i) * self.y[i].abs().max(self.y_new[i].abs())
+    }
+
+    /// Takes one accepted step that does not pass `t_bound` (the step is shortened to land on
+    /// `t_bound` when it would reach it, with Hairer's 1 % rule).
+    ///
+    /// # Errors
+    /// [`Outcome::StepUnderflow`], [`Outcome::NonFinite`] or the system's error; the state is
+    /// left at the last accepted step.
+    pub fn step(&mut self, t_bound: f64) -> StepResult<S::Error> {
+        let mut attempts_left = self.opts.max_steps;
+        self.step_limited(t_bound, &mut attempts_left)
+    }
+
+    fn step_limited(&mut self, t_bound: f64, attempts_left: &mut u64) -> StepResult<S::Error> {
+        let dim = self.dim;
+        let tab = self.tab;
+        if self.fsal_pending {
+            let f = tab.fsal_stage * dim;
+            self.k.copy_within(f..f + dim, 0);
+            self.fsal_pending = false;
+        }
+        let adaptive = tab.is_adaptive();
+        let mut non_finite = 0u32;
+        loop {
+            if *attempts_left == 0 {
+                return Err(Outcome::StepLimit { t_s: self.t });
+            }
+            *attempts_left -= 1;
+            if 0.1 * self.h.abs() <= self.t.abs() * UROUND || self.h <= 0.0 {
+                return Err(Outcome::StepUnderflow {
+                    t_s: self.t,
+                    h_s: self.h,
+                });
+            }
+            let mut h = self.h;
+            let mut last = false;
+            let reaches = if adaptive {
+                self.t + 1.01 * h >= t_bound
+            } else {
+                self.t + h * (1.0 + 1e-12) >= t_bound
+            };
+            if reaches {
+                h = t_bound - self.t;
+                last = true;
+            }
+            self.stats.steps += 1;
+
+            // Stages of the attempt.
+            let mut fsal_done = false;
+            for s in 1..tab.step_stages {
+                if s == tab.fsal_stage {
+                    self.form_solution(h);
+                    self.eval(self.t + h, Slot::New, s)?;
+                    fsal_done = true;
+                } else {
+                    self.stage_state(s, h, false);
+                    self.eval(self.t + tab.c[s] * h, Slot::Stage, s)?;
+                }
+            }
+            if !fsal_done {
+                self.form_solution(h);
+            }
+
+            // Error control.
+            let mut fac = 1.0;
+            if adaptive {
+                let err = self.error_norm(h);
+                if !err.is_finite() {
+                    non_finite += 1;
+                    if non_finite > MAX_NON_FINITE_RETRIES {
+                        return Err(Outcome::NonFinite { t_s: self.t });
+                    }
+                    self.h = h * self.opts.controller.fac_min;
+                    self.rejected_last = true;
+                    if self.stats.accepted > 0 {
+                        self.stats.rejected += 1;
+                    }
+                    continue;
+                }
+                let (f, fac11) = self.opts.controller.factor(err, self.err_old);
+                if err > 1.0 {
+                    self.h = h / self.opts.controller.reject_factor(fac11);
+                    self.rejected_last = true;
+                    if self.stats.accepted > 0 {
+                        self.stats.rejected += 1;
+                    }
+                    continue;
+                }
+                fac = f;
+                self.err_old = err.max(1e-4);
+            }
+            if self.y_new.iter().any(|v| !v.is_finite()) {
+                return Err(Outcome::NonFinite { t_s: self.t });
+            }
+
+            // Accept.
+            self.stats.accepted += 1;
+            let t_new = if last { t_bound } else { self.t + h };
+            if !fsal_done {
+                self.eval(t_new, Slot::New, tab.fsal_stage)?;
+            }
+            self.t_prev = self.t;
+            self.t = t_new;
+            std::mem::swap(&mut self.y_prev, &mut self.y);
+            std::mem::swap(&mut self.y, &mut self.y_new);
+            self.fsal_pending = true;
+            self.dense_valid = false;
+            self.has_step = true;
+            if adaptive {
+                let mut h_new = (h / fac).min(self.opts.h_max);
+                if self.rejected_last {
+                    h_new = h_new.min(h);
+                }
+                self.h = h_new;
+            }
+            self.rejected_last = false;
+            return Ok(());
+        }
+    }
+
+    /// `y_new = y + h * sum_j b_j k_j`.
+    #[inline]
+    fn form_solution(&mut self, h: f64) {
+        let dim = self.dim;
+        self.y_new.copy_from_slice(&self.y);
+        for (j, b) in self.tab.b.iter().enumerate() {
+            if *b != 0.0 && j != self.tab.fsal_stage {
+                let hb = h * b;
+                let kj = &self.k[j * dim..(j + 1) * dim];
+                for (yn, kv) in self.y_new.iter_mut().zip(kj) {
+                    *yn += hb * kv;
+                }
+            }
+        }
+    }
+
+    /// Computes the dense-output coefficients of the last accepted step (once per step),
+    /// evaluating the extra stages the method needs.
+    ///
+    /// # Errors
+    /// The system's error in an extra stage.
+    pub fn prepare_dense(&mut self) -> StepResult<S::Error> {
+        if self.dense_valid || !self.has_step {
+            return Ok(());
+        }
+        let dim = self.dim;
+        let tab = self.tab;
+        let h = self.t - self.t_prev;
+        for s in tab.fsal_stage + 1..tab.total_stages {
+            self.stage_state(s, h, true);
+            self.eval(self.t_prev + tab.c[s] * h, Slot::Stage, s)?;
+            self.stats.dense_evaluations += 1;
+        }
+        let f = tab.fsal_stage * dim;
+        let (r, rest) = self.dense.split_at_mut(4 * dim);
+        for i in 0..dim {
+            let r2 = self.y[i] - self.y_prev[i];
+            let r3 = h * self.k[i] - r2;
+            r[i] = self.y_prev[i];
+            r[dim + i] = r2;
+            r[2 * dim + i] = r3;
+            r[3 * dim + i] = r2 - h * self.k[f + i] - r3;
+        }
+        let n = tab.total_stages;
+        for (m, row) in tab.dense_rows.chunks_exact(n).enumerate() {
+            let out = &mut rest[m * dim..(m + 1) * dim];
+            out.fill(0.0);
+            for (j, d) in row.iter().enumerate() {
+                if *d != 0.0 {
+                    let hd = h * d;
+                    for (o, kv) in out.iter_mut().zip(&self.k[j * dim..(j + 1) * dim]) {
+                        *o += hd * kv;
+                    }
+                }
+            }
+        }
+        self.dense_valid = true;
+        Ok(())
+    }
+
+    /// The dense-output coefficients of the last accepted step: `(t_start, h, coefficients)`,
+    /// with `coefficients` holding `dense_coefficients()` vectors of length `dim` (see
+    /// [`dense_eval`]).
+    ///
+    /// # Errors
+    /// The system's error in an extra stage.
+    pub fn dense_coefficients(&mut self) -> Result<(f64, f64, &[f64]), Outcome<S::Error>> {
+        self.prepare_dense()?;
+        Ok((self.t_prev, self.t - self.t_prev, &self.dense))
+    }
+
+    /// Writes the dense-output state at `t` (within the last accepted step) into `out`.
+    /// At the step's ends it returns the step's states exactly.
+    ///
+    /// # Errors
+    /// The system's error in an extra stage.
+    pub fn dense_into(&mut self, t: f64, out: &mut [f64]) -> StepResult<S::Error> {
+        if t == self.t || !self.has_step {
+            out.copy_from_slice(&self.y);
+            return Ok(());
+        }
+        if t == self.t_prev {
+            out.copy_from_slice(&self.y_prev);
+            return Ok(());
+        }
+        self.prepare_dense()?;
+        let s = (t - self.t_prev) / (self.t - self.t_prev);
+        dense_eval(&self.dense, self.dim, s, out);
+        Ok(())
+    }
+
+    /// Integrates to `t_end`, emitting the state at each of `samples[*next..]` that falls in
+    /// the interval covered, and stopping at the first located event.
+    ///
+    /// - `stop_at_end = true` shortens the last step to land on `t_end` exactly; `false` lets the
+    ///   last step pass `t_end` (the step sequence is then independent of `t_end`) and emits
+    ///   only samples `<= t_end`; the rest are emitted by the next call from the same step.
+    /// - `samples` must be sorted and not earlier than the start of the current step.
+    /// - On [`Outcome::Event`] the integrator is rolled back to the event: its state is the dense
+    ///   output at the located time (on the far side of the crossing, within the event's
+    ///   tolerance) and `f` is re-evaluated there; the caller may then change the state with
+    ///   [`Integrator::reset_state`] and continue.
+    pub fn advance(
+        &mut self,
+        t_end: f64,
+        stop_at_end: bool,
+        samples: &[f64],
+        next: &mut usize,
+        events: &[Event<'_>],
+        on_sample: &mut dyn FnMut(usize, f64, &[f64]),
+    ) -> Outcome<S::Error> {
+        // Samples of the current step left over from the previous call.
+        if let Err(o) = self.emit_samples(samples, next, t_end.min(self.t), on_sample) {
+            return o;
+        }
+        let mut attempts_left = self.opts.max_steps;
+        let bound = if stop_at_end { t_end } else { f64::INFINITY };
+        // Event values at the current state; updated after every accepted step.
+        let mut g_prev = std::mem::take(&mut self.g_prev);
+        g_prev.clear();
+        g_prev.extend(events.iter().map(|e| (e.g)(self.t, &self.y)));
+        let outcome = self.advance_loop(t_end, bound, samples, next, events, &mut g_prev, on_sample, &mut attempts_left);
+        self.g_prev = g_prev;
+        outcome
+    }
+
+    fn advance_loop(
+        &mut self,
+        t_end: f64,
+        bound: f64,
+        samples: &[f64],
+        next: &mut usize,
+        events: &[Event<'_>],
+        g_prev: &mut [f64],
+        on_sample: &mut dyn FnMut(usize, f64, &[f64]),
+        attempts_left: &mut u64,
+    ) -> Outcome<S::Error> {
+        while self.t < t_end {
+            if let Err(o) = self.step_limited(bound, attempts_left) {
+                return o;
+            }
+            // Events in (t_prev, t].
+            let mut first: Option<(usize, f64)> = None;
+            for (idx, e) in events.iter().enumerate() {
+                let g1 = (e.g)(self.t, &self.y);
+                if e.direction.crosses(g_prev[idx], g1) {
+                    match self.locate(e, g_prev[idx], g1) {
+                        Ok(te) => {
+                            if first.is_none_or(|(_, tf)| te < tf) {
+                                first = Some((idx, te));
+                            }
+                        }
+                        Err(o) => return o,
+                    }
+                }
+                g_prev[idx] = g1;
+            }
+            if let Some((index, te)) = first {
+                if te <= t_end {
+                    if let Err(o) = self.emit_samples(samples, next, te, on_sample) {
+                        return o;
+                    }
+                    if let Err(o) = self.roll_back_to(te) {
+                        return o;
+                    }
+                    return Outcome::Event { index, t_s: te };
+                }
+            }
+            if let Err(o) = self.emit_samples(samples, next, t_end.min(self.t), on_sample) {
+                return o;
+            }
+        }
+        Outcome::Finished
+    }
+
+    /// Emits samples with time `<= until` from the current step.
+    fn emit_samples(
+        &mut self,
+        samples: &[f64],
+        next: &mut usize,
+        until: f64,
+        on_sample: &mut dyn FnMut(usize, f64, &[f64]),
+    ) -> StepResult<S::Error> {
+        while *next < samples.len() && samples[*next] <= until {
+            let ts = samples[*next];
+            // Reuse y_stage as the output buffer: it is free between steps.
+            let mut out = std::mem::take(&mut self.y_stage);
+            let r = self.dense_into(ts, &mut out);
+            if r.is_ok() {
+                on_sample(*next, ts, &out);
+            }
+            self.y_stage = out;
+            r?;
+            *next += 1;
+        }
+        Ok(())
+    }
+
+    /// Locates the crossing of `e` in the last step, returning a time on the far side of it.
+    fn locate(&mut self, e: &Event<'_>, g0: f64, g1: f64) -> Result<f64, Outcome<S::Error>> {
+        self.prepare_dense()?;
+        let (t0, t1) = (self.t_prev, self.t);
+        let h = t1 - t0;
+        let dim = self.dim;
+        let mut buf = std::mem::take(&mut self.y_stage);
+        let dense = &self.dense;
+        let mut g = |t: f64| {
+            dense_eval(dense, dim, (t - t0) / h, &mut buf);
+            (e.g)(t, &buf)
+        };
+        let te = {
+            let root = brent_root(&mut g, t0, t1, g0, g1, e.tol_s);
+            // Step to the far side of the crossing so that the event does not fire again.
+            let mut te = root;
+            let far_positive = g1 > 0.0;
+            let mut probe = e.tol_s.max(f64::EPSILON * t1.abs());
+            for _ in 0..60 {
+                let gv = g(te);
+                if gv == 0.0 || (gv > 0.0) == far_positive {
+                    break;
+                }
+                te = (root + probe).min(t1);
+                probe *= 2.0;
+            }
+            te
+        };
+        self.y_stage = buf;
+        Ok(te)
+    }
+
+    /// Moves the integrator back to `te` within the last step (state from dense output).
+    fn roll_back_to(&mut self, te: f64) -> StepResult<S::Error> {
+        if te == self.t {
+            return Ok(());
+        }
+        let mut out = std::mem::take(&mut self.y_new);
+        let r = self.dense_into(te, &mut out);
+        self.y_new = out;
+        r?;
+        self.t = te;
+        let y_at = std::mem::take(&mut self.y_new);
+        let r = self.reset_state(&y_at);
+        self.y_new = y_at;
+        r
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Slot {
+    State,
+    Stage,
+    New,
+}
+
+/// Evaluates Hairer's nested dense-output polynomial
+/// `r1 + s (r2 + (1-s) (r3 + s (r4 + (1-s) (r5 + ...))))` at fraction `s` of the step, for
+/// coefficient vectors `coef` of length `dim` each.
+#[inline]
+pub fn dense_eval(coef: &[f64], dim: usize, s: f64, out: &mut [f64]) {
+    let s1 = 1.0 - s;
+    let m = coef.len() / dim;
+    for i in 0..dim {
+        let mut acc = coef[(m - 1) * dim + i];
+        for r in (0..m - 1).rev() {
+            // r is 0-based; Hairer's r_{r+1} is followed by s for odd r+1, (1-s) for even.
+            let w = if r % 2 == 0 { s } else { s1 };
+            acc = coef[r * dim + i] + w * acc;
+        }
+        out[i] = acc;
+    }
+}
