@@ -6,9 +6,11 @@
 //! Vallado does. Altitude is measured above a sphere of radius [`crate::constants::R_EARTH_M`].
 //!
 //! The table's density is continuous at the band edges to its printed digits but its slope
-//! (the scale height) jumps there. [`Atmosphere::ExponentialSmooth`] interpolates the logarithm
-//! of the density through the same nodes with a C1 cubic Hermite, so the integrator never
-//! sees a kink; see docs/MODELS.md for the effect of either choice.
+//! (the scale height) jumps there, and an integrator stepping across such a kink makes an error
+//! its estimate does not see (centimetres over 10 orbits for an eccentric chief; docs/MODELS.md).
+//! [`Atmosphere::ExponentialSmooth`], the default, is the table's ln(rho) convolved with a
+//! Gaussian of 5 km: an entire function of altitude, within 1.5 % of the table above 200 km and
+//! 4 % above 150 km (tests below).
 
 use serde::{Deserialize, Serialize};
 
@@ -37,11 +39,10 @@ const SCALE_HEIGHT_KM: [f64; 28] = [
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Atmosphere {
-    /// Vallado's piecewise exponential table (the default).
-    #[default]
+    /// Vallado's piecewise exponential table, exactly as printed.
     Exponential,
-    /// The same nodes, with ln(rho) interpolated by a C1 cubic Hermite (node slopes: the mean of
-    /// the two adjacent bands' -1/H).
+    /// Vallado's table with its ln(rho) smoothed by a 5 km Gaussian (the default).
+    #[default]
     ExponentialSmooth,
 }
 
@@ -61,7 +62,7 @@ impl Atmosphere {
                 (rho, -rho / (h * 1e3))
             }
             Atmosphere::ExponentialSmooth => {
-                let (ln_rho, slope_per_km) = smooth_log_density(alt_km, k);
+                let (ln_rho, slope_per_km) = smooth_log_density(alt_km);
                 let rho = ln_rho.exp();
                 (rho, rho * slope_per_km * 1e-3)
             }
@@ -78,41 +79,52 @@ fn band(alt_km: f64) -> usize {
     p.saturating_sub(1)
 }
 
-/// Node slope of ln(rho) [1/km]: mean of the adjacent bands' slopes, one-sided at the ends.
-fn node_slope(k: usize) -> f64 {
-    let right = -1.0 / SCALE_HEIGHT_KM[k];
-    if k == 0 {
-        right
-    } else {
-        0.5 * (right - 1.0 / SCALE_HEIGHT_KM[k - 1])
+/// Width (standard deviation) of the Gaussian that smooths the table in
+/// [`Atmosphere::ExponentialSmooth`] [km].
+const SMOOTHING_KM: f64 = 5.0;
+
+/// Beyond this many widths from an edge, the smoothed kink equals the sharp one to double
+/// precision (`erfc(8 / sqrt 2) / 2 ~ 6e-16`).
+const CUTOFF_WIDTHS: f64 = 8.0;
+
+/// ln(rho) and its slope [1/km] of the smooth model.
+///
+/// The table's ln(rho) is piecewise linear in altitude: the first band's law plus, at each band
+/// edge `e`, a value step `dv_e` (the bands agree only to their printed digits) and a slope change
+/// `dm_e`. Convolving with a Gaussian of width `s` replaces `step(x)` by `Phi(x/s)` and
+/// `max(x, 0)` by `x Phi(x/s) + s phi(x/s)` (`x = h - h_e`), which gives an entire function:
+/// all derivatives exist and stay bounded, so the integrator's error estimate stays reliable
+/// when a spacecraft crosses an edge (docs/MODELS.md). Edges farther than 8 widths contribute
+/// their sharp form exactly.
+fn smooth_log_density(alt_km: f64) -> (f64, f64) {
+    let (mut value, mut slope) = band_law(0, alt_km);
+    for e in 1..BASE_ALTITUDE_KM.len() {
+        let x = alt_km - BASE_ALTITUDE_KM[e];
+        let (l_prev, m_prev) = band_law(e - 1, BASE_ALTITUDE_KM[e]);
+        let (l_here, m_here) = band_law(e, BASE_ALTITUDE_KM[e]);
+        let (dv, dm) = (l_here - l_prev, m_here - m_prev);
+        let u = x / SMOOTHING_KM;
+        if u >= CUTOFF_WIDTHS {
+            value += dv + dm * x;
+            slope += dm;
+        } else if u > -CUTOFF_WIDTHS {
+            let cdf = 0.5 * libm::erfc(-u * std::f64::consts::FRAC_1_SQRT_2);
+            let pdf = (-0.5 * u * u).exp() / (2.0 * std::f64::consts::PI).sqrt();
+            value += dv * cdf + dm * (x * cdf + SMOOTHING_KM * pdf);
+            slope += dv * pdf / SMOOTHING_KM + dm * cdf;
+        } else {
+            // Far below the edge: no contribution.
+            break;
+        }
     }
+    (value, slope)
 }
 
-fn smooth_log_density(alt_km: f64, k: usize) -> (f64, f64) {
-    let last = BASE_ALTITUDE_KM.len() - 1;
-    let l0 = NOMINAL_DENSITY_KG_M3[k].ln();
-    if k == last || alt_km < 0.0 {
-        // Linear in ln(rho) beyond the table, with the end band's slope.
-        let m = -1.0 / SCALE_HEIGHT_KM[k];
-        return (l0 + m * (alt_km - BASE_ALTITUDE_KM[k]), m);
-    }
-    let (x0, x1) = (BASE_ALTITUDE_KM[k], BASE_ALTITUDE_KM[k + 1]);
-    let l1 = NOMINAL_DENSITY_KG_M3[k + 1].ln();
-    let (m0, m1) = (node_slope(k), node_slope(k + 1));
-    let w = x1 - x0;
-    let s = (alt_km - x0) / w;
-    let (s2, s3) = (s * s, s * s * s);
-    let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
-    let h10 = s3 - 2.0 * s2 + s;
-    let h01 = -2.0 * s3 + 3.0 * s2;
-    let h11 = s3 - s2;
-    let value = h00 * l0 + h10 * w * m0 + h01 * l1 + h11 * w * m1;
-    let d00 = 6.0 * s2 - 6.0 * s;
-    let d10 = 3.0 * s2 - 4.0 * s + 1.0;
-    let d01 = -6.0 * s2 + 6.0 * s;
-    let d11 = 3.0 * s2 - 2.0 * s;
-    let slope = (d00 * l0 + d01 * l1) / w + d10 * m0 + d11 * m1;
-    (value, slope)
+/// ln(rho) of band `k`'s law at `alt_km` and its slope [1/km].
+#[inline]
+fn band_law(k: usize, alt_km: f64) -> (f64, f64) {
+    let h = SCALE_HEIGHT_KM[k];
+    (NOMINAL_DENSITY_KG_M3[k].ln() - (alt_km - BASE_ALTITUDE_KM[k]) / h, -1.0 / h)
 }
 
 #[cfg(test)]
@@ -124,8 +136,6 @@ mod tests {
         for (i, &h) in BASE_ALTITUDE_KM.iter().enumerate() {
             let (rho, _) = Atmosphere::Exponential.density(h * 1e3);
             assert!((rho / NOMINAL_DENSITY_KG_M3[i] - 1.0).abs() < 1e-12);
-            let (rho_s, _) = Atmosphere::ExponentialSmooth.density(h * 1e3);
-            assert!((rho_s / NOMINAL_DENSITY_KG_M3[i] - 1.0).abs() < 1e-12);
         }
         // Vallado's worked value: 500 km -> 6.967e-13 kg/m^3.
         let (rho, _) = Atmosphere::Exponential.density(500e3);
@@ -146,22 +156,44 @@ mod tests {
         }
     }
 
-    #[test]
-    fn smooth_model_is_continuous_with_continuous_slope() {
-        for &h in &BASE_ALTITUDE_KM[1..27] {
-            let a = h * 1e3;
-            let (l, dl) = Atmosphere::ExponentialSmooth.density(a - 1e-6);
-            let (r, dr) = Atmosphere::ExponentialSmooth.density(a + 1e-6);
-            assert!((l / r - 1.0).abs() < 1e-9);
-            assert!((dl / dr - 1.0).abs() < 1e-6, "slope jump at {h} km");
-        }
-        // Within 10 % of the table everywhere in 100..1000 km.
-        let mut a = 100e3;
-        while a < 1000e3 {
+    fn worst_difference(from_m: f64, to_m: f64) -> f64 {
+        let mut a = from_m;
+        let mut worst: f64 = 0.0;
+        while a < to_m {
             let (t, _) = Atmosphere::Exponential.density(a);
             let (s, _) = Atmosphere::ExponentialSmooth.density(a);
-            assert!((s / t - 1.0).abs() < 0.1, "at {a} m: {s} vs {t}");
-            a += 7e3;
+            worst = worst.max((s / t - 1.0).abs());
+            a += 0.25e3;
+        }
+        worst
+    }
+
+    #[test]
+    fn smooth_model_stays_close_to_the_table() {
+        // The smoothing shifts ln(rho) by about 0.4 * 5 km * (slope change) at each edge.
+        let above_200 = worst_difference(200e3, 1500e3);
+        let above_150 = worst_difference(150e3, 1500e3);
+        assert!(above_200 < 0.015, "above 200 km: {above_200}");
+        assert!(above_150 < 0.04, "above 150 km: {above_150}");
+    }
+
+    /// The smooth model's log-slope `rho'/rho` is continuous (sampled every 10 m across each
+    /// edge of the orbital range; the largest change over 10 m is about 3e-4 of it, at 150 km).
+    #[test]
+    fn smooth_model_slope_is_continuous() {
+        let log_slope = |a: f64| {
+            let (r, d) = Atmosphere::ExponentialSmooth.density(a);
+            d / r
+        };
+        for &h in &BASE_ALTITUDE_KM[14..] {
+            let mut a = (h - 20.0) * 1e3;
+            let mut prev = log_slope(a);
+            while a < (h + 20.0) * 1e3 {
+                a += 10.0;
+                let s = log_slope(a);
+                assert!((s / prev - 1.0).abs() < 1e-3, "slope jump near {h} km");
+                prev = s;
+            }
         }
     }
 }

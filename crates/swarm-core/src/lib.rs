@@ -22,3 +22,4 @@ pub mod constants;
 pub mod dynamics;
 pub mod frames;
 pub mod integrate;
+pub mod propagation;

@@ -27,6 +27,8 @@ pub struct Integrator<S: OdeSystem> {
     y_prev: Vec<f64>,
     y_new: Vec<f64>,
     y_stage: Vec<f64>,
+    /// Output buffer of dense values handed to callbacks.
+    y_out: Vec<f64>,
     /// Stage derivatives, `total_stages * dim`.
     k: Vec<f64>,
     /// Dense-output coefficients of the last accepted step, `dense_coefficients * dim`.
@@ -77,6 +79,7 @@ impl<S: OdeSystem> Integrator<S> {
             y_prev: vec![0.0; dim],
             y_new: vec![0.0; dim],
             y_stage: vec![0.0; dim],
+            y_out: vec![0.0; dim],
             k: vec![0.0; tab.total_stages * dim],
             dense: vec![0.0; tab.dense_coefficients() * dim],
             g_prev: Vec::new(),
@@ -88,6 +91,37 @@ impl<S: OdeSystem> Integrator<S> {
             has_step: false,
             stats: Stats::default(),
         })
+    }
+
+    /// Moves the integrator, with its state, step size and work space, onto another system of
+    /// the same dimension and error type (used to re-attach a system that borrows data which
+    /// changes between driver calls, such as the chief ephemeris of a deputy block).
+    pub fn map_system<S2: OdeSystem<Error = S::Error>>(self, f: impl FnOnce(S) -> S2) -> Integrator<S2> {
+        let system = f(self.system);
+        debug_assert_eq!(system.dim(), self.dim);
+        Integrator {
+            system,
+            tab: self.tab,
+            opts: self.opts,
+            dim: self.dim,
+            t: self.t,
+            t_prev: self.t_prev,
+            y: self.y,
+            y_prev: self.y_prev,
+            y_new: self.y_new,
+            y_stage: self.y_stage,
+            y_out: self.y_out,
+            k: self.k,
+            dense: self.dense,
+            g_prev: self.g_prev,
+            h: self.h,
+            err_old: self.err_old,
+            rejected_last: self.rejected_last,
+            fsal_pending: self.fsal_pending,
+            dense_valid: self.dense_valid,
+            has_step: self.has_step,
+            stats: self.stats,
+        }
     }
 
     /// The system being integrated.
@@ -494,15 +528,15 @@ impl<S: OdeSystem> Integrator<S> {
         Ok(())
     }
 
-    /// The dense-output coefficients of the last accepted step: `(t_start, h, coefficients)`,
-    /// with `coefficients` holding `dense_coefficients()` vectors of length `dim` (see
-    /// [`dense_eval`]).
+    /// The dense-output coefficients of the last accepted step: `(t_start, t_end, coefficients)`,
+    /// with `coefficients` holding `dense_coefficients()` vectors of length `dim`, evaluated by
+    /// [`dense_eval`] at `s = (t - t_start) / (t_end - t_start)`.
     ///
     /// # Errors
     /// The system's error in an extra stage.
     pub fn dense_coefficients(&mut self) -> Result<(f64, f64, &[f64]), Outcome<S::Error>> {
         self.prepare_dense()?;
-        Ok((self.t_prev, self.t - self.t_prev, &self.dense))
+        Ok((self.t_prev, self.t, &self.dense))
     }
 
     /// Writes the dense-output state at `t` (within the last accepted step) into `out`.
@@ -525,12 +559,13 @@ impl<S: OdeSystem> Integrator<S> {
         Ok(())
     }
 
-    /// Integrates to `t_end`, emitting the state at each of `samples[*next..]` that falls in
-    /// the interval covered, and stopping at the first located event.
+    /// Integrates until `t >= t_end`, emitting the state at each of `samples[*next..]` that falls
+    /// in the interval covered, and stopping at the first located event.
     ///
-    /// - `stop_at_end = true` shortens the last step to land on `t_end` exactly; `false` lets the
-    ///   last step pass `t_end` (the step sequence is then independent of `t_end`) and emits
-    ///   only samples `<= t_end`; the rest are emitted by the next call from the same step.
+    /// - Steps never pass `t_bound >= t_end`: with `t_bound == t_end` the last step lands on
+    ///   `t_end` exactly; with a later `t_bound` (e.g. the end of the whole run) the last step may
+    ///   pass `t_end`, so the step sequence does not depend on `t_end`, and only samples
+    ///   `<= t_end` are emitted; the rest are emitted by the next call from the same step.
     /// - `samples` must be sorted and not earlier than the start of the current step.
     /// - On [`Outcome::Event`] the integrator is rolled back to the event: its state is the dense
     ///   output at the located time (on the far side of the crossing, within the event's
@@ -539,7 +574,7 @@ impl<S: OdeSystem> Integrator<S> {
     pub fn advance(
         &mut self,
         t_end: f64,
-        stop_at_end: bool,
+        t_bound: f64,
         samples: &[f64],
         next: &mut usize,
         events: &[Event<'_>],
@@ -550,7 +585,7 @@ impl<S: OdeSystem> Integrator<S> {
             return o;
         }
         let mut attempts_left = self.opts.max_steps;
-        let bound = if stop_at_end { t_end } else { f64::INFINITY };
+        let bound = t_bound.max(t_end);
         // Event values at the current state; updated after every accepted step.
         let mut g_prev = std::mem::take(&mut self.g_prev);
         g_prev.clear();
@@ -619,13 +654,12 @@ impl<S: OdeSystem> Integrator<S> {
     ) -> StepResult<S::Error> {
         while *next < samples.len() && samples[*next] <= until {
             let ts = samples[*next];
-            // Reuse y_stage as the output buffer: it is free between steps.
-            let mut out = std::mem::take(&mut self.y_stage);
+            let mut out = std::mem::take(&mut self.y_out);
             let r = self.dense_into(ts, &mut out);
             if r.is_ok() {
                 on_sample(*next, ts, &out);
             }
-            self.y_stage = out;
+            self.y_out = out;
             r?;
             *next += 1;
         }
@@ -638,7 +672,7 @@ impl<S: OdeSystem> Integrator<S> {
         let (t0, t1) = (self.t_prev, self.t);
         let h = t1 - t0;
         let dim = self.dim;
-        let mut buf = std::mem::take(&mut self.y_stage);
+        let mut buf = std::mem::take(&mut self.y_out);
         let dense = &self.dense;
         let mut g = |t: f64| {
             dense_eval(dense, dim, (t - t0) / h, &mut buf);
@@ -660,7 +694,7 @@ impl<S: OdeSystem> Integrator<S> {
             }
             te
         };
-        self.y_stage = buf;
+        self.y_out = buf;
         Ok(te)
     }
 

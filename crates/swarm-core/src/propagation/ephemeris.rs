@@ -1,0 +1,192 @@
+//! The chief's trajectory as a chain of dense-output segments of its own integration, so that
+//! every deputy block reads the same chief at any time, and the chief is integrated once.
+//!
+//! Deputies are propagated relative to this chief; the chief quantities they need (frame rates,
+//! their derivatives, J2 and drag terms) are recomputed from the interpolated hybrid state with
+//! the chief's equations of motion ([`ChiefDynamics::frame`]).
+
+use crate::dynamics::{ChiefDynamics, ChiefFrame, DynamicsError};
+use crate::integrate::solver::dense_eval;
+use crate::integrate::{Integrator, IntegratorOptions, Method, Outcome, Stats, Tolerance};
+use std::collections::VecDeque;
+
+/// One accepted chief step: start, end and dense coefficients.
+#[derive(Clone, Debug)]
+struct Segment {
+    t0: f64,
+    t1: f64,
+    coef: Vec<f64>,
+}
+
+/// The chief's dense trajectory over a sliding time range.
+#[derive(Clone, Debug)]
+pub struct ChiefEphemeris {
+    dynamics: ChiefDynamics,
+    segments: VecDeque<Segment>,
+    /// Spare coefficient buffers, reused so that extending does not allocate in steady state.
+    spare: Vec<Vec<f64>>,
+}
+
+impl ChiefEphemeris {
+    /// An empty ephemeris for `dynamics`.
+    pub fn new(dynamics: ChiefDynamics) -> Self {
+        ChiefEphemeris {
+            dynamics,
+            segments: VecDeque::new(),
+            spare: Vec::new(),
+        }
+    }
+
+    /// The chief's equations of motion.
+    pub fn dynamics(&self) -> &ChiefDynamics {
+        &self.dynamics
+    }
+
+    /// Start of the covered range [s].
+    pub fn start_s(&self) -> f64 {
+        self.segments.front().map_or(f64::NAN, |s| s.t0)
+    }
+
+    /// End of the covered range [s].
+    pub fn end_s(&self) -> f64 {
+        self.segments.back().map_or(f64::NAN, |s| s.t1)
+    }
+
+    fn segment(&self, t: f64) -> Result<&Segment, DynamicsError> {
+        // Index of the last segment starting at or before t.
+        let p = self.segments.partition_point(|s| s.t0 <= t);
+        let seg = if p == 0 { self.segments.front() } else { self.segments.get(p - 1) };
+        match seg {
+            Some(s) if t >= s.t0 && t <= s.t1 => Ok(s),
+            _ => Err(DynamicsError::OutsideEphemeris { t_s: t }),
+        }
+    }
+
+    /// The chief's hybrid state at `t` [s].
+    ///
+    /// # Errors
+    /// [`DynamicsError::OutsideEphemeris`] if `t` is not covered.
+    #[inline]
+    pub fn state_at(&self, t: f64) -> Result<[f64; 6], DynamicsError> {
+        let seg = self.segment(t)?;
+        let mut x = [0.0; 6];
+        dense_eval(&seg.coef, 6, (t - seg.t0) / (seg.t1 - seg.t0), &mut x);
+        Ok(x)
+    }
+
+    /// The chief's frame quantities at `t` [s].
+    ///
+    /// # Errors
+    /// Outside the covered range, or the chief dynamics' error.
+    #[inline]
+    pub fn frame_at(&self, t: f64) -> Result<ChiefFrame, DynamicsError> {
+        self.dynamics.frame(&self.state_at(t)?)
+    }
+
+    /// Drops segments that end before `t` [s].
+    pub fn drop_before(&mut self, t: f64) {
+        while self.segments.len() > 1 && self.segments[0].t1 < t {
+            if let Some(s) = self.segments.pop_front() {
+                self.spare.push(s.coef);
+            }
+        }
+    }
+
+    fn push(&mut self, t0: f64, t1: f64, coef: &[f64]) {
+        let mut buf = self.spare.pop().unwrap_or_default();
+        buf.clear();
+        buf.extend_from_slice(coef);
+        self.segments.push_back(Segment { t0, t1, coef: buf });
+    }
+
+    /// Removes every segment (e.g. before restarting the chief after an event).
+    pub fn clear(&mut self) {
+        while let Some(s) = self.segments.pop_front() {
+            self.spare.push(s.coef);
+        }
+    }
+}
+
+/// The chief's integrator, feeding an ephemeris.
+pub struct ChiefPropagator {
+    integrator: Integrator<ChiefDynamics>,
+}
+
+impl ChiefPropagator {
+    /// A chief integrator with error scales chosen for the hybrid elements: the error of
+    /// `r`, `v_x`, `h` is measured against `tol` times their initial magnitudes and that of the
+    /// angles against `tol` rad, with no relative part, so that the growing argument of latitude
+    /// does not loosen the control (docs/MODELS.md, "Step-size control").
+    ///
+    /// # Errors
+    /// An invalid option.
+    pub fn new(
+        dynamics: ChiefDynamics,
+        method: Method,
+        tol: f64,
+        x0: &[f64; 6],
+        fixed_step_s: f64,
+        h_max_s: f64,
+    ) -> Result<Self, crate::integrate::OptionsError> {
+        let v0 = x0[2] / x0[0];
+        let scale = [x0[0], v0, x0[2], 1.0, 1.0, 1.0];
+        let mut opts = IntegratorOptions::new(method, 0.0, 0.0);
+        opts.rtol = Tolerance::PerComponent(vec![0.0; 6]);
+        opts.atol = Tolerance::PerComponent(scale.iter().map(|s| tol * s).collect());
+        opts.h_max = h_max_s;
+        if method == Method::Rk4 {
+            opts.h_init = fixed_step_s;
+        }
+        Ok(ChiefPropagator {
+            integrator: Integrator::new(dynamics, method, opts)?,
+        })
+    }
+
+    /// Starts the chief at `t0` with hybrid state `x0`, and seeds `eph` with it.
+    ///
+    /// # Errors
+    /// The chief dynamics failing at the initial state.
+    pub fn start(&mut self, t0: f64, x0: &[f64; 6]) -> Result<(), Outcome<DynamicsError>> {
+        self.integrator.reset(t0, x0)
+    }
+
+    /// Current time of the chief integrator [s].
+    pub fn t(&self) -> f64 {
+        self.integrator.t()
+    }
+
+    /// Work counters.
+    pub fn stats(&self) -> Stats {
+        self.integrator.stats()
+    }
+
+    /// Steps the chief until `eph` covers `t_until` (or `t_stop` is reached exactly, whichever
+    /// is first), appending each step's dense segment.
+    ///
+    /// # Errors
+    /// The integrator's failure outcome.
+    pub fn extend(
+        &mut self,
+        eph: &mut ChiefEphemeris,
+        t_until: f64,
+        t_stop: f64,
+    ) -> Result<(), Outcome<DynamicsError>> {
+        while self.integrator.t() < t_until.min(t_stop) {
+            self.integrator.step(t_stop)?;
+            let (t0, t1, coef) = self.integrator.dense_coefficients()?;
+            eph.push(t0, t1, coef);
+        }
+        Ok(())
+    }
+
+    /// The underlying integrator.
+    pub fn integrator(&self) -> &Integrator<ChiefDynamics> {
+        &self.integrator
+    }
+}
+
+impl std::fmt::Debug for ChiefPropagator {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ChiefPropagator").field("t", &self.integrator.t()).finish()
+    }
+}

@@ -1,0 +1,453 @@
+//! The swarm propagator: one chief, integrated once into a [`ChiefEphemeris`], and the deputies
+//! in fixed blocks, each block an independent adaptive integration of its deputies' LVLH states
+//! relative to that chief, run in parallel with rayon.
+//!
+//! Design (an equivalent of integrating "one chief plus n deputies together", chosen for
+//! accuracy, speed and determinism; docs/MODELS.md):
+//! - the chief is integrated once, with error control on its own scales; no deputy repeats it;
+//! - the step size of a block is controlled by its deputies' relative states only (metres and
+//!   m/s), with every deputy meeting the tolerance ([`ErrorNorm::MaxGroupRms`]), so the mixed
+//!   scales of the chief (h ~ 5e10 m^2/s, theta ~ 1e3 rad) never enter the deputies' control;
+//! - the chief quantities are computed once per block stage and shared by the block's deputies;
+//! - blocks are fixed by deputy index, never by thread, so the numbers are identical on any
+//!   thread count; samples come out of dense output, so the step sequence does not depend on the
+//!   sample times or on how the run is cut into windows;
+//! - samples stream out window by window to a [`SampleSink`]: memory is O(n) whatever the length
+//!   of the run.
+
+use super::ephemeris::{ChiefEphemeris, ChiefPropagator};
+use crate::dynamics::{ChiefDynamics, DynamicsError, Hcw, RelativeModel};
+use crate::integrate::{
+    ErrorNorm, Integrator, IntegratorOptions, Method, OdeSystem, OptionsError, Outcome, Stats,
+    Tolerance,
+};
+use rayon::prelude::*;
+
+/// How deputies move relative to the chief.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum DeputyDynamics {
+    /// HCW equations with a constant mean motion [rad/s].
+    Hcw {
+        /// Mean motion n [rad/s].
+        n_rad_s: f64,
+    },
+    /// Nonlinear relative dynamics (Keplerian, J2, J2 + drag).
+    Nonlinear(RelativeModel),
+}
+
+/// Integration settings of a swarm run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PropagationSettings {
+    /// Method (deputies and chief).
+    pub method: Method,
+    /// Relative tolerance of the deputies' states.
+    pub rtol: f64,
+    /// Absolute tolerance of the deputies' states [m, m/s].
+    pub atol: f64,
+    /// Tolerance of the chief, relative to its initial r, v, h and in rad for its angles.
+    pub chief_tol: f64,
+    /// Fixed step for RK4 [s] (ignored by the adaptive methods).
+    pub fixed_step_s: f64,
+    /// Largest step of any integrator [s].
+    pub h_max_s: f64,
+    /// Deputies per block.
+    pub block_size: usize,
+    /// Samples per output window (memory: window x n x 6 values).
+    pub window_samples: usize,
+}
+
+/// A swarm to propagate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SwarmProblem {
+    /// Chief hybrid elements at t = 0.
+    pub chief0: [f64; 6],
+    /// Chief dynamics.
+    pub chief_dynamics: ChiefDynamics,
+    /// Deputy dynamics.
+    pub deputy_dynamics: DeputyDynamics,
+    /// Deputy LVLH states at t = 0 [m, m/s].
+    pub deputies0: Vec<[f64; 6]>,
+    /// `1/2 C_d A/m` of each deputy [m^2/kg] (unused without drag).
+    pub deputy_half_b: Vec<f64>,
+}
+
+/// The samples of one output window.
+#[derive(Debug)]
+pub struct SampleWindow<'a> {
+    /// Global index of the first sample of the window.
+    pub first_sample: usize,
+    /// Sample times [s].
+    pub t_s: &'a [f64],
+    /// Chief hybrid elements at each sample.
+    pub chief: &'a [[f64; 6]],
+    states: &'a [f64],
+    block_size: usize,
+    n_deputies: usize,
+}
+
+impl<'a> SampleWindow<'a> {
+    /// A window over `states`, laid out block by block (`block_size` deputies per block), each
+    /// block as `[sample][deputy][6]`.
+    pub fn new(
+        first_sample: usize,
+        t_s: &'a [f64],
+        chief: &'a [[f64; 6]],
+        states: &'a [f64],
+        block_size: usize,
+        n_deputies: usize,
+    ) -> Self {
+        debug_assert_eq!(states.len(), t_s.len() * n_deputies * 6);
+        SampleWindow { first_sample, t_s, chief, states, block_size, n_deputies }
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.t_s.len()
+    }
+
+    /// True if the window has no sample.
+    pub fn is_empty(&self) -> bool {
+        self.t_s.is_empty()
+    }
+
+    /// Number of deputies.
+    pub fn n_deputies(&self) -> usize {
+        self.n_deputies
+    }
+
+    /// LVLH state `[x, y, z, x', y', z']` [m, m/s] of deputy `j` at sample `k` of the window.
+    #[inline]
+    pub fn deputy(&self, k: usize, j: usize) -> &'a [f64] {
+        let w = self.t_s.len();
+        let b = j / self.block_size;
+        let first = b * self.block_size;
+        let nb = self.block_size.min(self.n_deputies - first);
+        let off = w * 6 * first + (k * nb + (j - first)) * 6;
+        &self.states[off..off + 6]
+    }
+}
+
+/// Error of a sink (CLI file output, metrics), carried through the propagator.
+pub type SinkError = Box<dyn std::error::Error + Send + Sync>;
+
+/// A consumer of sample windows, called in time order.
+pub trait SampleSink {
+    /// Receives one window.
+    ///
+    /// # Errors
+    /// Whatever the sink fails with; the propagation stops.
+    fn on_window(&mut self, w: &SampleWindow<'_>) -> Result<(), SinkError>;
+}
+
+/// Work counters of a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PropagationReport {
+    /// The chief integrator.
+    pub chief: Stats,
+    /// All deputy blocks together.
+    pub deputies: Stats,
+    /// Number of blocks.
+    pub blocks: usize,
+}
+
+/// Why a propagation stopped early. Every window before the failure was delivered.
+#[derive(Debug, thiserror::Error)]
+pub enum PropagationError {
+    /// Invalid integrator settings.
+    #[error(transparent)]
+    Options(#[from] OptionsError),
+    /// Invalid problem (sizes, sample times).
+    #[error("{0}")]
+    Problem(String),
+    /// The chief integration failed.
+    #[error("chief integration: {0}")]
+    Chief(String),
+    /// A deputy block failed.
+    #[error("deputies {first}..{end}: {outcome}")]
+    Deputies {
+        /// First deputy of the failing block.
+        first: usize,
+        /// One past its last deputy.
+        end: usize,
+        /// What happened.
+        outcome: String,
+    },
+    /// The sink failed.
+    #[error("output: {0}")]
+    Sink(SinkError),
+}
+
+/// A block of deputies: the ODE system of their LVLH states, without the chief attached.
+#[derive(Clone, Debug)]
+struct BlockData {
+    model: DeputyDynamics,
+    half_b: Vec<f64>,
+}
+
+impl OdeSystem for BlockData {
+    type Error = DynamicsError;
+    fn dim(&self) -> usize {
+        6 * self.half_b.len()
+    }
+    fn rhs(&self, t: f64, _y: &[f64], _d: &mut [f64]) -> Result<(), DynamicsError> {
+        // A detached block has no chief; it is never integrated in this state.
+        Err(DynamicsError::OutsideEphemeris { t_s: t })
+    }
+}
+
+/// A block of deputies with the chief ephemeris attached for one window.
+struct AttachedBlock<'a> {
+    data: BlockData,
+    chief: &'a ChiefEphemeris,
+}
+
+impl OdeSystem for AttachedBlock<'_> {
+    type Error = DynamicsError;
+
+    fn dim(&self) -> usize {
+        self.data.dim()
+    }
+
+    #[inline]
+    fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), DynamicsError> {
+        deputy_rhs(&self.data.model, self.chief, &self.data.half_b, t, y, dydt)
+    }
+}
+
+/// The derivative of a block of deputy states at time `t`, given the chief ephemeris.
+#[inline]
+fn deputy_rhs(
+    model: &DeputyDynamics,
+    chief: &ChiefEphemeris,
+    half_b: &[f64],
+    t: f64,
+    y: &[f64],
+    dydt: &mut [f64],
+) -> Result<(), DynamicsError> {
+    match model {
+        DeputyDynamics::Hcw { n_rad_s } => {
+            let hcw = Hcw {
+                n_rad_s: *n_rad_s,
+                n_deputies: half_b.len(),
+            };
+            for (s, d) in y.chunks_exact(6).zip(dydt.chunks_exact_mut(6)) {
+                d[..3].copy_from_slice(&s[3..]);
+                d[3..].copy_from_slice(&hcw.acceleration(s));
+            }
+        }
+        DeputyDynamics::Nonlinear(m) => {
+            let f = chief.frame_at(t)?;
+            for ((s, d), b) in y.chunks_exact(6).zip(dydt.chunks_exact_mut(6)).zip(half_b) {
+                let a = m.acceleration(&f, *b, s)?;
+                d[..3].copy_from_slice(&s[3..]);
+                d[3..].copy_from_slice(&a);
+            }
+        }
+    }
+    Ok(())
+}
+
+struct BlockRun {
+    integrator: Option<Integrator<BlockData>>,
+    first: usize,
+    n: usize,
+    next_sample: usize,
+    failure: Option<String>,
+}
+
+/// Sample times `k dt` for `k = 0..` up to and including `t_end`, with `t_end` itself last:
+/// the output grid of `orbits` periods at `samples_per_orbit`.
+pub fn sample_times(period_s: f64, orbits: f64, samples_per_orbit: u32) -> Vec<f64> {
+    let dt = period_s / f64::from(samples_per_orbit);
+    let t_end = orbits * period_s;
+    let n = (orbits * f64::from(samples_per_orbit) - 1e-9).ceil().max(0.0) as usize;
+    let mut t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
+    t.push(t_end);
+    t
+}
+
+fn block_options(s: &PropagationSettings) -> IntegratorOptions {
+    let mut o = IntegratorOptions::new(s.method, s.rtol, s.atol);
+    o.rtol = Tolerance::Scalar(s.rtol);
+    o.atol = Tolerance::Scalar(s.atol);
+    o.h_max = s.h_max_s;
+    o.norm = ErrorNorm::MaxGroupRms { group: 6 };
+    if s.method == Method::Rk4 {
+        o.h_init = s.fixed_step_s;
+    }
+    o
+}
+
+/// Propagates the swarm over `times` (sorted, starting at 0 or later), streaming samples to
+/// `sink`.
+///
+/// # Errors
+/// Invalid settings or problem, an integration failure of the chief or of a deputy block, or the
+/// sink's error. Windows completed before the failure have been delivered.
+pub fn propagate_swarm(
+    problem: &SwarmProblem,
+    settings: &PropagationSettings,
+    times: &[f64],
+    sink: &mut dyn SampleSink,
+) -> Result<PropagationReport, PropagationError> {
+    let n = problem.deputies0.len();
+    if n == 0 || problem.deputy_half_b.len() != n {
+        return Err(PropagationError::Problem(
+            "the swarm needs at least one deputy and one drag value per deputy".into(),
+        ));
+    }
+    if times.is_empty() || times.windows(2).any(|w| w[1] < w[0]) || times[0] < 0.0 {
+        return Err(PropagationError::Problem("sample times must be sorted and >= 0".into()));
+    }
+    if settings.block_size == 0 || settings.window_samples == 0 {
+        return Err(PropagationError::Problem("block_size and window_samples must be >= 1".into()));
+    }
+    let t0 = 0.0;
+    let t_final = *times.last().unwrap_or(&0.0);
+    if t_final <= t0 {
+        return Err(PropagationError::Problem("the run must end after t = 0".into()));
+    }
+    // No step (nor the initial-step probe) may reach past the end of the run or beyond the
+    // chief's coverage margin.
+    let mut settings = settings.clone();
+    settings.h_max_s = settings.h_max_s.min(t_final - t0);
+    let settings = &settings;
+    let margin = settings.h_max_s;
+    if !(margin.is_finite() && margin > 0.0) {
+        return Err(PropagationError::Problem("h_max must be finite and > 0".into()));
+    }
+
+    // Chief.
+    let mut eph = ChiefEphemeris::new(problem.chief_dynamics);
+    let mut chief = ChiefPropagator::new(
+        problem.chief_dynamics,
+        settings.method,
+        settings.chief_tol,
+        &problem.chief0,
+        settings.fixed_step_s,
+        settings.h_max_s,
+    )?;
+    let chief_err = |o: Outcome<DynamicsError>| PropagationError::Chief(o.to_string());
+    chief.start(t0, &problem.chief0).map_err(chief_err)?;
+    // Cover the blocks' initial-step probes.
+    chief
+        .extend(&mut eph, (t0 + margin).min(t_final), t_final)
+        .map_err(chief_err)?;
+
+    // Blocks.
+    let opts = block_options(settings);
+    let mut blocks: Vec<BlockRun> = Vec::new();
+    let mut first = 0;
+    while first < n {
+        let nb = settings.block_size.min(n - first);
+        let data = BlockData {
+            model: problem.deputy_dynamics,
+            half_b: problem.deputy_half_b[first..first + nb].to_vec(),
+        };
+        let mut y0 = Vec::with_capacity(6 * nb);
+        for s in &problem.deputies0[first..first + nb] {
+            y0.extend_from_slice(s);
+        }
+        let mut run = BlockRun {
+            integrator: None,
+            first,
+            n: nb,
+            next_sample: 0,
+            failure: None,
+        };
+        let integ = Integrator::new(data, settings.method, opts.clone())?;
+        let mut i = integ.map_system(|d| AttachedBlock { data: d, chief: &eph });
+        if let Err(o) = i.reset(t0, &y0) {
+            run.failure = Some(o.to_string());
+        }
+        run.integrator = Some(i.map_system(|a| a.data));
+        if let Some(f) = &run.failure {
+            return Err(PropagationError::Deputies {
+                first,
+                end: first + nb,
+                outcome: f.clone(),
+            });
+        }
+        blocks.push(run);
+        first += nb;
+    }
+
+    let block_size = settings.block_size;
+    let mut buffer = vec![0.0; settings.window_samples.min(times.len()) * n * 6];
+    let mut chief_states: Vec<[f64; 6]> = Vec::with_capacity(settings.window_samples);
+    let mut s0 = 0;
+    while s0 < times.len() {
+        let s1 = (s0 + settings.window_samples).min(times.len());
+        let w = s1 - s0;
+        let t_w = times[s1 - 1];
+        chief
+            .extend(&mut eph, (t_w + margin).min(t_final), t_final)
+            .map_err(chief_err)?;
+        let buf = &mut buffer[..w * n * 6];
+        let eph_ref = &eph;
+        blocks
+            .par_iter_mut()
+            .zip(buf.par_chunks_mut(w * 6 * block_size))
+            .for_each(|(run, out)| {
+                if run.failure.is_some() {
+                    return;
+                }
+                let Some(integ) = run.integrator.take() else {
+                    return;
+                };
+                let mut att = integ.map_system(|d| AttachedBlock {
+                    data: d,
+                    chief: eph_ref,
+                });
+                let nb = run.n;
+                let mut on_sample = |idx: usize, _t: f64, y: &[f64]| {
+                    let k = idx - s0;
+                    out[k * nb * 6..(k + 1) * nb * 6].copy_from_slice(y);
+                };
+                let outcome = att.advance(
+                    t_w,
+                    t_final,
+                    &times[..s1],
+                    &mut run.next_sample,
+                    &[],
+                    &mut on_sample,
+                );
+                if !outcome.is_ok() {
+                    run.failure = Some(outcome.to_string());
+                }
+                run.integrator = Some(att.map_system(|a| a.data));
+            });
+        if let Some(r) = blocks.iter().find(|r| r.failure.is_some()) {
+            return Err(PropagationError::Deputies {
+                first: r.first,
+                end: r.first + r.n,
+                outcome: r.failure.clone().unwrap_or_default(),
+            });
+        }
+        chief_states.clear();
+        for &t in &times[s0..s1] {
+            chief_states.push(eph.state_at(t).map_err(|e| PropagationError::Chief(e.to_string()))?);
+        }
+        let window = SampleWindow::new(s0, &times[s0..s1], &chief_states, buf, block_size, n);
+        sink.on_window(&window).map_err(PropagationError::Sink)?;
+        // Keep the chief back to the earliest step any block may still need for dense output.
+        let oldest = blocks
+            .iter()
+            .filter_map(|r| r.integrator.as_ref().map(Integrator::t_prev))
+            .fold(f64::INFINITY, f64::min);
+        eph.drop_before(oldest);
+        s0 = s1;
+    }
+
+    let mut report = PropagationReport {
+        chief: chief.stats(),
+        deputies: Stats::default(),
+        blocks: blocks.len(),
+    };
+    for r in &blocks {
+        if let Some(i) = &r.integrator {
+            report.deputies += i.stats();
+        }
+    }
+    Ok(report)
+}

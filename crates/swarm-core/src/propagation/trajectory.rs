@@ -1,0 +1,38 @@
+//! A [`SampleSink`] that keeps every sample in memory (for tests, notebooks and small runs).
+
+use super::swarm::{SampleSink, SampleWindow, SinkError};
+
+/// All samples of a run: times, chief hybrid elements and deputy LVLH states.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Trajectory {
+    /// Sample times [s].
+    pub t_s: Vec<f64>,
+    /// Chief hybrid elements `[r, v_x, h, Omega, i, theta]` at each sample.
+    pub chief: Vec<[f64; 6]>,
+    /// Deputy LVLH states, `[sample][deputy][6]` flattened [m, m/s].
+    pub deputies: Vec<f64>,
+    /// Number of deputies.
+    pub n_deputies: usize,
+}
+
+impl Trajectory {
+    /// State of deputy `j` at sample `k`.
+    pub fn deputy(&self, k: usize, j: usize) -> &[f64] {
+        let off = (k * self.n_deputies + j) * 6;
+        &self.deputies[off..off + 6]
+    }
+}
+
+impl SampleSink for Trajectory {
+    fn on_window(&mut self, w: &SampleWindow<'_>) -> Result<(), SinkError> {
+        self.n_deputies = w.n_deputies();
+        self.t_s.extend_from_slice(w.t_s);
+        self.chief.extend_from_slice(w.chief);
+        for k in 0..w.len() {
+            for j in 0..w.n_deputies() {
+                self.deputies.extend_from_slice(w.deputy(k, j));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,104 @@
+//! The relative models against the inertial truth (acceptance 1 of the core issue).
+//!
+//! Chief and 20 deputies are propagated in ECI with two-body + J2 (+ drag in the rotating
+//! atmosphere) and differenced in the chief's LVLH frame; the same swarm is propagated with the
+//! relative model. Deputies start uniformly within 2 km of the chief on HCW concentric PROs
+//! (Eq. 14) with +-1 mm/s of random velocity, and, with drag, ballistic coefficients varied by
+//! +-50 % around the femtosat's so that differential drag is exercised.
+//!
+//! Tolerances: the measured disagreement is about 1e-5 m in position and 1e-9 m/s in velocity
+//! for every model (the floor is the truth model's own integration and its differencing of
+//! 7e6 m vectors). The assertions sit 10x above that floor (1e-4 m, 1e-8 m/s), well inside
+//! the issue's 1 mm (J2) and 1 cm (J2 + drag).
+
+use swarm_core::atmosphere::Atmosphere;
+use swarm_core::constants::MU_EARTH_M3_S2;
+use swarm_core::dynamics::DragVelocity;
+use swarm_core::integrate::Method;
+use swarm_core::propagation::{propagate_inertial, propagate_swarm, sample_times, Trajectory};
+use swarm_tests::*;
+
+const POSITION_TOL_M: f64 = 1e-4;
+const VELOCITY_TOL_M_S: f64 = 1e-8;
+
+/// Max position [m] and velocity [m/s] disagreement over 10 orbits, 60 samples per orbit.
+fn disagreement(chief: [f64; 6], model: &str, velocity: DragVelocity, atmosphere: Atmosphere) -> (f64, f64) {
+    let a = -MU_EARTH_M3_S2 / (2.0 * (0.5 * (chief[1].powi(2) + (chief[2] / chief[0]).powi(2)) - MU_EARTH_M3_S2 / chief[0]));
+    let period = period_s(a);
+    let n = std::f64::consts::TAU / period;
+    let deputies = random_deputies(20, 7, 2000.0, n, 1e-3);
+    let p = problem_with(chief, model, velocity, atmosphere, deputies, true);
+    let times = sample_times(period, 10.0, 60);
+    let mut rel = Trajectory::default();
+    propagate_swarm(&p, &settings(Method::Dop853, 1e-12, 1e-9, period), &times, &mut rel).unwrap();
+    let mut truth = Trajectory::default();
+    propagate_inertial(&p, &settings(Method::Dop853, 1e-14, 1e-9, period), &times, &mut truth).unwrap();
+    let (mut dp, mut dv) = (0.0f64, 0.0f64);
+    for k in 0..times.len() {
+        for j in 0..20 {
+            let (r, t) = (rel.deputy(k, j), truth.deputy(k, j));
+            let d: Vec<f64> = (0..6).map(|i| r[i] - t[i]).collect();
+            dp = dp.max((d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt());
+            dv = dv.max((d[3] * d[3] + d[4] * d[4] + d[5] * d[5]).sqrt());
+        }
+    }
+    (dp, dv)
+}
+
+fn cases() -> [(&'static str, [f64; 6]); 3] {
+    [
+        ("(a) 500 km, e 0, i 45, theta0 45", chief_hybrid(500.0, 0.0, 45.0, 0.0, 0.0, 45.0)),
+        ("(b) 500 km, e 0.01, i 98", chief_hybrid(500.0, 0.01, 98.0, 30.0, 60.0, 20.0)),
+        ("(c) 500 km, e 0, i 0", chief_hybrid(500.0, 0.0, 0.0, 0.0, 0.0, 45.0)),
+    ]
+}
+
+fn check(model: &str) {
+    for (label, chief) in cases() {
+        let (dp, dv) = disagreement(chief, model, DragVelocity::Exact, Atmosphere::default());
+        println!("{model:8} {label}: position {dp:.2e} m, velocity {dv:.2e} m/s");
+        assert!(dp < POSITION_TOL_M, "{model} {label}: position {dp} m");
+        assert!(dv < VELOCITY_TOL_M_S, "{model} {label}: velocity {dv} m/s");
+    }
+}
+
+#[test]
+fn kepler_relative_model_matches_inertial_truth() {
+    check("kepler");
+}
+
+#[test]
+fn j2_relative_model_matches_inertial_truth() {
+    check("j2");
+}
+
+#[test]
+fn j2_drag_relative_model_matches_inertial_truth() {
+    check("j2_drag");
+}
+
+/// Morgan Eq. 70 as printed (no `- w_e x l` in the deputy's atmosphere-relative velocity) is
+/// wrong by decimetres over 10 orbits for these swarms, against micrometres for the exact form.
+#[test]
+fn printed_eq_70_disagrees_with_the_truth() {
+    for (label, chief) in cases() {
+        let (dp, _) = disagreement(chief, "j2_drag", DragVelocity::PaperEq70, Atmosphere::default());
+        println!("paper Eq. 70 {label}: position {dp:.2e} m");
+        assert!(dp > 1e-2, "{label}: {dp}");
+    }
+}
+
+/// With Vallado's table exactly as printed, the kinks of ln(rho) at band edges cost both
+/// integrations errors their step control does not see: millimetres to centimetres over 10
+/// orbits for the eccentric chief (measured 1.4 mm, 2.3 cm and 3.3 mm), which is why the
+/// smoothed table is the default.
+#[test]
+fn sharp_table_costs_accuracy_at_band_edges() {
+    let mut worst: f64 = 0.0;
+    for (label, chief) in cases() {
+        let (dp, _) = disagreement(chief, "j2_drag", DragVelocity::Exact, Atmosphere::Exponential);
+        println!("sharp table {label}: position {dp:.2e} m");
+        worst = worst.max(dp);
+    }
+    assert!(worst > 1e-3 && worst < 5e-2, "{worst}");
+}
