@@ -23,3 +23,4 @@ pub mod dynamics;
 pub mod frames;
 pub mod integrate;
 pub mod propagation;
+pub mod scenario;

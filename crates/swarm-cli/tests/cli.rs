@@ -1,0 +1,124 @@
+//! End-to-end tests of `swarm-cli propagate`: the file contract, agreement with the library,
+//! and one-line errors with exit code 2 for bad input, writing nothing.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use swarm_core::propagation::{propagate_swarm, Trajectory};
+use swarm_core::scenario::parse_scenario;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_swarm-cli"))
+}
+
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples").join(name)
+}
+
+fn read_csv(path: &Path) -> (String, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().to_string();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn propagate_writes_the_contract_files_and_matches_the_library() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let scenario_path = example("propagate_nominal.toml");
+    let status = bin()
+        .args(["propagate", scenario_path.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"])
+        .status()
+        .unwrap();
+    assert!(status.success());
+
+    let (h, states) = read_csv(&out.join("states.csv"));
+    assert_eq!(h, "t_s,deputy,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s");
+    let (hc, chief) = read_csv(&out.join("chief.csv"));
+    assert_eq!(hc, "t_s,r_m,vx_m_s,h_m2_s,raan_rad,inc_rad,argl_rad");
+    assert!(out.join("report.json").exists());
+    assert!(!out.join("states.csv.partial").exists());
+
+    let scenario = parse_scenario(&std::fs::read_to_string(&scenario_path).unwrap()).unwrap();
+    let p = scenario.prepare().unwrap();
+    let n = scenario.deputies.len();
+    assert_eq!(states.len(), p.times.len() * n);
+    assert_eq!(chief.len(), p.times.len());
+    // t_s from 0, both ends included; deputies numbered from 0 in file order.
+    assert_eq!(states[0][0], 0.0);
+    assert_eq!(states.last().unwrap()[0], *p.times.last().unwrap());
+    for (j, d) in scenario.deputies.iter().enumerate() {
+        assert_eq!(states[j][1], j as f64);
+        assert_eq!(&states[j][2..5], &d.position_m[..]);
+        assert_eq!(&states[j][5..8], &d.velocity_m_s[..]);
+    }
+    // The CLI's numbers are the library's, to the last digit.
+    let mut traj = Trajectory::default();
+    propagate_swarm(&p.problem, &p.settings, &p.times, &mut traj).unwrap();
+    for (row_index, row) in states.iter().enumerate() {
+        let (k, j) = (row_index / n, row_index % n);
+        assert_eq!(row[0], traj.t_s[k]);
+        assert_eq!(&row[2..], traj.deputy(k, j));
+    }
+    for (k, row) in chief.iter().enumerate() {
+        assert_eq!(&row[1..], &traj.chief[k][..]);
+    }
+}
+
+#[test]
+fn every_model_and_formulation_runs() {
+    let base = std::fs::read_to_string(example("propagate_nominal.toml")).unwrap();
+    let variants = [
+        ("model = \"j2\" ", "model = \"hcw\" "),
+        ("model = \"j2\" ", "model = \"kepler\" "),
+        ("model = \"j2\" ", "model = \"j2_drag\" "),
+        ("model = \"j2\" ", "model = \"j2\"\nformulation = \"inertial\" "),
+        ("method = \"dop853\"", "method = \"rk45\""),
+        ("method = \"dop853\"", "method = \"rk4\""),
+    ];
+    for (from, to) in variants {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("s.toml");
+        std::fs::write(&path, base.replace(from, to).replace("orbits = 10.0", "orbits = 1.0")).unwrap();
+        let out = dir.path().join("o");
+        let o = bin().args(["propagate", path.to_str().unwrap(), "--out", out.to_str().unwrap()]).output().unwrap();
+        assert!(o.status.success(), "{to}: {}", String::from_utf8_lossy(&o.stderr));
+        let (_, rows) = read_csv(&out.join("states.csv"));
+        assert_eq!(rows.len(), 61 * 3, "{to}");
+        assert!(rows.iter().flatten().all(|v| v.is_finite()), "{to}");
+    }
+}
+
+#[test]
+fn bad_inputs_fail_with_one_line_naming_the_key_and_write_nothing() {
+    let base = std::fs::read_to_string(example("propagate_nominal.toml")).unwrap();
+    let no_deputies = base[..base.find("[[deputy]]").unwrap()].to_string();
+    let cases: Vec<(String, &str)> = vec![
+        (base.replace("eccentricity = 0.0", "eccentricity = nan"), "chief.eccentricity"),
+        (base.replace("eccentricity = 0.0", "eccentricity = 1.0"), "chief.eccentricity"),
+        (base.replace("eccentricity = 0.0", "eccentricity = 0.2"), "perigee"),
+        (base.replace("altitude_km = 500.0", "altitude_km = -500.0"), "chief.altitude_km"),
+        (base.replace("rtol = 1e-12", "rtol = -1e-12"), "integrator.rtol"),
+        (base.replace("atol = 1e-9 ", "atol = -1e-9 "), "integrator.atol"),
+        (base.replace("samples_per_orbit = 60", "samples_per_orbit = 60\nsamples = 3"), "samples"),
+        (base.replace("[dynamics]", "[dynamicz]"), "dynamicz"),
+        (no_deputies, "deputy"),
+        (base.replace("position_m = [100.0, -250.0, 40.0]", "position_m = [nan, -250.0, 40.0]"), "deputy[0].position_m[0]"),
+        (base.replace("model = \"j2\" ", "model = \"j9\" "), "dynamics.model"),
+    ];
+    for (text, key) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("bad.toml");
+        std::fs::write(&path, text).unwrap();
+        let out = dir.path().join("out");
+        let o = bin().args(["propagate", path.to_str().unwrap(), "--out", out.to_str().unwrap()]).output().unwrap();
+        assert_eq!(o.status.code(), Some(2), "{key}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{key}: {err}");
+        assert!(err.contains(key), "expected {key} in: {err}");
+        assert!(!out.exists(), "{key}: output directory was created");
+    }
+}

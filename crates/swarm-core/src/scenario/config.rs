@@ -1,0 +1,447 @@
+//! The scenario schema: one struct per TOML table, with defaults and range checks.
+
+use super::error::ScenarioError;
+use crate::atmosphere::Atmosphere;
+use crate::constants::R_EARTH_M;
+use crate::dynamics::DragVelocity;
+use crate::integrate::Method;
+use serde::{Deserialize, Serialize};
+
+/// Chief altitude used when neither `altitude_km` nor `semi_major_axis_km` is given (the paper's
+/// nominal chief) [km].
+pub const DEFAULT_ALTITUDE_KM: f64 = 500.0;
+
+/// A whole scenario file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// `[chief]`: the chief's osculating classical elements at t = 0.
+    #[serde(default)]
+    pub chief: ChiefConfig,
+    /// `[dynamics]`.
+    #[serde(default)]
+    pub dynamics: DynamicsConfig,
+    /// `[integrator]`.
+    #[serde(default)]
+    pub integrator: IntegratorConfig,
+    /// `[output]`.
+    #[serde(default)]
+    pub output: OutputConfig,
+    /// `[drag]`: drag properties and atmosphere (used by `model = "j2_drag"`).
+    #[serde(default)]
+    pub drag: Option<DragConfig>,
+    /// `[[deputy]]`: the deputies' initial LVLH states.
+    #[serde(default, rename = "deputy")]
+    pub deputies: Vec<DeputyConfig>,
+}
+
+/// `[chief]`: osculating classical elements at t = 0. Defaults: the paper's nominal chief
+/// (500 km, e = 0, i = 45 deg, theta0 = 45 deg).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChiefConfig {
+    /// Altitude of the semi-major axis above R_e, `a - R_e` [km].
+    pub altitude_km: Option<f64>,
+    /// Semi-major axis [km] (instead of `altitude_km`).
+    pub semi_major_axis_km: Option<f64>,
+    /// Eccentricity [-].
+    #[serde(default)]
+    pub eccentricity: f64,
+    /// Inclination [deg].
+    #[serde(default = "default_inclination")]
+    pub inclination_deg: f64,
+    /// Right ascension of the ascending node [deg].
+    #[serde(default)]
+    pub raan_deg: f64,
+    /// Argument of perigee [deg].
+    #[serde(default)]
+    pub arg_perigee_deg: f64,
+    /// True anomaly [deg].
+    #[serde(default = "default_true_anomaly")]
+    pub true_anomaly_deg: f64,
+}
+
+fn default_inclination() -> f64 {
+    45.0
+}
+fn default_true_anomaly() -> f64 {
+    45.0
+}
+
+impl Default for ChiefConfig {
+    fn default() -> Self {
+        ChiefConfig {
+            altitude_km: Some(DEFAULT_ALTITUDE_KM),
+            semi_major_axis_km: None,
+            eccentricity: 0.0,
+            inclination_deg: default_inclination(),
+            raan_deg: 0.0,
+            arg_perigee_deg: 0.0,
+            true_anomaly_deg: default_true_anomaly(),
+        }
+    }
+}
+
+/// A number as a reader would write it: plain for ordinary magnitudes, scientific otherwise.
+pub(crate) fn show(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && (a < 1e-3 || a >= 1e7) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+fn finite(key: &str, v: f64) -> Result<f64, ScenarioError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(ScenarioError::new(key, format!("= {v} is not a finite number")))
+    }
+}
+
+fn in_range(key: &str, v: f64, ok: bool, allowed: &str) -> Result<(), ScenarioError> {
+    finite(key, v)?;
+    if ok {
+        Ok(())
+    } else {
+        Err(ScenarioError::new(key, format!("= {} is out of range (allowed: {allowed})", show(v))))
+    }
+}
+
+impl ChiefConfig {
+    pub(crate) fn validate(&self) -> Result<(), ScenarioError> {
+        let a_km = match (self.altitude_km, self.semi_major_axis_km) {
+            (Some(_), Some(_)) => {
+                return Err(ScenarioError::new(
+                    "chief.altitude_km",
+                    "give either chief.altitude_km or chief.semi_major_axis_km, not both",
+                ))
+            }
+            (Some(h), None) => {
+                in_range("chief.altitude_km", h, h > 0.0, "> 0")?;
+                R_EARTH_M * 1e-3 + h
+            }
+            (None, Some(a)) => {
+                in_range("chief.semi_major_axis_km", a, a * 1e3 > R_EARTH_M, "> R_e = 6378.137")?;
+                a
+            }
+            (None, None) => R_EARTH_M * 1e-3 + DEFAULT_ALTITUDE_KM,
+        };
+        let e = self.eccentricity;
+        in_range("chief.eccentricity", e, (0.0..1.0).contains(&e), "0 <= e < 1")?;
+        let i = self.inclination_deg;
+        in_range("chief.inclination_deg", i, (0.0..=180.0).contains(&i), "0 to 180")?;
+        finite("chief.raan_deg", self.raan_deg)?;
+        finite("chief.arg_perigee_deg", self.arg_perigee_deg)?;
+        finite("chief.true_anomaly_deg", self.true_anomaly_deg)?;
+        let perigee_alt_km = a_km * (1.0 - e) - R_EARTH_M * 1e-3;
+        if perigee_alt_km <= 0.0 {
+            return Err(ScenarioError::new(
+                "chief.eccentricity",
+                format!(
+                    "puts the perigee below the surface (perigee altitude {perigee_alt_km:.1} km); \
+                     lower the eccentricity or raise the orbit"
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Names of the dynamics models.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModelName {
+    /// HCW equations (linear, circular reference orbit, no J2).
+    Hcw,
+    /// Nonlinear relative motion about a Keplerian chief.
+    Kepler,
+    /// Nonlinear relative motion with J2 (Xu & Wang; Morgan Eqs. 62-63 without drag).
+    #[default]
+    J2,
+    /// Nonlinear relative motion with J2 and drag (Morgan Eqs. 62-64).
+    J2Drag,
+}
+
+impl ModelName {
+    /// The name in scenario files.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelName::Hcw => "hcw",
+            ModelName::Kepler => "kepler",
+            ModelName::J2 => "j2",
+            ModelName::J2Drag => "j2_drag",
+        }
+    }
+}
+
+/// How deputies are propagated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Formulation {
+    /// Relative dynamics in the chief's LVLH frame (the default).
+    #[default]
+    Relative,
+    /// Every spacecraft in ECI (the truth model), samples converted to LVLH.
+    Inertial,
+}
+
+/// `[dynamics]`.
+#[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DynamicsConfig {
+    /// The model (default `j2`).
+    #[serde(default)]
+    pub model: ModelName,
+    /// The formulation (default `relative`).
+    #[serde(default)]
+    pub formulation: Formulation,
+}
+
+/// `[integrator]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntegratorConfig {
+    /// Method (default `dop853`).
+    #[serde(default = "default_method")]
+    pub method: Method,
+    /// Relative tolerance (default 1e-12).
+    #[serde(default = "default_rtol")]
+    pub rtol: f64,
+    /// Absolute tolerance in state units, m and m/s (default 1e-9).
+    #[serde(default = "default_atol")]
+    pub atol: f64,
+    /// Chief tolerance, relative to its initial r, v, h and in rad for its angles
+    /// (default: `rtol`).
+    pub chief_tol: Option<f64>,
+    /// Fixed step of `rk4` [s] (default: period / 200).
+    pub step_s: Option<f64>,
+    /// Largest step [s] (default: period / 4).
+    pub h_max_s: Option<f64>,
+    /// Deputies integrated together in one block (default 32). Results do not depend on the
+    /// thread count; they depend on the block size only at the tolerance level.
+    #[serde(default = "default_block_size")]
+    pub block_size: usize,
+}
+
+fn default_method() -> Method {
+    Method::Dop853
+}
+fn default_rtol() -> f64 {
+    1e-12
+}
+fn default_atol() -> f64 {
+    1e-9
+}
+fn default_block_size() -> usize {
+    32
+}
+
+impl Default for IntegratorConfig {
+    fn default() -> Self {
+        IntegratorConfig {
+            method: default_method(),
+            rtol: default_rtol(),
+            atol: default_atol(),
+            chief_tol: None,
+            step_s: None,
+            h_max_s: None,
+            block_size: default_block_size(),
+        }
+    }
+}
+
+impl IntegratorConfig {
+    pub(crate) fn validate(&self) -> Result<(), ScenarioError> {
+        let tol_range = "1e-15 to 1e-2";
+        let tol_ok = |v: f64| (1e-15..=1e-2).contains(&v);
+        in_range("integrator.rtol", self.rtol, tol_ok(self.rtol), tol_range)?;
+        in_range("integrator.atol", self.atol, self.atol > 0.0 && self.atol <= 1.0, "> 0 and <= 1")?;
+        if let Some(t) = self.chief_tol {
+            in_range("integrator.chief_tol", t, tol_ok(t), tol_range)?;
+        }
+        if let Some(s) = self.step_s {
+            in_range("integrator.step_s", s, s > 0.0, "> 0")?;
+        }
+        if let Some(h) = self.h_max_s {
+            in_range("integrator.h_max_s", h, h > 0.0, "> 0")?;
+        }
+        if self.block_size == 0 || self.block_size > 4096 {
+            return Err(ScenarioError::new(
+                "integrator.block_size",
+                format!("= {} is out of range (allowed: 1 to 4096)", self.block_size),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// `[output]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputConfig {
+    /// Length of the run in periods of the initial osculating chief orbit (default 10).
+    #[serde(default = "default_orbits")]
+    pub orbits: f64,
+    /// Output samples per orbit (default 60).
+    #[serde(default = "default_samples_per_orbit")]
+    pub samples_per_orbit: u32,
+}
+
+fn default_orbits() -> f64 {
+    10.0
+}
+fn default_samples_per_orbit() -> u32 {
+    60
+}
+
+impl Default for OutputConfig {
+    fn default() -> Self {
+        OutputConfig {
+            orbits: default_orbits(),
+            samples_per_orbit: default_samples_per_orbit(),
+        }
+    }
+}
+
+impl OutputConfig {
+    pub(crate) fn validate(&self) -> Result<(), ScenarioError> {
+        let o = self.orbits;
+        in_range("output.orbits", o, o > 0.0 && o <= 1e6, "> 0 and <= 1e6")?;
+        let s = self.samples_per_orbit;
+        if !(1..=100_000).contains(&s) {
+            return Err(ScenarioError::new(
+                "output.samples_per_orbit",
+                format!("= {s} is out of range (allowed: 1 to 100000)"),
+            ));
+        }
+        if o * f64::from(s) > 1e8 {
+            return Err(ScenarioError::new(
+                "output.samples_per_orbit",
+                "orbits x samples_per_orbit exceeds 1e8 samples",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Drag properties of one spacecraft, as a TOML table.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpacecraftDrag {
+    /// Drag coefficient [-].
+    pub cd: f64,
+    /// Cross-sectional area [m^2].
+    pub area_m2: f64,
+    /// Mass [kg].
+    pub mass_kg: f64,
+}
+
+/// `[drag]`: defaults for every deputy, the chief's own properties, and the atmosphere.
+/// Defaults: the paper's femtosat (A = 0.01 m^2, m = 0.1 kg) with C_d = 2.2 (assumed; the
+/// paper does not state it), the smoothed Vallado atmosphere, the exact deputy velocity.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DragConfig {
+    /// Deputies' drag coefficient [-].
+    #[serde(default = "default_cd")]
+    pub cd: f64,
+    /// Deputies' cross-sectional area [m^2].
+    #[serde(default = "default_area")]
+    pub area_m2: f64,
+    /// Deputies' mass [kg].
+    #[serde(default = "default_mass")]
+    pub mass_kg: f64,
+    /// The chief's properties (default: the deputies' mean `1/2 C_d A/m`).
+    pub chief: Option<SpacecraftDrag>,
+    /// Density model: `exponential_smooth` (default) or `exponential`.
+    #[serde(default)]
+    pub atmosphere: Atmosphere,
+    /// Deputy velocity relative to the atmosphere: `exact` (default) or `paper_eq70`.
+    #[serde(default)]
+    pub deputy_velocity: DragVelocity,
+}
+
+fn default_cd() -> f64 {
+    crate::dynamics::DragProperties::MORGAN_FEMTOSAT.cd
+}
+fn default_area() -> f64 {
+    crate::dynamics::DragProperties::MORGAN_FEMTOSAT.area_m2
+}
+fn default_mass() -> f64 {
+    crate::dynamics::DragProperties::MORGAN_FEMTOSAT.mass_kg
+}
+
+impl Default for DragConfig {
+    fn default() -> Self {
+        DragConfig {
+            cd: default_cd(),
+            area_m2: default_area(),
+            mass_kg: default_mass(),
+            chief: None,
+            atmosphere: Atmosphere::default(),
+            deputy_velocity: DragVelocity::default(),
+        }
+    }
+}
+
+fn check_drag(prefix: &str, cd: f64, area: f64, mass: f64) -> Result<(), ScenarioError> {
+    in_range(&format!("{prefix}cd"), cd, cd > 0.0 && cd <= 10.0, "> 0 and <= 10")?;
+    in_range(&format!("{prefix}area_m2"), area, area > 0.0, "> 0")?;
+    in_range(&format!("{prefix}mass_kg"), mass, mass > 0.0, "> 0")
+}
+
+impl DragConfig {
+    pub(crate) fn validate(&self) -> Result<(), ScenarioError> {
+        check_drag("drag.", self.cd, self.area_m2, self.mass_kg)?;
+        if let Some(c) = &self.chief {
+            check_drag("drag.chief.", c.cd, c.area_m2, c.mass_kg)?;
+        }
+        Ok(())
+    }
+}
+
+/// `[[deputy]]`: one deputy's LVLH state at t = 0 and optional drag properties.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DeputyConfig {
+    /// Position `[x, y, z]` in LVLH (radial, along-track, cross-track) [m].
+    pub position_m: [f64; 3],
+    /// Velocity relative to the LVLH frame [m/s] (default zero).
+    #[serde(default)]
+    pub velocity_m_s: [f64; 3],
+    /// Drag coefficient (default: `drag.cd`).
+    pub cd: Option<f64>,
+    /// Area [m^2] (default: `drag.area_m2`).
+    pub area_m2: Option<f64>,
+    /// Mass [kg] (default: `drag.mass_kg`).
+    pub mass_kg: Option<f64>,
+}
+
+impl DeputyConfig {
+    pub(crate) fn validate(&self, j: usize) -> Result<(), ScenarioError> {
+        for (k, v) in self.position_m.iter().enumerate() {
+            finite(&format!("deputy[{j}].position_m[{k}]"), *v)?;
+        }
+        for (k, v) in self.velocity_m_s.iter().enumerate() {
+            finite(&format!("deputy[{j}].velocity_m_s[{k}]"), *v)?;
+        }
+        let p = self.position_m;
+        let dist = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+        if dist > 1e6 {
+            return Err(ScenarioError::new(
+                &format!("deputy[{j}].position_m"),
+                format!("is {dist:.0} m from the chief (allowed: <= 1000 km for relative motion)"),
+            ));
+        }
+        let prefix = format!("deputy[{j}].");
+        let d = DragConfig::default();
+        check_drag(
+            &prefix,
+            self.cd.unwrap_or(d.cd),
+            self.area_m2.unwrap_or(d.area_m2),
+            self.mass_kg.unwrap_or(d.mass_kg),
+        )
+    }
+}

@@ -1,0 +1,247 @@
+//! Scenario files: the TOML schema shared by the CLI and Python, its validation, and the
+//! construction of a propagation problem from it.
+//!
+//! Every table rejects unknown keys, and every value is checked against its allowed range
+//! before anything runs; errors name the key (`chief.eccentricity`, `deputy[2].position_m`).
+//! Units are in the key names. The schema of `swarm-cli propagate`:
+//!
+//! ```toml
+//! [chief]                      # osculating classical elements at t = 0
+//! altitude_km = 500.0          # or semi_major_axis_km; altitude means a - Re
+//! eccentricity = 0.0
+//! inclination_deg = 45.0
+//! raan_deg = 0.0
+//! arg_perigee_deg = 0.0
+//! true_anomaly_deg = 45.0
+//! [dynamics]
+//! model = "j2"                 # "hcw" | "kepler" | "j2" | "j2_drag"
+//! formulation = "relative"     # or "inertial" (ECI truth model, converted to LVLH)
+//! [integrator]
+//! method = "dop853"            # "rk45" | "dop853" | "rk4" (fixed step)
+//! rtol = 1e-12
+//! atol = 1e-9                  # state units (m, m/s)
+//! [output]
+//! orbits = 10.0                # in periods of the initial osculating chief orbit
+//! samples_per_orbit = 60
+//! [drag]                       # used by model = "j2_drag"
+//! cd = 2.2
+//! area_m2 = 0.01
+//! mass_kg = 0.1
+//! [[deputy]]                   # any number; LVLH (x radial, y along-track, z cross-track)
+//! position_m = [100.0, -250.0, 40.0]
+//! velocity_m_s = [0.0, -0.22, 0.0]
+//! ```
+
+mod config;
+mod error;
+
+pub use config::*;
+pub use error::ScenarioError;
+
+use crate::atmosphere::Atmosphere;
+use crate::constants::{MU_EARTH_M3_S2, R_EARTH_M};
+use crate::dynamics::{
+    ChiefDynamics, Drag, DragProperties, Gravity, GravityField, RelativeDrag, RelativeModel,
+};
+use crate::frames::{elements_to_hybrid, ClassicalElements};
+use crate::integrate::Method;
+use crate::propagation::{sample_times, DeputyDynamics, PropagationSettings, SwarmProblem};
+use std::f64::consts::TAU;
+
+/// Parses and validates a scenario from TOML text.
+///
+/// # Errors
+/// A syntax error, an unknown key, a missing key or a value out of range, naming the key.
+pub fn parse_scenario(text: &str) -> Result<Scenario, ScenarioError> {
+    let de = toml::Deserializer::new(text);
+    let scenario: Scenario = serde_path_to_error::deserialize(de).map_err(|e| ScenarioError::from_toml(e, text))?;
+    scenario.validate()?;
+    Ok(scenario)
+}
+
+/// A scenario made ready to propagate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PreparedPropagation {
+    /// The swarm problem.
+    pub problem: SwarmProblem,
+    /// Integration settings.
+    pub settings: PropagationSettings,
+    /// Sample times [s].
+    pub times: Vec<f64>,
+    /// Period of the initial osculating chief orbit [s].
+    pub period_s: f64,
+    /// Formulation (relative or inertial).
+    pub formulation: Formulation,
+}
+
+impl Scenario {
+    /// The chief's initial classical elements.
+    pub fn chief_elements(&self) -> ClassicalElements {
+        let c = &self.chief;
+        let a_m = match (c.altitude_km, c.semi_major_axis_km) {
+            (_, Some(a)) => a * 1e3,
+            (Some(h), None) => R_EARTH_M + h * 1e3,
+            (None, None) => R_EARTH_M + DEFAULT_ALTITUDE_KM * 1e3,
+        };
+        ClassicalElements {
+            a_m,
+            e: c.eccentricity,
+            inc_rad: c.inclination_deg.to_radians(),
+            raan_rad: c.raan_deg.to_radians(),
+            argp_rad: c.arg_perigee_deg.to_radians(),
+            nu_rad: c.true_anomaly_deg.to_radians(),
+        }
+    }
+
+    /// Period of the initial osculating chief orbit [s].
+    pub fn period_s(&self) -> f64 {
+        let a = self.chief_elements().a_m;
+        TAU * (a * a * a / MU_EARTH_M3_S2).sqrt()
+    }
+
+    /// Checks every value against its allowed range.
+    ///
+    /// # Errors
+    /// The first offending key.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        self.chief.validate()?;
+        self.integrator.validate()?;
+        self.output.validate()?;
+        if let Some(d) = &self.drag {
+            d.validate()?;
+        }
+        if self.deputies.is_empty() {
+            return Err(ScenarioError::new(
+                "deputy",
+                "the scenario has no deputy; add at least one [[deputy]] table",
+            ));
+        }
+        for (j, d) in self.deputies.iter().enumerate() {
+            d.validate(j)?;
+        }
+        if self.dynamics.model == ModelName::Hcw && self.dynamics.formulation == Formulation::Inertial {
+            return Err(ScenarioError::new(
+                "dynamics.formulation",
+                "\"inertial\" needs a nonlinear model (kepler, j2 or j2_drag), not hcw",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Drag properties of deputy `j` (its own keys over the `[drag]` table's).
+    pub fn deputy_drag(&self, j: usize) -> DragProperties {
+        let base = self.drag.clone().unwrap_or_default();
+        let d = &self.deputies[j];
+        DragProperties {
+            cd: d.cd.unwrap_or(base.cd),
+            area_m2: d.area_m2.unwrap_or(base.area_m2),
+            mass_kg: d.mass_kg.unwrap_or(base.mass_kg),
+        }
+    }
+
+    /// The chief's `1/2 C_d A/m` [m^2/kg]: from `[drag.chief]` if given, else the deputies' mean,
+    /// which keeps the chief orbit inside the swarm (Morgan et al., Section V.A).
+    pub fn chief_half_b(&self) -> f64 {
+        match self.drag.as_ref().and_then(|d| d.chief) {
+            Some(c) => DragProperties { cd: c.cd, area_m2: c.area_m2, mass_kg: c.mass_kg }
+                .half_cd_area_over_mass_m2_kg(),
+            None => {
+                let n = self.deputies.len() as f64;
+                (0..self.deputies.len())
+                    .map(|j| self.deputy_drag(j).half_cd_area_over_mass_m2_kg())
+                    .sum::<f64>()
+                    / n
+            }
+        }
+    }
+
+    /// Builds the propagation problem.
+    ///
+    /// # Errors
+    /// A derived quantity out of range (e.g. the perigee below the surface).
+    pub fn prepare(&self) -> Result<PreparedPropagation, ScenarioError> {
+        self.validate()?;
+        let el = self.chief_elements();
+        let chief0 = elements_to_hybrid(&el, MU_EARTH_M3_S2);
+        let period_s = self.period_s();
+        let drag_cfg = self.drag.clone().unwrap_or_default();
+        let atmosphere: Atmosphere = drag_cfg.atmosphere;
+        let gravity = match self.dynamics.model {
+            ModelName::Kepler | ModelName::Hcw => Gravity::Kepler,
+            ModelName::J2 | ModelName::J2Drag => Gravity::J2,
+        };
+        let field = GravityField::earth(gravity);
+        let with_drag = self.dynamics.model == ModelName::J2Drag;
+        let chief_dynamics = ChiefDynamics {
+            field,
+            drag: with_drag.then(|| Drag {
+                half_cd_a_over_m_m2_kg: self.chief_half_b(),
+                atmosphere,
+            }),
+        };
+        let deputy_dynamics = match self.dynamics.model {
+            ModelName::Hcw => DeputyDynamics::Hcw {
+                n_rad_s: TAU / period_s,
+            },
+            _ => DeputyDynamics::Nonlinear(RelativeModel {
+                field,
+                drag: with_drag.then_some(RelativeDrag {
+                    atmosphere,
+                    velocity: drag_cfg.deputy_velocity,
+                }),
+            }),
+        };
+        let deputies0 = self
+            .deputies
+            .iter()
+            .map(|d| {
+                let (p, v) = (d.position_m, d.velocity_m_s);
+                [p[0], p[1], p[2], v[0], v[1], v[2]]
+            })
+            .collect();
+        let deputy_half_b = (0..self.deputies.len())
+            .map(|j| self.deputy_drag(j).half_cd_area_over_mass_m2_kg())
+            .collect();
+        let i = &self.integrator;
+        let settings = PropagationSettings {
+            method: i.method,
+            rtol: i.rtol,
+            atol: i.atol,
+            chief_tol: i.chief_tol.unwrap_or(i.rtol),
+            fixed_step_s: i.step_s.unwrap_or(period_s / 200.0),
+            h_max_s: i.h_max_s.unwrap_or(period_s / 4.0),
+            block_size: i.block_size,
+            window_samples: window_samples(self.output.samples_per_orbit, self.deputies.len()),
+        };
+        if settings.method == Method::Rk4 && settings.fixed_step_s > settings.h_max_s {
+            return Err(ScenarioError::new(
+                "integrator.step_s",
+                format!("{} s exceeds integrator.h_max_s ({} s)", settings.fixed_step_s, settings.h_max_s),
+            ));
+        }
+        let times = sample_times(period_s, self.output.orbits, self.output.samples_per_orbit);
+        Ok(PreparedPropagation {
+            problem: SwarmProblem {
+                chief0,
+                chief_dynamics,
+                deputy_dynamics,
+                deputies0,
+                deputy_half_b,
+            },
+            settings,
+            times,
+            period_s,
+            formulation: self.dynamics.formulation,
+        })
+    }
+}
+
+/// Samples per output window: one orbit, or fewer so that a window holds at most about
+/// 4 million numbers (32 MB) whatever the swarm size.
+pub fn window_samples(samples_per_orbit: u32, n_deputies: usize) -> usize {
+    let cap = (4_000_000 / (6 * n_deputies.max(1))).max(1);
+    (samples_per_orbit as usize).min(cap).max(1)
+}
+
+#[cfg(test)]
+mod tests;

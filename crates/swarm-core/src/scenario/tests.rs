@@ -1,0 +1,100 @@
+use super::*;
+
+const MINIMAL: &str = r#"
+[chief]
+altitude_km = 500.0
+eccentricity = 0.0
+inclination_deg = 45.0
+raan_deg = 0.0
+arg_perigee_deg = 0.0
+true_anomaly_deg = 45.0
+[dynamics]
+model = "j2"
+[integrator]
+method = "dop853"
+rtol = 1e-12
+atol = 1e-9
+[output]
+orbits = 10.0
+samples_per_orbit = 60
+[[deputy]]
+position_m = [100.0, -250.0, 40.0]
+velocity_m_s = [0.0, -0.22, 0.0]
+"#;
+
+fn err(text: &str) -> ScenarioError {
+    parse_scenario(text).expect_err("the scenario should be rejected")
+}
+
+#[test]
+fn the_contract_example_parses_and_prepares() {
+    let s = parse_scenario(MINIMAL).unwrap();
+    let p = s.prepare().unwrap();
+    assert_eq!(p.times.len(), 601);
+    assert_eq!(p.times[0], 0.0);
+    assert!((p.times[600] - 10.0 * p.period_s).abs() < 1e-9);
+    assert_eq!(p.problem.deputies0, vec![[100.0, -250.0, 40.0, 0.0, -0.22, 0.0]]);
+    assert!((p.problem.chief0[0] - (R_EARTH_M + 500e3)).abs() < 1e-6);
+}
+
+#[test]
+fn errors_name_the_key() {
+    let cases: Vec<(String, &str)> = vec![
+        (MINIMAL.replace("eccentricity = 0.0", "eccentricity = 1.2"), "chief.eccentricity"),
+        (MINIMAL.replace("eccentricity = 0.0", "eccentricity = nan"), "chief.eccentricity"),
+        (MINIMAL.replace("eccentricity = 0.0", "eccentricity = 0.5"), "chief.eccentricity"),
+        (MINIMAL.replace("rtol = 1e-12", "rtol = -1e-12"), "integrator.rtol"),
+        (MINIMAL.replace("atol = 1e-9", "atol = -1.0"), "integrator.atol"),
+        (MINIMAL.replace("altitude_km = 500.0", "altitude = 500.0"), "chief"),
+        (MINIMAL.replace("model = \"j2\"", "model = \"j3\""), "dynamics.model"),
+        (MINIMAL.replace("method = \"dop853\"", "method = \"euler\""), "integrator.method"),
+        (MINIMAL.replace("orbits = 10.0", "orbits = 0.0"), "output.orbits"),
+        (MINIMAL.replace("position_m = [100.0, -250.0, 40.0]", "position_m = [100.0, nan, 40.0]"), "deputy[0].position_m[1]"),
+        (MINIMAL.replace("position_m = [100.0, -250.0, 40.0]", "position_m = [100.0, 40.0]"), "deputy[0].position_m"),
+        (MINIMAL.replace("[[deputy]]\nposition_m = [100.0, -250.0, 40.0]\nvelocity_m_s = [0.0, -0.22, 0.0]\n", ""), "deputy"),
+        (format!("{MINIMAL}\n[swarmm]\nx = 1\n"), ""),
+    ];
+    for (text, key) in cases {
+        let e = err(&text);
+        assert!(e.key.starts_with(key), "expected key {key:?}, got {e}");
+        let line = e.to_string();
+        assert!(!line.contains('\n'), "multi-line error: {line}");
+        assert!(!line.is_empty());
+    }
+}
+
+#[test]
+fn unknown_keys_are_named() {
+    let e = err(&MINIMAL.replace("altitude_km = 500.0", "altitude_kmm = 500.0"));
+    assert!(e.to_string().contains("altitude_kmm"), "{e}");
+    let e = err(&format!("{MINIMAL}\n[swarmm]\nx = 1\n"));
+    assert!(e.to_string().contains("swarmm"), "{e}");
+}
+
+#[test]
+fn perigee_below_surface_is_rejected() {
+    let e = err(&MINIMAL.replace("eccentricity = 0.0", "eccentricity = 0.1"));
+    assert_eq!(e.key, "chief.eccentricity");
+    assert!(e.message.contains("perigee"), "{e}");
+}
+
+#[test]
+fn drag_defaults_and_chief_mean() {
+    let text = MINIMAL.replace("model = \"j2\"", "model = \"j2_drag\"")
+        + "[[deputy]]\nposition_m = [0.0, 10.0, 0.0]\nmass_kg = 0.2\n";
+    let s = parse_scenario(&text).unwrap();
+    let b0 = s.deputy_drag(0).half_cd_area_over_mass_m2_kg();
+    let b1 = s.deputy_drag(1).half_cd_area_over_mass_m2_kg();
+    assert!((b0 - 0.11).abs() < 1e-12);
+    assert!((b1 - 0.055).abs() < 1e-12);
+    assert!((s.chief_half_b() - 0.5 * (b0 + b1)).abs() < 1e-15);
+    let p = s.prepare().unwrap();
+    assert!(p.problem.chief_dynamics.drag.is_some());
+}
+
+#[test]
+fn window_size_bounds_memory() {
+    assert_eq!(window_samples(60, 500), 60);
+    assert_eq!(window_samples(60, 100_000), 6);
+    assert_eq!(window_samples(60, 10_000_000), 1);
+}
