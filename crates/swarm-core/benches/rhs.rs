@@ -1,1 +1,76 @@
-fn main() {}
+//! Criterion benchmark of the relative models' right-hand sides: one block of 32 deputies per
+//! iteration, the chief frame computed once per block as in the propagator.
+//! Run: `cargo bench -p swarm-core --bench rhs`.
+
+#![allow(missing_docs)] // criterion_group! generates undocumented items
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use std::hint::black_box;
+use swarm_core::atmosphere::Atmosphere;
+use swarm_core::constants::{MU_EARTH_M3_S2, R_EARTH_M};
+use swarm_core::dynamics::{
+    ChiefDynamics, Drag, DragProperties, DragVelocity, Gravity, GravityField, Hcw, RelativeDrag,
+    RelativeModel,
+};
+use swarm_core::frames::{elements_to_hybrid, ClassicalElements};
+
+fn chief0() -> [f64; 6] {
+    elements_to_hybrid(
+        &ClassicalElements {
+            a_m: R_EARTH_M + 500e3,
+            e: 0.0,
+            inc_rad: 45f64.to_radians(),
+            raan_rad: 0.0,
+            argp_rad: 0.0,
+            nu_rad: 45f64.to_radians(),
+        },
+        MU_EARTH_M3_S2,
+    )
+}
+
+fn deputies() -> Vec<[f64; 6]> {
+    (0..32)
+        .map(|j| {
+            let s = j as f64;
+            [300.0 * (s * 0.7).sin(), 400.0 * (s * 1.3).cos(), 200.0 * (s * 0.4).sin(), 0.1, -0.2, 0.05]
+        })
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("deputy_rhs");
+    g.throughput(Throughput::Elements(32));
+    let x = chief0();
+    let deps = deputies();
+    let atmosphere = Atmosphere::default();
+    let b = DragProperties::MORGAN_FEMTOSAT.half_cd_area_over_mass_m2_kg();
+    let hcw = Hcw { n_rad_s: 1.1e-3, n_deputies: 1 };
+    g.bench_function("hcw", |bn| {
+        bn.iter(|| {
+            let mut acc = 0.0;
+            for s in &deps {
+                acc += hcw.acceleration(black_box(s))[0];
+            }
+            acc
+        })
+    });
+    for (name, gravity, drag) in [("kepler", Gravity::Kepler, false), ("j2", Gravity::J2, false), ("j2_drag", Gravity::J2, true)] {
+        let field = GravityField::earth(gravity);
+        let chief = ChiefDynamics { field, drag: drag.then(|| Drag::new(&DragProperties::MORGAN_FEMTOSAT, atmosphere)) };
+        let model = RelativeModel { field, drag: drag.then_some(RelativeDrag { atmosphere, velocity: DragVelocity::Exact }) };
+        g.bench_with_input(BenchmarkId::new("nonlinear", name), &x, |bn, x| {
+            bn.iter(|| {
+                let f = chief.frame(black_box(x)).unwrap();
+                let mut acc = 0.0;
+                for s in &deps {
+                    acc += model.acceleration(&f, b, black_box(s)).unwrap()[0];
+                }
+                acc
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -62,7 +62,7 @@ impl Atmosphere {
                 (rho, -rho / (h * 1e3))
             }
             Atmosphere::ExponentialSmooth => {
-                let (ln_rho, slope_per_km) = smooth_log_density(alt_km);
+                let (ln_rho, slope_per_km) = smooth_log_density(alt_km, k);
                 let rho = ln_rho.exp();
                 (rho, rho * slope_per_km * 1e-3)
             }
@@ -94,37 +94,45 @@ const CUTOFF_WIDTHS: f64 = 8.0;
 /// `dm_e`. Convolving with a Gaussian of width `s` replaces `step(x)` by `Phi(x/s)` and
 /// `max(x, 0)` by `x Phi(x/s) + s phi(x/s)` (`x = h - h_e`), which gives an entire function:
 /// all derivatives exist and stay bounded, so the integrator's error estimate stays reliable
-/// when a spacecraft crosses an edge (docs/MODELS.md). Edges farther than 8 widths contribute
-/// their sharp form exactly.
-fn smooth_log_density(alt_km: f64) -> (f64, f64) {
-    let (mut value, mut slope) = band_law(0, alt_km);
-    for e in 1..BASE_ALTITUDE_KM.len() {
+/// when a spacecraft crosses an edge (docs/MODELS.md). Edges farther than 8 widths differ from
+/// their sharp form by less than double precision, so the sum starts from the sharp law of the
+/// band `k` holding `alt_km` and corrects it only for the edges within 8 widths.
+fn smooth_log_density(alt_km: f64, k: usize) -> (f64, f64) {
+    let (mut value, mut slope) = band_law(k, alt_km);
+    let reach = CUTOFF_WIDTHS * SMOOTHING_KM;
+    // Edges are BASE_ALTITUDE_KM[1..]; visit those within `reach` of alt_km.
+    let mut e = k;
+    while e >= 1 && alt_km - BASE_ALTITUDE_KM[e] < reach {
+        e -= 1;
+    }
+    for e in (e + 1).max(1)..BASE_ALTITUDE_KM.len() {
         let x = alt_km - BASE_ALTITUDE_KM[e];
+        if x <= -reach {
+            break;
+        }
         let (l_prev, m_prev) = band_law(e - 1, BASE_ALTITUDE_KM[e]);
         let (l_here, m_here) = band_law(e, BASE_ALTITUDE_KM[e]);
         let (dv, dm) = (l_here - l_prev, m_here - m_prev);
         let u = x / SMOOTHING_KM;
-        if u >= CUTOFF_WIDTHS {
-            value += dv + dm * x;
-            slope += dm;
-        } else if u > -CUTOFF_WIDTHS {
-            let cdf = 0.5 * libm::erfc(-u * std::f64::consts::FRAC_1_SQRT_2);
-            let pdf = (-0.5 * u * u).exp() / (2.0 * std::f64::consts::PI).sqrt();
-            value += dv * cdf + dm * (x * cdf + SMOOTHING_KM * pdf);
-            slope += dv * pdf / SMOOTHING_KM + dm * cdf;
-        } else {
-            // Far below the edge: no contribution.
-            break;
-        }
+        let cdf = 0.5 * libm::erfc(-u * std::f64::consts::FRAC_1_SQRT_2);
+        let pdf = (-0.5 * u * u).exp() / (2.0 * std::f64::consts::PI).sqrt();
+        // Smoothed minus sharp contribution of this edge (the sharp one is in band_law(k)).
+        let (sharp_v, sharp_m) = if x >= 0.0 { (dv + dm * x, dm) } else { (0.0, 0.0) };
+        value += dv * cdf + dm * (x * cdf + SMOOTHING_KM * pdf) - sharp_v;
+        slope += dv * pdf / SMOOTHING_KM + dm * cdf - sharp_m;
     }
     (value, slope)
 }
+
+/// ln of the table's nominal densities, computed once.
+static LN_DENSITY: std::sync::LazyLock<[f64; 28]> =
+    std::sync::LazyLock::new(|| NOMINAL_DENSITY_KG_M3.map(f64::ln));
 
 /// ln(rho) of band `k`'s law at `alt_km` and its slope [1/km].
 #[inline]
 fn band_law(k: usize, alt_km: f64) -> (f64, f64) {
     let h = SCALE_HEIGHT_KM[k];
-    (NOMINAL_DENSITY_KG_M3[k].ln() - (alt_km - BASE_ALTITUDE_KM[k]) / h, -1.0 / h)
+    (LN_DENSITY[k] - (alt_km - BASE_ALTITUDE_KM[k]) / h, -1.0 / h)
 }
 
 #[cfg(test)]
