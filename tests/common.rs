@@ -13,7 +13,14 @@ use swarm_core::integrate::Method;
 use swarm_core::propagation::{DeputyDynamics, PropagationSettings, SwarmProblem};
 
 /// A chief orbit from the altitude of its semi-major axis [km], e, and i, RAAN, argp, nu [deg].
-pub fn chief_hybrid(alt_km: f64, e: f64, inc_deg: f64, raan_deg: f64, argp_deg: f64, nu_deg: f64) -> [f64; 6] {
+pub fn chief_hybrid(
+    alt_km: f64,
+    e: f64,
+    inc_deg: f64,
+    raan_deg: f64,
+    argp_deg: f64,
+    nu_deg: f64,
+) -> [f64; 6] {
     let el = ClassicalElements {
         a_m: R_EARTH_M + alt_km * 1e3,
         e,
@@ -32,17 +39,34 @@ pub fn period_s(a_m: f64) -> f64 {
 
 /// `n` deputies uniformly inside a ball of `radius_m`, on HCW concentric PROs (Morgan Eq. 14)
 /// for mean motion `n_rad_s`, plus a random velocity perturbation of up to `dv_m_s` per axis.
-pub fn random_deputies(n: usize, seed: u64, radius_m: f64, n_rad_s: f64, dv_m_s: f64) -> Vec<[f64; 6]> {
+pub fn random_deputies(
+    n: usize,
+    seed: u64,
+    radius_m: f64,
+    n_rad_s: f64,
+    dv_m_s: f64,
+) -> Vec<[f64; 6]> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut out = Vec::with_capacity(n);
     while out.len() < n {
-        let p: [f64; 3] = [rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)];
+        let p: [f64; 3] = [
+            rng.gen_range(-1.0..1.0),
+            rng.gen_range(-1.0..1.0),
+            rng.gen_range(-1.0..1.0),
+        ];
         if p[0] * p[0] + p[1] * p[1] + p[2] * p[2] > 1.0 {
             continue;
         }
         let (x, y, z) = (p[0] * radius_m, p[1] * radius_m, p[2] * radius_m);
         let mut dv = || rng.gen_range(-dv_m_s..=dv_m_s);
-        out.push([x, y, z, 0.5 * n_rad_s * y + dv(), -2.0 * n_rad_s * x + dv(), dv()]);
+        out.push([
+            x,
+            y,
+            z,
+            0.5 * n_rad_s * y + dv(),
+            -2.0 * n_rad_s * x + dv(),
+            dv(),
+        ]);
     }
     out
 }
@@ -53,8 +77,16 @@ pub fn models(model: &str, velocity: DragVelocity) -> (ChiefDynamics, DeputyDyna
 }
 
 /// The dynamics of one model name with a chosen atmosphere.
-pub fn models_with(model: &str, velocity: DragVelocity, atmosphere: Atmosphere) -> (ChiefDynamics, DeputyDynamics) {
-    let gravity = if model == "kepler" { Gravity::Kepler } else { Gravity::J2 };
+pub fn models_with(
+    model: &str,
+    velocity: DragVelocity,
+    atmosphere: Atmosphere,
+) -> (ChiefDynamics, DeputyDynamics) {
+    let gravity = if model == "kepler" {
+        Gravity::Kepler
+    } else {
+        Gravity::J2
+    };
     let field = GravityField::earth(gravity);
     let drag = model == "j2_drag";
     let chief = ChiefDynamics {
@@ -63,15 +95,31 @@ pub fn models_with(model: &str, velocity: DragVelocity, atmosphere: Atmosphere) 
     };
     let rel = RelativeModel {
         field,
-        drag: drag.then_some(RelativeDrag { atmosphere, velocity }),
+        drag: drag.then_some(RelativeDrag {
+            atmosphere,
+            velocity,
+        }),
     };
     (chief, DeputyDynamics::Nonlinear(rel))
 }
 
 /// A swarm problem, every deputy with the femtosat's drag or with ballistic coefficients varied
 /// from 0.5x to 1.5x of it.
-pub fn problem(chief0: [f64; 6], model: &str, velocity: DragVelocity, deputies: Vec<[f64; 6]>, vary_ballistic: bool) -> SwarmProblem {
-    problem_with(chief0, model, velocity, Atmosphere::default(), deputies, vary_ballistic)
+pub fn problem(
+    chief0: [f64; 6],
+    model: &str,
+    velocity: DragVelocity,
+    deputies: Vec<[f64; 6]>,
+    vary_ballistic: bool,
+) -> SwarmProblem {
+    problem_with(
+        chief0,
+        model,
+        velocity,
+        Atmosphere::default(),
+        deputies,
+        vary_ballistic,
+    )
 }
 
 /// [`problem`] with a chosen atmosphere.
@@ -86,9 +134,21 @@ pub fn problem_with(
     let (chief_dynamics, deputy_dynamics) = models_with(model, velocity, atmosphere);
     let base = DragProperties::MORGAN_FEMTOSAT.half_cd_area_over_mass_m2_kg();
     let half_b = (0..deputies.len())
-        .map(|j| if vary_ballistic { base * (0.5 + (j % 5) as f64 * 0.25) } else { base })
+        .map(|j| {
+            if vary_ballistic {
+                base * (0.5 + (j % 5) as f64 * 0.25)
+            } else {
+                base
+            }
+        })
         .collect();
-    SwarmProblem { chief0, chief_dynamics, deputy_dynamics, deputies0: deputies, deputy_half_b: half_b }
+    SwarmProblem {
+        chief0,
+        chief_dynamics,
+        deputy_dynamics,
+        deputies0: deputies,
+        deputy_half_b: half_b,
+    }
 }
 
 /// Integration settings.

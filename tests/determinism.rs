@@ -6,7 +6,12 @@ use swarm_core::integrate::Method;
 use swarm_core::propagation::{propagate_swarm, sample_times, PropagationReport, Trajectory};
 use swarm_tests::*;
 
-fn run(threads: usize, model: &str, window: usize, refine: usize) -> (Trajectory, PropagationReport) {
+fn run(
+    threads: usize,
+    model: &str,
+    window: usize,
+    refine: usize,
+) -> (Trajectory, PropagationReport) {
     let chief = chief_hybrid(500.0, 0.0, 45.0, 0.0, 0.0, 45.0);
     let period = period_s(swarm_core::constants::R_EARTH_M + 500e3);
     let deputies = random_deputies(100, 11, 1500.0, std::f64::consts::TAU / period, 1e-3);
@@ -22,7 +27,10 @@ fn run(threads: usize, model: &str, window: usize, refine: usize) -> (Trajectory
         }
     }
     times.push(*coarse.last().unwrap());
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
     let mut t = Trajectory::default();
     let report = pool.install(|| propagate_swarm(&p, &s, &times, &mut t).unwrap());
     (t, report)
@@ -63,7 +71,11 @@ fn sampling_does_not_change_the_step_sequence() {
         let kf = k * 10;
         assert_eq!(coarse.t_s[k], fine.t_s[kf]);
         for j in 0..coarse.n_deputies {
-            assert_eq!(coarse.deputy(k, j), fine.deputy(kf, j), "sample {k}, deputy {j}");
+            assert_eq!(
+                coarse.deputy(k, j),
+                fine.deputy(kf, j),
+                "sample {k}, deputy {j}"
+            );
         }
     }
 }

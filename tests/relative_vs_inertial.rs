@@ -22,17 +22,37 @@ const POSITION_TOL_M: f64 = 1e-4;
 const VELOCITY_TOL_M_S: f64 = 1e-8;
 
 /// Max position [m] and velocity [m/s] disagreement over 10 orbits, 60 samples per orbit.
-fn disagreement(chief: [f64; 6], model: &str, velocity: DragVelocity, atmosphere: Atmosphere) -> (f64, f64) {
-    let a = -MU_EARTH_M3_S2 / (2.0 * (0.5 * (chief[1].powi(2) + (chief[2] / chief[0]).powi(2)) - MU_EARTH_M3_S2 / chief[0]));
+fn disagreement(
+    chief: [f64; 6],
+    model: &str,
+    velocity: DragVelocity,
+    atmosphere: Atmosphere,
+) -> (f64, f64) {
+    let a = -MU_EARTH_M3_S2
+        / (2.0
+            * (0.5 * (chief[1].powi(2) + (chief[2] / chief[0]).powi(2))
+                - MU_EARTH_M3_S2 / chief[0]));
     let period = period_s(a);
     let n = std::f64::consts::TAU / period;
     let deputies = random_deputies(20, 7, 2000.0, n, 1e-3);
     let p = problem_with(chief, model, velocity, atmosphere, deputies, true);
     let times = sample_times(period, 10.0, 60);
     let mut rel = Trajectory::default();
-    propagate_swarm(&p, &settings(Method::Dop853, 1e-12, 1e-9, period), &times, &mut rel).unwrap();
+    propagate_swarm(
+        &p,
+        &settings(Method::Dop853, 1e-12, 1e-9, period),
+        &times,
+        &mut rel,
+    )
+    .unwrap();
     let mut truth = Trajectory::default();
-    propagate_inertial(&p, &settings(Method::Dop853, 1e-14, 1e-9, period), &times, &mut truth).unwrap();
+    propagate_inertial(
+        &p,
+        &settings(Method::Dop853, 1e-14, 1e-9, period),
+        &times,
+        &mut truth,
+    )
+    .unwrap();
     let (mut dp, mut dv) = (0.0f64, 0.0f64);
     for k in 0..times.len() {
         for j in 0..20 {
@@ -47,9 +67,18 @@ fn disagreement(chief: [f64; 6], model: &str, velocity: DragVelocity, atmosphere
 
 fn cases() -> [(&'static str, [f64; 6]); 3] {
     [
-        ("(a) 500 km, e 0, i 45, theta0 45", chief_hybrid(500.0, 0.0, 45.0, 0.0, 0.0, 45.0)),
-        ("(b) 500 km, e 0.01, i 98", chief_hybrid(500.0, 0.01, 98.0, 30.0, 60.0, 20.0)),
-        ("(c) 500 km, e 0, i 0", chief_hybrid(500.0, 0.0, 0.0, 0.0, 0.0, 45.0)),
+        (
+            "(a) 500 km, e 0, i 45, theta0 45",
+            chief_hybrid(500.0, 0.0, 45.0, 0.0, 0.0, 45.0),
+        ),
+        (
+            "(b) 500 km, e 0.01, i 98",
+            chief_hybrid(500.0, 0.01, 98.0, 30.0, 60.0, 20.0),
+        ),
+        (
+            "(c) 500 km, e 0, i 0",
+            chief_hybrid(500.0, 0.0, 0.0, 0.0, 0.0, 45.0),
+        ),
     ]
 }
 
@@ -82,7 +111,12 @@ fn j2_drag_relative_model_matches_inertial_truth() {
 #[test]
 fn printed_eq_70_disagrees_with_the_truth() {
     for (label, chief) in cases() {
-        let (dp, _) = disagreement(chief, "j2_drag", DragVelocity::PaperEq70, Atmosphere::default());
+        let (dp, _) = disagreement(
+            chief,
+            "j2_drag",
+            DragVelocity::PaperEq70,
+            Atmosphere::default(),
+        );
         println!("paper Eq. 70 {label}: position {dp:.2e} m");
         assert!(dp > 1e-2, "{label}: {dp}");
     }
@@ -96,7 +130,12 @@ fn printed_eq_70_disagrees_with_the_truth() {
 fn sharp_table_costs_accuracy_at_band_edges() {
     let mut worst: f64 = 0.0;
     for (label, chief) in cases() {
-        let (dp, _) = disagreement(chief, "j2_drag", DragVelocity::Exact, Atmosphere::Exponential);
+        let (dp, _) = disagreement(
+            chief,
+            "j2_drag",
+            DragVelocity::Exact,
+            Atmosphere::Exponential,
+        );
         println!("sharp table {label}: position {dp:.2e} m");
         worst = worst.max(dp);
     }

@@ -55,7 +55,12 @@ pub fn write_whole(dir: &Path, name: &str, contents: &[u8]) -> io::Result<PathBu
 /// Writes one CSV row of numbers after a leading time and optional index, using the shortest
 /// representation that reads back to the same f64.
 #[inline]
-pub fn write_row(w: &mut impl Write, t: f64, index: Option<usize>, values: &[f64]) -> io::Result<()> {
+pub fn write_row(
+    w: &mut impl Write,
+    t: f64,
+    index: Option<usize>,
+    values: &[f64],
+) -> io::Result<()> {
     write!(w, "{t}")?;
     if let Some(i) = index {
         write!(w, ",{i}")?;

@@ -26,8 +26,12 @@ pub fn load_scenario(path: &Path) -> Result<Scenario, CliError> {
 
 /// Creates the output directory.
 pub fn prepare_out_dir(dir: &Path) -> Result<(), CliError> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| CliError::Input(format!("cannot create output directory {}: {e}", dir.display())))
+    std::fs::create_dir_all(dir).map_err(|e| {
+        CliError::Input(format!(
+            "cannot create output directory {}: {e}",
+            dir.display()
+        ))
+    })
 }
 
 struct CsvSink {
@@ -56,7 +60,8 @@ pub fn run(args: &PropagateArgs) -> Result<(), CliError> {
         .prepare()
         .map_err(|e| CliError::Input(format!("{}: {e}", args.scenario.display())))?;
     prepare_out_dir(&args.out)?;
-    let io_err = |e: std::io::Error| CliError::Runtime(format!("writing {}: {e}", args.out.display()));
+    let io_err =
+        |e: std::io::Error| CliError::Runtime(format!("writing {}: {e}", args.out.display()));
     let mut sink = CsvSink {
         states: PendingFile::create(&args.out, "states.csv").map_err(io_err)?,
         chief: PendingFile::create(&args.out, "chief.csv").map_err(io_err)?,
@@ -107,7 +112,13 @@ fn stats_json(s: &swarm_core::integrate::Stats) -> String {
     )
 }
 
-fn report_json(s: &Scenario, samples: usize, period_s: f64, wall_s: f64, r: &PropagationReport) -> String {
+fn report_json(
+    s: &Scenario,
+    samples: usize,
+    period_s: f64,
+    wall_s: f64,
+    r: &PropagationReport,
+) -> String {
     format!(
         "{{\n  \"n_deputies\": {},\n  \"orbits\": {},\n  \"samples\": {samples},\n  \"period_s\": {period_s},\n  \
          \"model\": \"{}\",\n  \"method\": \"{}\",\n  \"wall_time_s\": {wall_s},\n  \"blocks\": {},\n  \

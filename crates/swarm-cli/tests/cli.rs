@@ -11,7 +11,9 @@ fn bin() -> Command {
 }
 
 fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name)
 }
 
 fn read_csv(path: &Path) -> (String, Vec<Vec<f64>>) {
@@ -30,7 +32,13 @@ fn propagate_writes_the_contract_files_and_matches_the_library() {
     let out = dir.path().join("run");
     let scenario_path = example("propagate_nominal.toml");
     let status = bin()
-        .args(["propagate", scenario_path.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"])
+        .args([
+            "propagate",
+            scenario_path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ])
         .status()
         .unwrap();
     assert!(status.success());
@@ -75,17 +83,37 @@ fn every_model_and_formulation_runs() {
         ("model = \"j2\" ", "model = \"hcw\" "),
         ("model = \"j2\" ", "model = \"kepler\" "),
         ("model = \"j2\" ", "model = \"j2_drag\" "),
-        ("model = \"j2\" ", "model = \"j2\"\nformulation = \"inertial\" "),
+        (
+            "model = \"j2\" ",
+            "model = \"j2\"\nformulation = \"inertial\" ",
+        ),
         ("method = \"dop853\"", "method = \"rk45\""),
         ("method = \"dop853\"", "method = \"rk4\""),
     ];
     for (from, to) in variants {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("s.toml");
-        std::fs::write(&path, base.replace(from, to).replace("orbits = 10.0", "orbits = 1.0")).unwrap();
+        std::fs::write(
+            &path,
+            base.replace(from, to)
+                .replace("orbits = 10.0", "orbits = 1.0"),
+        )
+        .unwrap();
         let out = dir.path().join("o");
-        let o = bin().args(["propagate", path.to_str().unwrap(), "--out", out.to_str().unwrap()]).output().unwrap();
-        assert!(o.status.success(), "{to}: {}", String::from_utf8_lossy(&o.stderr));
+        let o = bin()
+            .args([
+                "propagate",
+                path.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{to}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
         let (_, rows) = read_csv(&out.join("states.csv"));
         assert_eq!(rows.len(), 61 * 3, "{to}");
         assert!(rows.iter().flatten().all(|v| v.is_finite()), "{to}");
@@ -97,24 +125,65 @@ fn bad_inputs_fail_with_one_line_naming_the_key_and_write_nothing() {
     let base = std::fs::read_to_string(example("propagate_nominal.toml")).unwrap();
     let no_deputies = base[..base.find("[[deputy]]").unwrap()].to_string();
     let cases: Vec<(String, &str)> = vec![
-        (base.replace("eccentricity = 0.0", "eccentricity = nan"), "chief.eccentricity"),
-        (base.replace("eccentricity = 0.0", "eccentricity = 1.0"), "chief.eccentricity"),
-        (base.replace("eccentricity = 0.0", "eccentricity = 0.2"), "perigee"),
-        (base.replace("altitude_km = 500.0", "altitude_km = -500.0"), "chief.altitude_km"),
-        (base.replace("rtol = 1e-12", "rtol = -1e-12"), "integrator.rtol"),
-        (base.replace("atol = 1e-9 ", "atol = -1e-9 "), "integrator.atol"),
-        (base.replace("samples_per_orbit = 60", "samples_per_orbit = 60\nsamples = 3"), "samples"),
+        (
+            base.replace("eccentricity = 0.0", "eccentricity = nan"),
+            "chief.eccentricity",
+        ),
+        (
+            base.replace("eccentricity = 0.0", "eccentricity = 1.0"),
+            "chief.eccentricity",
+        ),
+        (
+            base.replace("eccentricity = 0.0", "eccentricity = 0.2"),
+            "perigee",
+        ),
+        (
+            base.replace("altitude_km = 500.0", "altitude_km = -500.0"),
+            "chief.altitude_km",
+        ),
+        (
+            base.replace("rtol = 1e-12", "rtol = -1e-12"),
+            "integrator.rtol",
+        ),
+        (
+            base.replace("atol = 1e-9 ", "atol = -1e-9 "),
+            "integrator.atol",
+        ),
+        (
+            base.replace(
+                "samples_per_orbit = 60",
+                "samples_per_orbit = 60\nsamples = 3",
+            ),
+            "samples",
+        ),
         (base.replace("[dynamics]", "[dynamicz]"), "dynamicz"),
         (no_deputies, "deputy"),
-        (base.replace("position_m = [100.0, -250.0, 40.0]", "position_m = [nan, -250.0, 40.0]"), "deputy[0].position_m[0]"),
-        (base.replace("model = \"j2\" ", "model = \"j9\" "), "dynamics.model"),
+        (
+            base.replace(
+                "position_m = [100.0, -250.0, 40.0]",
+                "position_m = [nan, -250.0, 40.0]",
+            ),
+            "deputy[0].position_m[0]",
+        ),
+        (
+            base.replace("model = \"j2\" ", "model = \"j9\" "),
+            "dynamics.model",
+        ),
     ];
     for (text, key) in cases {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("bad.toml");
         std::fs::write(&path, text).unwrap();
         let out = dir.path().join("out");
-        let o = bin().args(["propagate", path.to_str().unwrap(), "--out", out.to_str().unwrap()]).output().unwrap();
+        let o = bin()
+            .args([
+                "propagate",
+                path.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
         assert_eq!(o.status.code(), Some(2), "{key}");
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(err.trim_end().lines().count(), 1, "{key}: {err}");

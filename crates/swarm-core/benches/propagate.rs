@@ -28,14 +28,22 @@ fn bench(c: &mut Criterion) {
     let period = std::f64::consts::TAU * (a.powi(3) / MU_EARTH_M3_S2).sqrt();
     let n = std::f64::consts::TAU / period;
     let chief0 = elements_to_hybrid(
-        &ClassicalElements { a_m: a, e: 0.0, inc_rad: 45f64.to_radians(), raan_rad: 0.0, argp_rad: 0.0, nu_rad: 45f64.to_radians() },
+        &ClassicalElements {
+            a_m: a,
+            e: 0.0,
+            inc_rad: 45f64.to_radians(),
+            raan_rad: 0.0,
+            argp_rad: 0.0,
+            nu_rad: 45f64.to_radians(),
+        },
         MU_EARTH_M3_S2,
     );
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let normal = rand_distr::Normal::new(0.0, 500.0).unwrap();
     let deputies0: Vec<[f64; 6]> = (0..500)
         .map(|_| {
-            let (x, y, z): (f64, f64, f64) = (rng.sample(normal), rng.sample(normal), rng.sample(normal));
+            let (x, y, z): (f64, f64, f64) =
+                (rng.sample(normal), rng.sample(normal), rng.sample(normal));
             [x, y, z, 0.5 * n * y, -2.0 * n * x, 0.0]
         })
         .collect();

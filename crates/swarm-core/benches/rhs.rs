@@ -32,7 +32,14 @@ fn deputies() -> Vec<[f64; 6]> {
     (0..32)
         .map(|j| {
             let s = j as f64;
-            [300.0 * (s * 0.7).sin(), 400.0 * (s * 1.3).cos(), 200.0 * (s * 0.4).sin(), 0.1, -0.2, 0.05]
+            [
+                300.0 * (s * 0.7).sin(),
+                400.0 * (s * 1.3).cos(),
+                200.0 * (s * 0.4).sin(),
+                0.1,
+                -0.2,
+                0.05,
+            ]
         })
         .collect()
 }
@@ -44,7 +51,10 @@ fn bench(c: &mut Criterion) {
     let deps = deputies();
     let atmosphere = Atmosphere::default();
     let b = DragProperties::MORGAN_FEMTOSAT.half_cd_area_over_mass_m2_kg();
-    let hcw = Hcw { n_rad_s: 1.1e-3, n_deputies: 1 };
+    let hcw = Hcw {
+        n_rad_s: 1.1e-3,
+        n_deputies: 1,
+    };
     g.bench_function("hcw", |bn| {
         bn.iter(|| {
             let mut acc = 0.0;
@@ -54,10 +64,23 @@ fn bench(c: &mut Criterion) {
             acc
         })
     });
-    for (name, gravity, drag) in [("kepler", Gravity::Kepler, false), ("j2", Gravity::J2, false), ("j2_drag", Gravity::J2, true)] {
+    for (name, gravity, drag) in [
+        ("kepler", Gravity::Kepler, false),
+        ("j2", Gravity::J2, false),
+        ("j2_drag", Gravity::J2, true),
+    ] {
         let field = GravityField::earth(gravity);
-        let chief = ChiefDynamics { field, drag: drag.then(|| Drag::new(&DragProperties::MORGAN_FEMTOSAT, atmosphere)) };
-        let model = RelativeModel { field, drag: drag.then_some(RelativeDrag { atmosphere, velocity: DragVelocity::Exact }) };
+        let chief = ChiefDynamics {
+            field,
+            drag: drag.then(|| Drag::new(&DragProperties::MORGAN_FEMTOSAT, atmosphere)),
+        };
+        let model = RelativeModel {
+            field,
+            drag: drag.then_some(RelativeDrag {
+                atmosphere,
+                velocity: DragVelocity::Exact,
+            }),
+        };
         g.bench_with_input(BenchmarkId::new("nonlinear", name), &x, |bn, x| {
             bn.iter(|| {
                 let f = chief.frame(black_box(x)).unwrap();

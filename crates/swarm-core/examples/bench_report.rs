@@ -47,16 +47,26 @@ fn chief0() -> [f64; 6] {
 
 fn dynamics(model: &str) -> (ChiefDynamics, DeputyDynamics) {
     let n = std::f64::consts::TAU / period();
-    let field = GravityField::earth(if model == "kepler" || model == "hcw" { Gravity::Kepler } else { Gravity::J2 });
+    let field = GravityField::earth(if model == "kepler" || model == "hcw" {
+        Gravity::Kepler
+    } else {
+        Gravity::J2
+    });
     let drag = model == "j2_drag";
     let atmosphere = Atmosphere::default();
-    let chief = ChiefDynamics { field, drag: drag.then(|| Drag::new(&DragProperties::MORGAN_FEMTOSAT, atmosphere)) };
+    let chief = ChiefDynamics {
+        field,
+        drag: drag.then(|| Drag::new(&DragProperties::MORGAN_FEMTOSAT, atmosphere)),
+    };
     let deputy = if model == "hcw" {
         DeputyDynamics::Hcw { n_rad_s: n }
     } else {
         DeputyDynamics::Nonlinear(RelativeModel {
             field,
-            drag: drag.then_some(RelativeDrag { atmosphere, velocity: DragVelocity::Exact }),
+            drag: drag.then_some(RelativeDrag {
+                atmosphere,
+                velocity: DragVelocity::Exact,
+            }),
         })
     };
     (chief, deputy)
@@ -69,7 +79,8 @@ fn deputies(count: usize, seed: u64, sigma_m: f64) -> Vec<[f64; 6]> {
     let normal = rand_distr::Normal::new(0.0, sigma_m).unwrap();
     (0..count)
         .map(|_| {
-            let (x, y, z): (f64, f64, f64) = (rng.sample(normal), rng.sample(normal), rng.sample(normal));
+            let (x, y, z): (f64, f64, f64) =
+                (rng.sample(normal), rng.sample(normal), rng.sample(normal));
             [x, y, z, 0.5 * n * y, -2.0 * n * x, 0.0]
         })
         .collect()
@@ -78,7 +89,13 @@ fn deputies(count: usize, seed: u64, sigma_m: f64) -> Vec<[f64; 6]> {
 fn problem(model: &str, deps: Vec<[f64; 6]>) -> SwarmProblem {
     let (chief_dynamics, deputy_dynamics) = dynamics(model);
     let b = DragProperties::MORGAN_FEMTOSAT.half_cd_area_over_mass_m2_kg();
-    SwarmProblem { chief0: chief0(), chief_dynamics, deputy_dynamics, deputy_half_b: vec![b; deps.len()], deputies0: deps }
+    SwarmProblem {
+        chief0: chief0(),
+        chief_dynamics,
+        deputy_dynamics,
+        deputy_half_b: vec![b; deps.len()],
+        deputies0: deps,
+    }
 }
 
 fn settings(method: Method, rtol: f64) -> PropagationSettings {
@@ -123,10 +140,18 @@ fn rhs_throughput() {
             // The chief frame is computed once per block evaluation, as in the propagator.
             let mut x = chief0();
             x[5] += r as f64 * 1e-9;
-            let f = if model == "hcw" { f } else { chief.frame(black_box(&x)).unwrap() };
+            let f = if model == "hcw" {
+                f
+            } else {
+                chief.frame(black_box(&x)).unwrap()
+            };
             for s in &deps {
                 let a = match &deputy {
-                    DeputyDynamics::Hcw { n_rad_s } => Hcw { n_rad_s: *n_rad_s, n_deputies: 1 }.acceleration(s),
+                    DeputyDynamics::Hcw { n_rad_s } => Hcw {
+                        n_rad_s: *n_rad_s,
+                        n_deputies: 1,
+                    }
+                    .acceleration(s),
                     DeputyDynamics::Nonlinear(m) => m.acceleration(&f, b, black_box(s)).unwrap(),
                 };
                 acc += a[0];
@@ -144,7 +169,9 @@ fn max_error(a: &Trajectory, b: &Trajectory) -> f64 {
     for k in 0..a.t_s.len() {
         for j in 0..a.n_deputies {
             let (p, q) = (a.deputy(k, j), b.deputy(k, j));
-            e = e.max(((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt());
+            e = e.max(
+                ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt(),
+            );
         }
     }
     e
@@ -152,7 +179,9 @@ fn max_error(a: &Trajectory, b: &Trajectory) -> f64 {
 
 fn method_comparison() {
     println!("### DOP853 vs RK45: work per orbit and the error it buys (J2, 20 deputies, sigma 500 m, 10 orbits)\n");
-    println!("Error: max position difference against the inertial truth (DOP853, rtol 1e-14) over all");
+    println!(
+        "Error: max position difference against the inertial truth (DOP853, rtol 1e-14) over all"
+    );
     println!("deputies and 60 samples per orbit. atol = 1e3 x rtol [m, m/s]. Chief and deputy block counted");
     println!("separately; per-orbit figures are totals / 10.\n");
     println!("| method | rtol | chief steps/orbit | chief RHS/orbit | block steps/orbit | block RHS/orbit | max error [m] |");
@@ -193,7 +222,10 @@ fn swarm_throughput() {
         counts.push(threads_max);
     }
     for threads in counts {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         let mut best = f64::INFINITY;
         for _ in 0..3 {
             let start = Instant::now();
@@ -208,7 +240,10 @@ fn swarm_throughput() {
 }
 
 fn main() {
-    println!("Machine: {} logical CPUs available to rayon.\n", rayon::current_num_threads());
+    println!(
+        "Machine: {} logical CPUs available to rayon.\n",
+        rayon::current_num_threads()
+    );
     rhs_throughput();
     method_comparison();
     swarm_throughput();

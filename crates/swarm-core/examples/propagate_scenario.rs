@@ -8,13 +8,27 @@ use swarm_core::propagation::{propagate_swarm, Trajectory};
 use swarm_core::scenario::parse_scenario;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let path = std::env::args().nth(1).unwrap_or_else(|| "examples/propagate_nominal.toml".into());
+    let path = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "examples/propagate_nominal.toml".into());
     let text = std::fs::read_to_string(&path)?;
     let prepared = parse_scenario(&text)?.prepare()?;
     let mut trajectory = Trajectory::default(); // or any SampleSink that streams
-    let report = propagate_swarm(&prepared.problem, &prepared.settings, &prepared.times, &mut trajectory)?;
+    let report = propagate_swarm(
+        &prepared.problem,
+        &prepared.settings,
+        &prepared.times,
+        &mut trajectory,
+    )?;
     let last = trajectory.t_s.len() - 1;
-    println!("t = {} s, deputy 0: {:?}", trajectory.t_s[last], trajectory.deputy(last, 0));
-    println!("chief steps {}, deputy-block steps {}", report.chief.accepted, report.deputies.accepted);
+    println!(
+        "t = {} s, deputy 0: {:?}",
+        trajectory.t_s[last],
+        trajectory.deputy(last, 0)
+    );
+    println!(
+        "chief steps {}, deputy-block steps {}",
+        report.chief.accepted, report.deputies.accepted
+    );
     Ok(())
 }

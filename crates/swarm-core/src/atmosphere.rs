@@ -117,7 +117,11 @@ fn smooth_log_density(alt_km: f64, k: usize) -> (f64, f64) {
         let cdf = 0.5 * libm::erfc(-u * std::f64::consts::FRAC_1_SQRT_2);
         let pdf = (-0.5 * u * u).exp() / (2.0 * std::f64::consts::PI).sqrt();
         // Smoothed minus sharp contribution of this edge (the sharp one is in band_law(k)).
-        let (sharp_v, sharp_m) = if x >= 0.0 { (dv + dm * x, dm) } else { (0.0, 0.0) };
+        let (sharp_v, sharp_m) = if x >= 0.0 {
+            (dv + dm * x, dm)
+        } else {
+            (0.0, 0.0)
+        };
         value += dv * cdf + dm * (x * cdf + SMOOTHING_KM * pdf) - sharp_v;
         slope += dv * pdf / SMOOTHING_KM + dm * cdf - sharp_m;
     }
@@ -158,7 +162,10 @@ mod tests {
                 let d = 1.0;
                 let (rho, drho) = model.density(a);
                 let fd = (model.density(a + d).0 - model.density(a - d).0) / (2.0 * d);
-                assert!((drho - fd).abs() <= 1e-6 * drho.abs(), "{model:?} {alt_km}: {drho} vs {fd}");
+                assert!(
+                    (drho - fd).abs() <= 1e-6 * drho.abs(),
+                    "{model:?} {alt_km}: {drho} vs {fd}"
+                );
                 assert!(rho > 0.0);
             }
         }

@@ -37,7 +37,10 @@ mod tests {
     fn k_j2_matches_the_papers_nomenclature() {
         // Morgan et al., nomenclature: k_J2 = 2.633e10 km^5/s^2, printed to 4 digits.
         let k_km5_s2 = K_J2_M5_S2 * 1e-15;
-        assert!((k_km5_s2 - 2.633e10).abs() < 0.0005e10, "k_J2 = {k_km5_s2:e} km^5/s^2");
+        assert!(
+            (k_km5_s2 - 2.633e10).abs() < 0.0005e10,
+            "k_J2 = {k_km5_s2:e} km^5/s^2"
+        );
     }
 
     #[test]

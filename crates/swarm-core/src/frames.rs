@@ -60,7 +60,12 @@ impl CartesianState {
     /// As `[x, y, z, vx, vy, vz]`.
     pub fn to_array(&self) -> [f64; 6] {
         [
-            self.r_m.x, self.r_m.y, self.r_m.z, self.v_m_s.x, self.v_m_s.y, self.v_m_s.z,
+            self.r_m.x,
+            self.r_m.y,
+            self.r_m.z,
+            self.v_m_s.x,
+            self.v_m_s.y,
+            self.v_m_s.z,
         ]
     }
 
@@ -116,7 +121,11 @@ pub fn eci_to_elements(s: &CartesianState, mu: f64) -> ClassicalElements {
     let node = Vector3::new(-h.y, h.x, 0.0);
     let nn = node.norm();
     let equatorial = nn <= 1e-12 * hn;
-    let raan = if equatorial { 0.0 } else { node.y.atan2(node.x).rem_euclid(TAU) };
+    let raan = if equatorial {
+        0.0
+    } else {
+        node.y.atan2(node.x).rem_euclid(TAU)
+    };
     let node_hat = if equatorial { Vector3::x() } else { node / nn };
     let h_hat = h / hn;
     let ahead = h_hat.cross(&node_hat);
@@ -124,7 +133,10 @@ pub fn eci_to_elements(s: &CartesianState, mu: f64) -> ClassicalElements {
     let (argp, nu) = if e <= 1e-12 {
         (0.0, argl)
     } else {
-        let argp = e_vec.dot(&ahead).atan2(e_vec.dot(&node_hat)).rem_euclid(TAU);
+        let argp = e_vec
+            .dot(&ahead)
+            .atan2(e_vec.dot(&node_hat))
+            .rem_euclid(TAU);
         (argp, (argl - argp).rem_euclid(TAU))
     };
     ClassicalElements {
@@ -166,7 +178,11 @@ pub fn eci_to_hybrid(s: &CartesianState) -> [f64; 6] {
     let node = Vector3::new(-h.y, h.x, 0.0);
     let nn = node.norm();
     let equatorial = nn <= 1e-12 * hn;
-    let raan = if equatorial { 0.0 } else { node.y.atan2(node.x).rem_euclid(TAU) };
+    let raan = if equatorial {
+        0.0
+    } else {
+        node.y.atan2(node.x).rem_euclid(TAU)
+    };
     let node_hat = if equatorial { Vector3::x() } else { node / nn };
     let ahead = (h / hn).cross(&node_hat);
     let argl = r.dot(&ahead).atan2(r.dot(&node_hat)).rem_euclid(TAU);
@@ -226,7 +242,14 @@ mod tests {
             (8e6, 0.001, 3.0, 0.1, 4.0, 6.0),
         ];
         for (a, e, i, o, w, nu) in cases {
-            let el = ClassicalElements { a_m: a, e, inc_rad: i, raan_rad: o, argp_rad: w, nu_rad: nu };
+            let el = ClassicalElements {
+                a_m: a,
+                e,
+                inc_rad: i,
+                raan_rad: o,
+                argp_rad: w,
+                nu_rad: nu,
+            };
             let back = eci_to_elements(&elements_to_eci(&el, MU), MU);
             assert!(close(back.a_m, a, 1e-6));
             assert!(close(back.e, e, 1e-12));
@@ -268,7 +291,14 @@ mod tests {
 
     #[test]
     fn equatorial_hybrid_measures_theta_from_x() {
-        let el = ClassicalElements { a_m: 7e6, e: 0.0, inc_rad: 0.0, raan_rad: 0.0, argp_rad: 0.0, nu_rad: 1.0 };
+        let el = ClassicalElements {
+            a_m: 7e6,
+            e: 0.0,
+            inc_rad: 0.0,
+            raan_rad: 0.0,
+            argp_rad: 0.0,
+            nu_rad: 1.0,
+        };
         let x = elements_to_hybrid(&el, MU);
         assert_eq!(x[3], 0.0);
         assert!(close(x[5], 1.0, 1e-14));
@@ -284,7 +314,12 @@ mod tests {
         let d = lvlh_to_eci(&chief, &c, &omega, &rel);
         let back = eci_to_lvlh(&chief, &c, &omega, &d);
         for k in 0..6 {
-            assert!(close(back[k], rel[k], 1e-8), "{k}: {} vs {}", back[k], rel[k]);
+            assert!(
+                close(back[k], rel[k], 1e-8),
+                "{k}: {} vs {}",
+                back[k],
+                rel[k]
+            );
         }
     }
 }

@@ -187,11 +187,20 @@ mod tests {
     fn models() -> [ChiefDynamics; 3] {
         let j2 = GravityField::earth(Gravity::J2);
         [
-            ChiefDynamics { field: GravityField::earth(Gravity::Kepler), drag: None },
-            ChiefDynamics { field: j2, drag: None },
+            ChiefDynamics {
+                field: GravityField::earth(Gravity::Kepler),
+                drag: None,
+            },
             ChiefDynamics {
                 field: j2,
-                drag: Some(Drag::new(&DragProperties::MORGAN_FEMTOSAT, Atmosphere::ExponentialSmooth)),
+                drag: None,
+            },
+            ChiefDynamics {
+                field: j2,
+                drag: Some(Drag::new(
+                    &DragProperties::MORGAN_FEMTOSAT,
+                    Atmosphere::ExponentialSmooth,
+                )),
             },
         ]
     }
@@ -214,8 +223,16 @@ mod tests {
             let (fp, fm) = (step(1.0), step(-1.0));
             let ax = (fp.omega_x - fm.omega_x) / (2.0 * dt);
             let az = (fp.omega_z - fm.omega_z) / (2.0 * dt);
-            assert!((ax - f.alpha_x).abs() <= 1e-7 * f.alpha_x.abs() + 1e-22, "{ax} {}", f.alpha_x);
-            assert!((az - f.alpha_z).abs() <= 1e-7 * f.alpha_z.abs() + 1e-22, "{az} {}", f.alpha_z);
+            assert!(
+                (ax - f.alpha_x).abs() <= 1e-7 * f.alpha_x.abs() + 1e-22,
+                "{ax} {}",
+                f.alpha_x
+            );
+            assert!(
+                (az - f.alpha_z).abs() <= 1e-7 * f.alpha_z.abs() + 1e-22,
+                "{az} {}",
+                f.alpha_z
+            );
         }
     }
 
@@ -238,6 +255,9 @@ mod tests {
     fn below_surface_is_an_error_with_drag() {
         let m = models()[2];
         let x = [6.3e6, 0.0, 5.0e10, 0.0, 0.5, 0.0];
-        assert!(matches!(m.frame(&x), Err(DynamicsError::BelowSurface { .. })));
+        assert!(matches!(
+            m.frame(&x),
+            Err(DynamicsError::BelowSurface { .. })
+        ));
     }
 }

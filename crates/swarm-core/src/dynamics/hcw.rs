@@ -19,7 +19,11 @@ impl Hcw {
     #[inline]
     pub fn acceleration(&self, s: &[f64]) -> [f64; 3] {
         let n = self.n_rad_s;
-        [3.0 * n * n * s[0] + 2.0 * n * s[4], -2.0 * n * s[3], -n * n * s[2]]
+        [
+            3.0 * n * n * s[0] + 2.0 * n * s[4],
+            -2.0 * n * s[3],
+            -n * n * s[2],
+        ]
     }
 }
 
@@ -46,7 +50,10 @@ pub fn hcw_closed_form(n: f64, s0: &[f64; 6], t: f64) -> [f64; 6] {
     let [x0, y0, z0, xd0, yd0, zd0] = *s0;
     [
         (4.0 - 3.0 * c) * x0 + s / n * xd0 + 2.0 * (1.0 - c) / n * yd0,
-        (6.0 * s - 6.0 * n * t) * x0 + y0 + 2.0 * (c - 1.0) / n * xd0 + (4.0 * s / n - 3.0 * t) * yd0,
+        (6.0 * s - 6.0 * n * t) * x0
+            + y0
+            + 2.0 * (c - 1.0) / n * xd0
+            + (4.0 * s / n - 3.0 * t) * yd0,
         c * z0 + s / n * zd0,
         3.0 * n * s * x0 + c * xd0 + 2.0 * s * yd0,
         6.0 * n * (c - 1.0) * x0 - 2.0 * s * xd0 + (4.0 * c - 3.0) * yd0,
@@ -63,7 +70,10 @@ mod tests {
     fn closed_form_satisfies_the_ode() {
         let n = 1.1e-3;
         let s0 = [100.0, -250.0, 40.0, 0.01, -0.22, 0.03];
-        let sys = Hcw { n_rad_s: n, n_deputies: 1 };
+        let sys = Hcw {
+            n_rad_s: n,
+            n_deputies: 1,
+        };
         for t in [0.0, 1000.0, 4321.0] {
             let dt = 0.01;
             let sp = hcw_closed_form(n, &s0, t + dt);
@@ -73,7 +83,11 @@ mod tests {
             sys.rhs(t, &s, &mut d).unwrap();
             for k in 0..6 {
                 let fd = (sp[k] - sm[k]) / (2.0 * dt);
-                assert!((fd - d[k]).abs() < 1e-8 * (1.0 + d[k].abs()), "{k}: {fd} vs {}", d[k]);
+                assert!(
+                    (fd - d[k]).abs() < 1e-8 * (1.0 + d[k].abs()),
+                    "{k}: {fd} vs {}",
+                    d[k]
+                );
             }
         }
         assert_eq!(hcw_closed_form(n, &s0, 0.0), s0);

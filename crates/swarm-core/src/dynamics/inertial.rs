@@ -39,7 +39,11 @@ impl InertialBodies {
                 return Err(DynamicsError::BelowSurface { altitude_m: alt });
             }
             let (rho, _) = d.atmosphere.density(alt);
-            let va = [v[0] + OMEGA_EARTH_RAD_S * r[1], v[1] - OMEGA_EARTH_RAD_S * r[0], v[2]];
+            let va = [
+                v[0] + OMEGA_EARTH_RAD_S * r[1],
+                v[1] - OMEGA_EARTH_RAD_S * r[0],
+                v[2],
+            ];
             let van = (va[0] * va[0] + va[1] * va[1] + va[2] * va[2]).sqrt();
             let c = d.half_cd_a_over_m_m2_kg * rho * van;
             for k in 0..3 {
@@ -64,7 +68,11 @@ impl OdeSystem for InertialBodies {
     }
 
     fn rhs(&self, _t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), DynamicsError> {
-        for ((s, d), drag) in y.chunks_exact(6).zip(dydt.chunks_exact_mut(6)).zip(&self.drag) {
+        for ((s, d), drag) in y
+            .chunks_exact(6)
+            .zip(dydt.chunks_exact_mut(6))
+            .zip(&self.drag)
+        {
             let a = self.acceleration(&s[..3], &s[3..], drag.as_ref())?;
             d[..3].copy_from_slice(&s[3..]);
             d[3..].copy_from_slice(&a);

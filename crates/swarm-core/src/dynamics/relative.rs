@@ -163,16 +163,22 @@ mod tests {
         let eta2 = mu / r.powi(3) + k / r.powi(5) - 5.0 * k * si * si * st * st / r.powi(5);
         let eta2_j = mu / rj.powi(3) + k / rj.powi(5) - 5.0 * k * rjz * rjz / rj.powi(7);
         let (wx, wz, ax, az) = (f.omega_x, f.omega_z, f.alpha_x, f.alpha_z);
-        let xdd = 2.0 * yd * wz - x * (eta2_j - wz * wz) + y * az - z * wx * wz
+        let xdd = 2.0 * yd * wz - x * (eta2_j - wz * wz) + y * az
+            - z * wx * wz
             - (zeta_j - zeta) * si * st
             - r * (eta2_j - eta2);
-        let ydd = -2.0 * xd * wz + 2.0 * zd * wx - x * az - y * (eta2_j - wz * wz - wx * wx) + z * ax
+        let ydd = -2.0 * xd * wz + 2.0 * zd * wx - x * az - y * (eta2_j - wz * wz - wx * wx)
+            + z * ax
             - (zeta_j - zeta) * si * ct;
-        let zdd = -2.0 * yd * wx - x * wx * wz - y * ax - z * (eta2_j - wx * wx) - (zeta_j - zeta) * ci;
+        let zdd =
+            -2.0 * yd * wx - x * wx * wz - y * ax - z * (eta2_j - wx * wx) - (zeta_j - zeta) * ci;
         // The transcription differences r (eta_j^2 - eta^2) directly and so carries a rounding
         // error of about 1e-16 * mu / r^2 ~ 1e-15 m/s^2; the vector form avoids that cancellation.
         for (got, want) in a.iter().zip([xdd, ydd, zdd]) {
-            assert!((got - want).abs() < 1e-12 * want.abs() + 1e-14, "{got} vs {want}");
+            assert!(
+                (got - want).abs() < 1e-12 * want.abs() + 1e-14,
+                "{got} vs {want}"
+            );
         }
     }
 }

@@ -60,15 +60,44 @@ impl Controller {
     /// The first parameter outside its range.
     pub fn validate(&self) -> Result<(), OptionsError> {
         let checks: [(&'static str, f64, bool, &'static str); 5] = [
-            ("controller.safety", self.safety, self.safety > 0.0 && self.safety < 1.0, "(0, 1)"),
-            ("controller.fac_min", self.fac_min, self.fac_min > 0.0 && self.fac_min <= 1.0, "(0, 1]"),
-            ("controller.fac_max", self.fac_max, self.fac_max >= 1.0 && self.fac_max.is_finite(), ">= 1"),
-            ("controller.alpha", self.alpha, self.alpha > 0.0 && self.alpha <= 1.0, "(0, 1]"),
-            ("controller.beta", self.beta, (0.0..=0.2).contains(&self.beta), "[0, 0.2]"),
+            (
+                "controller.safety",
+                self.safety,
+                self.safety > 0.0 && self.safety < 1.0,
+                "(0, 1)",
+            ),
+            (
+                "controller.fac_min",
+                self.fac_min,
+                self.fac_min > 0.0 && self.fac_min <= 1.0,
+                "(0, 1]",
+            ),
+            (
+                "controller.fac_max",
+                self.fac_max,
+                self.fac_max >= 1.0 && self.fac_max.is_finite(),
+                ">= 1",
+            ),
+            (
+                "controller.alpha",
+                self.alpha,
+                self.alpha > 0.0 && self.alpha <= 1.0,
+                "(0, 1]",
+            ),
+            (
+                "controller.beta",
+                self.beta,
+                (0.0..=0.2).contains(&self.beta),
+                "[0, 0.2]",
+            ),
         ];
         for (name, value, ok, allowed) in checks {
             if !ok {
-                return Err(OptionsError::Invalid { name, value, allowed });
+                return Err(OptionsError::Invalid {
+                    name,
+                    value,
+                    allowed,
+                });
             }
         }
         Ok(())

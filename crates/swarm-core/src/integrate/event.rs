@@ -39,7 +39,14 @@ pub struct Event<'a> {
 /// Brent's method (R. P. Brent, *Algorithms for Minimization without Derivatives*, 1973,
 /// Ch. 4) for a root of `f` in `[a, b]` with `f(a)`, `f(b)` of opposite signs (or one zero),
 /// to an interval of half-width `tol`. Returns the best estimate, within `tol` of the root.
-pub fn brent_root(mut f: impl FnMut(f64) -> f64, a: f64, b: f64, fa: f64, fb: f64, tol: f64) -> f64 {
+pub fn brent_root(
+    mut f: impl FnMut(f64) -> f64,
+    a: f64,
+    b: f64,
+    fa: f64,
+    fb: f64,
+    tol: f64,
+) -> f64 {
     let (mut a, mut b, mut fa, mut fb) = (a, b, fa, fb);
     if fb == 0.0 {
         return b;

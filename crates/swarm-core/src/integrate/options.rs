@@ -162,7 +162,8 @@ impl IntegratorOptions {
         self.rtol.check("rtol", dim)?;
         self.atol.check("atol", dim)?;
         if tableau.is_adaptive() {
-            let zero_everywhere = (0..dim).all(|i| self.rtol.at(i) == 0.0 && self.atol.at(i) == 0.0);
+            let zero_everywhere =
+                (0..dim).all(|i| self.rtol.at(i) == 0.0 && self.atol.at(i) == 0.0);
             if zero_everywhere {
                 return Err(OptionsError::Invalid {
                     name: "rtol",
@@ -176,7 +177,11 @@ impl IntegratorOptions {
             return Err(OptionsError::Invalid {
                 name: "h_init",
                 value: self.h_init,
-                allowed: if fixed { "> 0 (the fixed step of rk4)" } else { ">= 0 (0 = automatic)" },
+                allowed: if fixed {
+                    "> 0 (the fixed step of rk4)"
+                } else {
+                    ">= 0 (0 = automatic)"
+                },
             });
         }
         if self.h_max.is_nan() || self.h_max <= 0.0 {
@@ -194,7 +199,7 @@ impl IntegratorOptions {
             });
         }
         if let ErrorNorm::MaxGroupRms { group } = self.norm {
-            if group == 0 || dim % group != 0 {
+            if group == 0 || !dim.is_multiple_of(group) {
                 return Err(OptionsError::Invalid {
                     name: "norm.group",
                     value: group as f64,

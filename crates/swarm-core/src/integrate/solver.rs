@@ -48,6 +48,9 @@ pub struct Integrator<S: OdeSystem> {
 /// Result of one step attempt loop.
 type StepResult<E> = Result<(), Outcome<E>>;
 
+/// The dense output of one step: start time, end time and coefficient vectors.
+pub type DenseStep<'a> = (f64, f64, &'a [f64]);
+
 impl<S: OdeSystem> Integrator<S> {
     /// A new integrator for `system`; call [`Integrator::reset`] to give it an initial state.
     ///
@@ -96,7 +99,10 @@ impl<S: OdeSystem> Integrator<S> {
     /// Moves the integrator, with its state, step size and work space, onto another system of
     /// the same dimension and error type (used to re-attach a system that borrows data which
     /// changes between driver calls, such as the chief ephemeris of a deputy block).
-    pub fn map_system<S2: OdeSystem<Error = S::Error>>(self, f: impl FnOnce(S) -> S2) -> Integrator<S2> {
+    pub fn map_system<S2: OdeSystem<Error = S::Error>>(
+        self,
+        f: impl FnOnce(S) -> S2,
+    ) -> Integrator<S2> {
         let system = f(self.system);
         debug_assert_eq!(system.dim(), self.dim);
         Integrator {
@@ -377,6 +383,10 @@ impl<S: OdeSystem> Integrator<S> {
             }
             *attempts_left -= 1;
             if 0.1 * self.h.abs() <= self.t.abs() * UROUND || self.h <= 0.0 {
+                // A step size driven down by non-finite estimates is a non-finite failure.
+                if non_finite > 0 {
+                    return Err(Outcome::NonFinite { t_s: self.t });
+                }
                 return Err(Outcome::StepUnderflow {
                     t_s: self.t,
                     h_s: self.h,
@@ -384,12 +394,9 @@ impl<S: OdeSystem> Integrator<S> {
             }
             let mut h = self.h;
             let mut last = false;
-            let reaches = if adaptive {
-                self.t + 1.01 * h >= t_bound
-            } else {
-                self.t + h * (1.0 + 1e-12) >= t_bound
-            };
-            if reaches {
+            // Hairer's 1 % rule, for the fixed step too: a tighter margin is below the round-off
+            // accumulated in `t` and would leave a sliver step before `t_bound`.
+            if self.t + 1.01 * h >= t_bound {
                 h = t_bound - self.t;
                 last = true;
             }
@@ -427,6 +434,7 @@ impl<S: OdeSystem> Integrator<S> {
                     }
                     continue;
                 }
+                non_finite = 0;
                 let (f, fac11) = self.opts.controller.factor(err, self.err_old);
                 if err > 1.0 {
                     self.h = h / self.opts.controller.reject_factor(fac11);
@@ -534,7 +542,7 @@ impl<S: OdeSystem> Integrator<S> {
     ///
     /// # Errors
     /// The system's error in an extra stage.
-    pub fn dense_coefficients(&mut self) -> Result<(f64, f64, &[f64]), Outcome<S::Error>> {
+    pub fn dense_coefficients(&mut self) -> Result<DenseStep<'_>, Outcome<S::Error>> {
         self.prepare_dense()?;
         Ok((self.t_prev, self.t, &self.dense))
     }
@@ -590,7 +598,16 @@ impl<S: OdeSystem> Integrator<S> {
         let mut g_prev = std::mem::take(&mut self.g_prev);
         g_prev.clear();
         g_prev.extend(events.iter().map(|e| (e.g)(self.t, &self.y)));
-        let outcome = self.advance_loop(t_end, bound, samples, next, events, &mut g_prev, on_sample, &mut attempts_left);
+        let outcome = self.advance_loop(
+            t_end,
+            bound,
+            samples,
+            next,
+            events,
+            &mut g_prev,
+            on_sample,
+            &mut attempts_left,
+        );
         self.g_prev = g_prev;
         outcome
     }

@@ -186,7 +186,11 @@ mod tests {
         for t in [&DOPRI5, &DOP853, &RK4] {
             for k in 0..t.order as i32 {
                 let s: f64 = (0..t.total_stages).map(|i| t.b[i] * t.c[i].powi(k)).sum();
-                assert!((s - 1.0 / f64::from(k + 1)).abs() < 1e-14, "{} k={k}", t.name);
+                assert!(
+                    (s - 1.0 / f64::from(k + 1)).abs() < 1e-14,
+                    "{} k={k}",
+                    t.name
+                );
             }
         }
     }

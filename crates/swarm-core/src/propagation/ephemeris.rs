@@ -55,7 +55,11 @@ impl ChiefEphemeris {
     fn segment(&self, t: f64) -> Result<&Segment, DynamicsError> {
         // Index of the last segment starting at or before t.
         let p = self.segments.partition_point(|s| s.t0 <= t);
-        let seg = if p == 0 { self.segments.front() } else { self.segments.get(p - 1) };
+        let seg = if p == 0 {
+            self.segments.front()
+        } else {
+            self.segments.get(p - 1)
+        };
         match seg {
             Some(s) if t >= s.t0 && t <= s.t1 => Ok(s),
             _ => Err(DynamicsError::OutsideEphemeris { t_s: t }),
@@ -187,6 +191,8 @@ impl ChiefPropagator {
 
 impl std::fmt::Debug for ChiefPropagator {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("ChiefPropagator").field("t", &self.integrator.t()).finish()
+        f.debug_struct("ChiefPropagator")
+            .field("t", &self.integrator.t())
+            .finish()
     }
 }

@@ -43,7 +43,8 @@ pub fn initial_eci_states(problem: &SwarmProblem) -> Result<Vec<f64>, Propagatio
 pub fn inertial_system(problem: &SwarmProblem) -> Result<InertialBodies, PropagationError> {
     let DeputyDynamics::Nonlinear(model) = problem.deputy_dynamics else {
         return Err(PropagationError::Problem(
-            "the inertial formulation needs a nonlinear model (kepler, j2 or j2_drag), not hcw".into(),
+            "the inertial formulation needs a nonlinear model (kepler, j2 or j2_drag), not hcw"
+                .into(),
         ));
     };
     let mut drag = vec![problem.chief_dynamics.drag];
@@ -83,7 +84,9 @@ pub fn propagate_inertial(
     }
     let t_final = *times.last().unwrap_or(&0.0);
     if times.windows(2).any(|w| w[1] < w[0]) || times[0] < 0.0 || t_final <= 0.0 {
-        return Err(PropagationError::Problem("sample times must be sorted, >= 0 and end after 0".into()));
+        return Err(PropagationError::Problem(
+            "sample times must be sorted, >= 0 and end after 0".into(),
+        ));
     }
     let system = inertial_system(problem)?;
     let y0 = initial_eci_states(problem)?;
@@ -94,9 +97,12 @@ pub fn propagate_inertial(
     }
     let dynamics = problem.chief_dynamics;
     let mut integ = Integrator::new(system, settings.method, opts)?;
-    let fail = |o: crate::integrate::Outcome<crate::dynamics::DynamicsError>| {
-        PropagationError::Deputies { first: 0, end: n, outcome: o.to_string() }
-    };
+    let fail =
+        |o: crate::integrate::Outcome<crate::dynamics::DynamicsError>| PropagationError::Deputies {
+            first: 0,
+            end: n,
+            outcome: o.to_string(),
+        };
     integ.reset(0.0, &y0).map_err(fail)?;
 
     let w_max = settings.window_samples.max(1);
@@ -134,7 +140,14 @@ pub fn propagate_inertial(
                 buf[(k * n + j) * 6..(k * n + j + 1) * 6].copy_from_slice(&rel);
             }
         };
-        let outcome = integ.advance(times[s1 - 1], t_final, &times[..s1], &mut next, &[], &mut on_sample);
+        let outcome = integ.advance(
+            times[s1 - 1],
+            t_final,
+            &times[..s1],
+            &mut next,
+            &[],
+            &mut on_sample,
+        );
         if !outcome.is_ok() {
             return Err(fail(outcome));
         }

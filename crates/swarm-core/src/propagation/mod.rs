@@ -8,8 +8,8 @@ pub mod trajectory;
 
 pub use ephemeris::{ChiefEphemeris, ChiefPropagator};
 pub use inertial::propagate_inertial;
-pub use trajectory::Trajectory;
 pub use swarm::{
     propagate_swarm, sample_times, DeputyDynamics, PropagationError, PropagationReport,
     PropagationSettings, SampleSink, SampleWindow, SinkError, SwarmProblem,
 };
+pub use trajectory::Trajectory;

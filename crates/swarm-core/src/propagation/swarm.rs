@@ -97,7 +97,14 @@ impl<'a> SampleWindow<'a> {
         n_deputies: usize,
     ) -> Self {
         debug_assert_eq!(states.len(), t_s.len() * n_deputies * 6);
-        SampleWindow { first_sample, t_s, chief, states, block_size, n_deputies }
+        SampleWindow {
+            first_sample,
+            t_s,
+            chief,
+            states,
+            block_size,
+            n_deputies,
+        }
     }
 
     /// Number of samples.
@@ -260,7 +267,9 @@ struct BlockRun {
 pub fn sample_times(period_s: f64, orbits: f64, samples_per_orbit: u32) -> Vec<f64> {
     let dt = period_s / f64::from(samples_per_orbit);
     let t_end = orbits * period_s;
-    let n = (orbits * f64::from(samples_per_orbit) - 1e-9).ceil().max(0.0) as usize;
+    let n = (orbits * f64::from(samples_per_orbit) - 1e-9)
+        .ceil()
+        .max(0.0) as usize;
     let mut t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
     t.push(t_end);
     t
@@ -297,15 +306,21 @@ pub fn propagate_swarm(
         ));
     }
     if times.is_empty() || times.windows(2).any(|w| w[1] < w[0]) || times[0] < 0.0 {
-        return Err(PropagationError::Problem("sample times must be sorted and >= 0".into()));
+        return Err(PropagationError::Problem(
+            "sample times must be sorted and >= 0".into(),
+        ));
     }
     if settings.block_size == 0 || settings.window_samples == 0 {
-        return Err(PropagationError::Problem("block_size and window_samples must be >= 1".into()));
+        return Err(PropagationError::Problem(
+            "block_size and window_samples must be >= 1".into(),
+        ));
     }
     let t0 = 0.0;
     let t_final = *times.last().unwrap_or(&0.0);
     if t_final <= t0 {
-        return Err(PropagationError::Problem("the run must end after t = 0".into()));
+        return Err(PropagationError::Problem(
+            "the run must end after t = 0".into(),
+        ));
     }
     // No step (nor the initial-step probe) may reach past the end of the run or beyond the
     // chief's coverage margin.
@@ -314,7 +329,9 @@ pub fn propagate_swarm(
     let settings = &settings;
     let margin = settings.h_max_s;
     if !(margin.is_finite() && margin > 0.0) {
-        return Err(PropagationError::Problem("h_max must be finite and > 0".into()));
+        return Err(PropagationError::Problem(
+            "h_max must be finite and > 0".into(),
+        ));
     }
 
     // Chief.
@@ -356,7 +373,10 @@ pub fn propagate_swarm(
             failure: None,
         };
         let integ = Integrator::new(data, settings.method, opts.clone())?;
-        let mut i = integ.map_system(|d| AttachedBlock { data: d, chief: &eph });
+        let mut i = integ.map_system(|d| AttachedBlock {
+            data: d,
+            chief: &eph,
+        });
         if let Err(o) = i.reset(t0, &y0) {
             run.failure = Some(o.to_string());
         }
@@ -426,7 +446,10 @@ pub fn propagate_swarm(
         }
         chief_states.clear();
         for &t in &times[s0..s1] {
-            chief_states.push(eph.state_at(t).map_err(|e| PropagationError::Chief(e.to_string()))?);
+            chief_states.push(
+                eph.state_at(t)
+                    .map_err(|e| PropagationError::Chief(e.to_string()))?,
+            );
         }
         let window = SampleWindow::new(s0, &times[s0..s1], &chief_states, buf, block_size, n);
         sink.on_window(&window).map_err(PropagationError::Sink)?;

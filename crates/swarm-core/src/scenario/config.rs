@@ -85,7 +85,7 @@ impl Default for ChiefConfig {
 /// A number as a reader would write it: plain for ordinary magnitudes, scientific otherwise.
 pub(crate) fn show(v: f64) -> String {
     let a = v.abs();
-    if a != 0.0 && (a < 1e-3 || a >= 1e7) {
+    if a != 0.0 && !(1e-3..1e7).contains(&a) {
         format!("{v:e}")
     } else {
         format!("{v}")
@@ -96,7 +96,10 @@ fn finite(key: &str, v: f64) -> Result<f64, ScenarioError> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(ScenarioError::new(key, format!("= {v} is not a finite number")))
+        Err(ScenarioError::new(
+            key,
+            format!("= {v} is not a finite number"),
+        ))
     }
 }
 
@@ -105,7 +108,10 @@ fn in_range(key: &str, v: f64, ok: bool, allowed: &str) -> Result<(), ScenarioEr
     if ok {
         Ok(())
     } else {
-        Err(ScenarioError::new(key, format!("= {} is out of range (allowed: {allowed})", show(v))))
+        Err(ScenarioError::new(
+            key,
+            format!("= {} is out of range (allowed: {allowed})", show(v)),
+        ))
     }
 }
 
@@ -123,15 +129,30 @@ impl ChiefConfig {
                 R_EARTH_M * 1e-3 + h
             }
             (None, Some(a)) => {
-                in_range("chief.semi_major_axis_km", a, a * 1e3 > R_EARTH_M, "> R_e = 6378.137")?;
+                in_range(
+                    "chief.semi_major_axis_km",
+                    a,
+                    a * 1e3 > R_EARTH_M,
+                    "> R_e = 6378.137",
+                )?;
                 a
             }
             (None, None) => R_EARTH_M * 1e-3 + DEFAULT_ALTITUDE_KM,
         };
         let e = self.eccentricity;
-        in_range("chief.eccentricity", e, (0.0..1.0).contains(&e), "0 <= e < 1")?;
+        in_range(
+            "chief.eccentricity",
+            e,
+            (0.0..1.0).contains(&e),
+            "0 <= e < 1",
+        )?;
         let i = self.inclination_deg;
-        in_range("chief.inclination_deg", i, (0.0..=180.0).contains(&i), "0 to 180")?;
+        in_range(
+            "chief.inclination_deg",
+            i,
+            (0.0..=180.0).contains(&i),
+            "0 to 180",
+        )?;
         finite("chief.raan_deg", self.raan_deg)?;
         finite("chief.arg_perigee_deg", self.arg_perigee_deg)?;
         finite("chief.true_anomaly_deg", self.true_anomaly_deg)?;
@@ -257,7 +278,12 @@ impl IntegratorConfig {
         let tol_range = "1e-15 to 1e-2";
         let tol_ok = |v: f64| (1e-15..=1e-2).contains(&v);
         in_range("integrator.rtol", self.rtol, tol_ok(self.rtol), tol_range)?;
-        in_range("integrator.atol", self.atol, self.atol > 0.0 && self.atol <= 1.0, "> 0 and <= 1")?;
+        in_range(
+            "integrator.atol",
+            self.atol,
+            self.atol > 0.0 && self.atol <= 1.0,
+            "> 0 and <= 1",
+        )?;
         if let Some(t) = self.chief_tol {
             in_range("integrator.chief_tol", t, tol_ok(t), tol_range)?;
         }
@@ -387,7 +413,12 @@ impl Default for DragConfig {
 }
 
 fn check_drag(prefix: &str, cd: f64, area: f64, mass: f64) -> Result<(), ScenarioError> {
-    in_range(&format!("{prefix}cd"), cd, cd > 0.0 && cd <= 10.0, "> 0 and <= 10")?;
+    in_range(
+        &format!("{prefix}cd"),
+        cd,
+        cd > 0.0 && cd <= 10.0,
+        "> 0 and <= 10",
+    )?;
     in_range(&format!("{prefix}area_m2"), area, area > 0.0, "> 0")?;
     in_range(&format!("{prefix}mass_kg"), mass, mass > 0.0, "> 0")
 }

@@ -54,7 +54,8 @@ use std::f64::consts::TAU;
 /// A syntax error, an unknown key, a missing key or a value out of range, naming the key.
 pub fn parse_scenario(text: &str) -> Result<Scenario, ScenarioError> {
     let de = toml::Deserializer::new(text);
-    let scenario: Scenario = serde_path_to_error::deserialize(de).map_err(|e| ScenarioError::from_toml(e, text))?;
+    let scenario: Scenario =
+        serde_path_to_error::deserialize(de).map_err(|e| ScenarioError::from_toml(e, text))?;
     scenario.validate()?;
     Ok(scenario)
 }
@@ -119,7 +120,9 @@ impl Scenario {
         for (j, d) in self.deputies.iter().enumerate() {
             d.validate(j)?;
         }
-        if self.dynamics.model == ModelName::Hcw && self.dynamics.formulation == Formulation::Inertial {
+        if self.dynamics.model == ModelName::Hcw
+            && self.dynamics.formulation == Formulation::Inertial
+        {
             return Err(ScenarioError::new(
                 "dynamics.formulation",
                 "\"inertial\" needs a nonlinear model (kepler, j2 or j2_drag), not hcw",
@@ -143,8 +146,12 @@ impl Scenario {
     /// which keeps the chief orbit inside the swarm (Morgan et al., Section V.A).
     pub fn chief_half_b(&self) -> f64 {
         match self.drag.as_ref().and_then(|d| d.chief) {
-            Some(c) => DragProperties { cd: c.cd, area_m2: c.area_m2, mass_kg: c.mass_kg }
-                .half_cd_area_over_mass_m2_kg(),
+            Some(c) => DragProperties {
+                cd: c.cd,
+                area_m2: c.area_m2,
+                mass_kg: c.mass_kg,
+            }
+            .half_cd_area_over_mass_m2_kg(),
             None => {
                 let n = self.deputies.len() as f64;
                 (0..self.deputies.len())
@@ -216,7 +223,10 @@ impl Scenario {
         if settings.method == Method::Rk4 && settings.fixed_step_s > settings.h_max_s {
             return Err(ScenarioError::new(
                 "integrator.step_s",
-                format!("{} s exceeds integrator.h_max_s ({} s)", settings.fixed_step_s, settings.h_max_s),
+                format!(
+                    "{} s exceeds integrator.h_max_s ({} s)",
+                    settings.fixed_step_s, settings.h_max_s
+                ),
             ));
         }
         let times = sample_times(period_s, self.output.orbits, self.output.samples_per_orbit);

@@ -33,7 +33,10 @@ fn the_contract_example_parses_and_prepares() {
     assert_eq!(p.times.len(), 601);
     assert_eq!(p.times[0], 0.0);
     assert!((p.times[600] - 10.0 * p.period_s).abs() < 1e-9);
-    assert_eq!(p.problem.deputies0, vec![[100.0, -250.0, 40.0, 0.0, -0.22, 0.0]]);
+    assert_eq!(
+        p.problem.deputies0,
+        vec![[100.0, -250.0, 40.0, 0.0, -0.22, 0.0]]
+    );
     assert!((p.problem.chief0[0] - (R_EARTH_M + 500e3)).abs() < 1e-6);
 }
 
