@@ -13,14 +13,20 @@
 //! - [`frames`]: classical elements, ECI, hybrid elements and LVLH conversions;
 //! - [`atmosphere`]: density models;
 //! - [`dynamics`]: the equations of motion (chief, relative, HCW, inertial truth);
+//! - [`guidance`]: the burn laws of Morgan et al. Sections III-IV;
 //! - [`integrate`]: the Runge-Kutta integrators;
+//! - [`deploy`]: seeded deployments and the spacing condition (Eq. 42);
+//! - [`metrics`]: drift, collision fraction, closest approach (Section II);
 //! - [`propagation`]: the chief ephemeris and the parallel swarm propagator;
 //! - [`scenario`]: scenario files (TOML) and their validation.
 
 pub mod atmosphere;
 pub mod constants;
+pub mod deploy;
 pub mod dynamics;
 pub mod frames;
+pub mod guidance;
 pub mod integrate;
+pub mod metrics;
 pub mod propagation;
 pub mod scenario;

@@ -1,0 +1,188 @@
+//! The equations of the guidance laws.
+
+use super::GuidanceLaw;
+use crate::dynamics::{ChiefFrame, GravityField};
+use nalgebra::{Matrix3, Vector3};
+
+/// The velocity change of a burn [m/s], in both conventions: the Euclidean norm, and the sum of
+/// the absolute LVLH components (the convention that reproduces the paper's 0.9 / 1.1 /
+/// 1.55 m/s).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DeltaV {
+    /// The change of the LVLH velocity `[dx', dy', dz']` [m/s] (equal to the inertial change of
+    /// an impulsive burn).
+    pub vector_m_s: [f64; 3],
+    /// `|dv|` [m/s].
+    pub euclidean_m_s: f64,
+    /// `|dx'| + |dy'| + |dz'|` [m/s].
+    pub sum_abs_m_s: f64,
+}
+
+impl DeltaV {
+    /// The burn from `before` to `after` [m/s].
+    pub fn between(before: &[f64; 3], after: &[f64; 3]) -> Self {
+        let d = [
+            after[0] - before[0],
+            after[1] - before[1],
+            after[2] - before[2],
+        ];
+        DeltaV {
+            vector_m_s: d,
+            euclidean_m_s: (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt(),
+            sum_abs_m_s: d[0].abs() + d[1].abs() + d[2].abs(),
+        }
+    }
+}
+
+/// The frame aligned with the J2 gravity gradient (Morgan Eqs. 24-28).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GradientFrame {
+    /// grad U_J2 in LVLH [m/s^2] (Eq. 24).
+    pub grad_m_s2: [f64; 3],
+    /// alpha: rotation about z from LVLH to the intermediate frame [rad] (Eq. 25).
+    pub alpha_rad: f64,
+    /// beta: rotation about y' to the gradient-aligned frame [rad] (Eq. 26).
+    pub beta_rad: f64,
+    /// omega_z'' = sqrt(|grad U_J2| / r) [rad/s] (Eq. 28).
+    pub omega_z2_rad_s: f64,
+}
+
+/// The gradient frame of the chief (Eqs. 24-28).
+pub fn gradient_frame(field: &GravityField, f: &ChiefFrame) -> GradientFrame {
+    let r = f.x[0];
+    let (si, ci, st, ct) = (f.sin_i, f.cos_i, f.sin_th, f.cos_th);
+    let k_r4 = field.k_j2 / (r * r * r * r);
+    let g = [
+        field.mu / (r * r) + k_r4 * (1.0 - 3.0 * si * si * st * st),
+        k_r4 * si * si * 2.0 * st * ct,
+        k_r4 * 2.0 * si * ci * st,
+    ];
+    let norm = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
+    GradientFrame {
+        grad_m_s2: g,
+        alpha_rad: (g[1] / g[0]).atan(),
+        beta_rad: (g[2] / (g[0] * g[0] + g[1] * g[1]).sqrt()).atan(),
+        omega_z2_rad_s: (norm / r).sqrt(),
+    }
+}
+
+/// The rotation LVLH -> gradient frame `R = R_beta R_alpha` (Eqs. 29-30).
+fn gradient_rotation(gf: &GradientFrame) -> Matrix3<f64> {
+    let (sa, ca) = gf.alpha_rad.sin_cos();
+    let (sb, cb) = gf.beta_rad.sin_cos();
+    let r_alpha = Matrix3::new(ca, sa, 0.0, -sa, ca, 0.0, 0.0, 0.0, 1.0);
+    let r_beta = Matrix3::new(cb, 0.0, sb, 0.0, 1.0, 0.0, -sb, 0.0, cb);
+    r_beta * r_alpha
+}
+
+/// The matrix of Eq. 22 for rate `w` and `tan(theta_0)`: `l' = M l`.
+fn concentric_crosstrack_matrix(w: f64, tan_th: f64) -> Matrix3<f64> {
+    Matrix3::new(0.0, 0.5 * w, 0.0, -2.0 * w, 0.0, 0.0, 0.0, 0.0, -w * tan_th)
+}
+
+/// The linear (HCW-type) relative velocity of a law at LVLH position `p` [m] -> [m/s]: Eq. 5,
+/// 14, 22 or 34 itself, or the linear part of an energy law (Eqs. 13, 17, 41). `None` gives
+/// zero.
+pub fn linear_velocity(
+    law: GuidanceLaw,
+    field: &GravityField,
+    f: &ChiefFrame,
+    p: &[f64; 3],
+) -> [f64; 3] {
+    let r = f.x[0];
+    let n = (field.mu / (r * r * r)).sqrt();
+    let [x, y, z] = *p;
+    match law {
+        GuidanceLaw::None => [0.0; 3],
+        GuidanceLaw::HcwPeriodMatching | GuidanceLaw::EnergyPeriodMatching => {
+            [0.0, -2.0 * n * x, 0.0]
+        }
+        GuidanceLaw::HcwConcentricPro | GuidanceLaw::EnergyConcentricPro => {
+            [0.5 * n * y, -2.0 * n * x, 0.0]
+        }
+        GuidanceLaw::HcwConcentricProCrosstrack => {
+            let tan_th = f.sin_th / f.cos_th;
+            [0.5 * n * y, -2.0 * n * x, -n * z * tan_th]
+        }
+        GuidanceLaw::J2GradientConcentricPro | GuidanceLaw::J2EnergyMatching => {
+            let gf = gradient_frame(field, f);
+            let rot = gradient_rotation(&gf);
+            let m = concentric_crosstrack_matrix(gf.omega_z2_rad_s, f.sin_th / f.cos_th);
+            // Eq. 33 applied to Eq. 32: l' = R^T M R l (Eq. 34).
+            let v = rot.transpose() * m * rot * Vector3::new(x, y, z);
+            [v.x, v.y, v.z]
+        }
+    }
+}
+
+/// The energy law's inertial-velocity scaling (Eqs. 9-12, 15, 35-40): the linear relative
+/// velocity `v_lin` becomes the inertial velocity `V_L = V + v_lin + w x l`, is scaled to the
+/// speed `|V_r|` that gives the deputy the chief's energy `|V|^2/2 + U(r)` in `energy_field`,
+/// and is turned back into a relative velocity. Returns `None` if no real speed matches (the
+/// deputy sits above the chief's energy, impossible for realistic swarms).
+fn energy_matched(
+    energy_field: &GravityField,
+    f: &ChiefFrame,
+    p: &[f64; 3],
+    v_lin: [f64; 3],
+) -> Option<[f64; 3]> {
+    let [r, vx, h, ..] = f.x;
+    let [x, y, z] = *p;
+    let (wx, wz) = (f.omega_x, f.omega_z);
+    let v_chief = [vx, h / r, 0.0];
+    // w x l with w = (wx, 0, wz) (Eq. 7).
+    let wl = [-wz * y, wz * x - wx * z, wx * y];
+    let v_lin_inertial = [
+        v_chief[0] + v_lin[0] + wl[0],
+        v_chief[1] + v_lin[1] + wl[1],
+        v_chief[2] + v_lin[2] + wl[2],
+    ];
+    let u_chief = energy_field.potential(r, r * f.z_hat[0]);
+    let rx = r + x;
+    let rj = (rx * rx + y * y + z * z).sqrt();
+    let zj = rx * f.z_hat[0] + y * f.z_hat[1] + z * f.z_hat[2];
+    let u_deputy = energy_field.potential(rj, zj);
+    let v2 = v_chief[0] * v_chief[0] + v_chief[1] * v_chief[1];
+    let vr2 = v2 + 2.0 * (u_chief - u_deputy);
+    // NaN or non-positive: no real matching speed.
+    if vr2.is_nan() || vr2 <= 0.0 {
+        return None;
+    }
+    let vl =
+        (v_lin_inertial[0].powi(2) + v_lin_inertial[1].powi(2) + v_lin_inertial[2].powi(2)).sqrt();
+    let ratio = vr2.sqrt() / vl;
+    Some([
+        ratio * v_lin_inertial[0] - v_chief[0] - wl[0],
+        ratio * v_lin_inertial[1] - v_chief[1] - wl[1],
+        ratio * v_lin_inertial[2] - v_chief[2] - wl[2],
+    ])
+}
+
+/// The deputy's LVLH velocity right after the burn of `law` [m/s], at LVLH position `p` [m]
+/// with velocity `v_before` [m/s], for a chief in frame state `f` and the model's gravity
+/// `field` (the J2 energy of Eq. 41 uses `field`; Eqs. 13 and 17 use its point mass only).
+/// Returns `None` when an energy law has no real solution.
+pub fn burn_velocity(
+    law: GuidanceLaw,
+    field: &GravityField,
+    f: &ChiefFrame,
+    p: &[f64; 3],
+    v_before: &[f64; 3],
+) -> Option<[f64; 3]> {
+    let v_lin = linear_velocity(law, field, f, p);
+    match law {
+        GuidanceLaw::None => Some(*v_before),
+        GuidanceLaw::HcwPeriodMatching
+        | GuidanceLaw::HcwConcentricPro
+        | GuidanceLaw::HcwConcentricProCrosstrack
+        | GuidanceLaw::J2GradientConcentricPro => Some(v_lin),
+        GuidanceLaw::EnergyPeriodMatching | GuidanceLaw::EnergyConcentricPro => {
+            let kepler = GravityField {
+                mu: field.mu,
+                k_j2: 0.0,
+            };
+            energy_matched(&kepler, f, p, v_lin)
+        }
+        GuidanceLaw::J2EnergyMatching => energy_matched(field, f, p, v_lin),
+    }
+}

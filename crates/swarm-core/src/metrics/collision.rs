@@ -1,0 +1,534 @@
+//! Collision fraction (Morgan et al., Section II, Eqs. 2-3), minimum pairwise distance and
+//! first-collision times, accumulated window by window as samples stream.
+//!
+//! - **Sampled** (the paper's definition): at every output sample, every pair closer than X is
+//!   found with a spatial grid ([`super::grid`]); a deputy counts as collided from the first
+//!   sample at which it is within X of any other.
+//! - **Continuous**: between consecutive samples each deputy follows the cubic Hermite
+//!   interpolant of its sampled positions and velocities, and every pair whose interpolants come
+//!   within X is found: candidate pairs from a grid over the chord midpoints inflated by each
+//!   deputy's motion bound, an exact exclusion test on the pair's relative motion, then the
+//!   minimum of the pair's distance on the interpolants. With 60 samples per orbit the Hermite
+//!   interpolant of LEO relative motion is accurate to about `(n dt)^4 / 384 |l|`, 3e-4 m for
+//!   |l| = 1 km, far below X = 1 m; a sampled check misses passes that fall between samples.
+//!
+//! Work is parallel over samples (and intervals) with rayon; results are merged in time order,
+//! so they do not depend on the thread count.
+
+use super::grid::{min_pair_distance, Grid};
+use crate::propagation::SampleWindow;
+use rayon::prelude::*;
+
+/// Which collision check decides the collision fraction.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum CollisionCheck {
+    /// At the output samples only (the paper's definition).
+    #[default]
+    Sampled,
+    /// Continuously between samples, on the interpolated motion.
+    Continuous,
+}
+
+/// One point of the collision-fraction curve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CfPoint {
+    /// Sample time [s].
+    pub t_s: f64,
+    /// Sampled CF at this time [0..1].
+    pub sampled: f64,
+    /// Continuous CF at this time [0..1], if computed.
+    pub continuous: Option<f64>,
+}
+
+/// The closest approach seen: distance [m], time [s] and the pair.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Closest {
+    /// Distance [m].
+    pub distance_m: f64,
+    /// Time [s].
+    pub t_s: f64,
+    /// The pair (i < j).
+    pub pair: (usize, usize),
+}
+
+impl Closest {
+    fn better(self, other: Option<Closest>) -> Closest {
+        match other {
+            Some(o) if (o.distance_m, o.t_s, o.pair) < (self.distance_m, self.t_s, self.pair) => o,
+            _ => self,
+        }
+    }
+}
+
+/// Streaming collision metrics for `n` deputies.
+#[derive(Clone, Debug)]
+pub struct CollisionAccumulator {
+    x_m: f64,
+    continuous: bool,
+    n: usize,
+    first_sampled_s: Vec<f64>,
+    first_continuous_s: Vec<f64>,
+    collided_sampled: usize,
+    collided_continuous: usize,
+    curve: Vec<CfPoint>,
+    closest_sampled: Option<Closest>,
+    closest_continuous: Option<Closest>,
+    previous: Option<(f64, Vec<[f64; 6]>)>,
+}
+
+/// Per-sample result of the sampled check.
+struct SampleResult {
+    collided: Vec<usize>,
+    closest: Option<Closest>,
+}
+
+/// Per-interval result of the continuous check.
+struct IntervalResult {
+    /// (deputy, time of closest approach) for every deputy in a pair closer than X.
+    collided: Vec<(usize, f64)>,
+    closest: Option<Closest>,
+}
+
+impl CollisionAccumulator {
+    /// Collision distance `x_m` (the paper's X, 1 m), `n` deputies, and whether to run the
+    /// continuous check too.
+    pub fn new(x_m: f64, n: usize, continuous: bool) -> Self {
+        CollisionAccumulator {
+            x_m,
+            continuous,
+            n,
+            first_sampled_s: vec![f64::INFINITY; n],
+            first_continuous_s: vec![f64::INFINITY; n],
+            collided_sampled: 0,
+            collided_continuous: 0,
+            curve: Vec::new(),
+            closest_sampled: None,
+            closest_continuous: None,
+            previous: None,
+        }
+    }
+
+    /// The CF curve, one point per sample.
+    pub fn curve(&self) -> &[CfPoint] {
+        &self.curve
+    }
+
+    /// Final CF of `check` [0..1].
+    pub fn final_fraction(&self, check: CollisionCheck) -> f64 {
+        let c = match check {
+            CollisionCheck::Sampled => self.collided_sampled,
+            CollisionCheck::Continuous => self.collided_continuous,
+        };
+        c as f64 / self.n.max(1) as f64
+    }
+
+    /// First-collision time of every deputy [s] (infinity: never) under `check`.
+    pub fn first_collision_s(&self, check: CollisionCheck) -> &[f64] {
+        match check {
+            CollisionCheck::Sampled => &self.first_sampled_s,
+            CollisionCheck::Continuous => &self.first_continuous_s,
+        }
+    }
+
+    /// Closest approach at the samples.
+    pub fn closest_sampled(&self) -> Option<Closest> {
+        self.closest_sampled
+    }
+
+    /// Closest approach between samples (continuous check only).
+    pub fn closest_continuous(&self) -> Option<Closest> {
+        self.closest_continuous
+    }
+
+    /// Whether the continuous check runs.
+    pub fn is_continuous(&self) -> bool {
+        self.continuous
+    }
+
+    /// Consumes one window of samples.
+    pub fn on_window(&mut self, w: &SampleWindow<'_>) {
+        let n = w.n_deputies();
+        let states: Vec<Vec<[f64; 6]>> = (0..w.len())
+            .into_par_iter()
+            .map(|k| {
+                (0..n)
+                    .map(|j| {
+                        let s = w.deputy(k, j);
+                        [s[0], s[1], s[2], s[3], s[4], s[5]]
+                    })
+                    .collect()
+            })
+            .collect();
+        let positions: Vec<Vec<[f64; 3]>> = states
+            .par_iter()
+            .map(|s| s.iter().map(|v| [v[0], v[1], v[2]]).collect())
+            .collect();
+
+        // The search radius for the closest approach: the closest seen so far (exact for the
+        // first sample of the run).
+        if self.closest_sampled.is_none() {
+            if let Some((d, i, j)) = min_pair_distance(&positions[0]) {
+                self.closest_sampled = Some(Closest {
+                    distance_m: d,
+                    t_s: w.t_s[0],
+                    pair: (i, j),
+                });
+            }
+        }
+        let bound = self.closest_sampled.map_or(f64::INFINITY, |c| c.distance_m);
+        let x = self.x_m;
+        let sampled: Vec<SampleResult> = positions
+            .par_iter()
+            .zip(w.t_s.par_iter())
+            .map(|(p, &t)| sampled_check(p, t, x, bound))
+            .collect();
+
+        let intervals: Vec<Option<IntervalResult>> = if self.continuous {
+            (0..w.len())
+                .into_par_iter()
+                .map(|k| {
+                    let (t0, s0) = if k == 0 {
+                        match &self.previous {
+                            Some((t, s)) => (*t, s.as_slice()),
+                            None => return None,
+                        }
+                    } else {
+                        (w.t_s[k - 1], states[k - 1].as_slice())
+                    };
+                    Some(continuous_check(s0, &states[k], t0, w.t_s[k], x))
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+
+        // Merge in time order.
+        for k in 0..w.len() {
+            let t = w.t_s[k];
+            let r = &sampled[k];
+            for &j in &r.collided {
+                if self.first_sampled_s[j].is_infinite() {
+                    self.first_sampled_s[j] = t;
+                    self.collided_sampled += 1;
+                }
+            }
+            if let Some(c) = r.closest {
+                self.closest_sampled = Some(match self.closest_sampled {
+                    Some(old) => old.better(Some(c)),
+                    None => c,
+                });
+            }
+            let continuous = if self.continuous {
+                // The samples themselves are part of the continuous check.
+                for &j in &r.collided {
+                    if self.first_continuous_s[j].is_infinite() {
+                        self.first_continuous_s[j] = t;
+                        self.collided_continuous += 1;
+                    }
+                }
+                if let Some(Some(iv)) = intervals.get(k) {
+                    for &(j, tc) in &iv.collided {
+                        if tc < self.first_continuous_s[j] {
+                            if self.first_continuous_s[j].is_infinite() {
+                                self.collided_continuous += 1;
+                            }
+                            self.first_continuous_s[j] = tc;
+                        }
+                    }
+                    if let Some(c) = iv.closest {
+                        self.closest_continuous = Some(c.better(self.closest_continuous));
+                    }
+                }
+                if let Some(c) = r.closest {
+                    self.closest_continuous = Some(c.better(self.closest_continuous));
+                }
+                Some(self.collided_continuous as f64 / self.n as f64)
+            } else {
+                None
+            };
+            self.curve.push(CfPoint {
+                t_s: t,
+                sampled: self.collided_sampled as f64 / self.n as f64,
+                continuous,
+            });
+        }
+        if self.continuous {
+            if let Some(last) = states.into_iter().last() {
+                self.previous = Some((w.t_s[w.len() - 1], last));
+            }
+        }
+    }
+}
+
+/// Pairs within X at one sample, and the closest pair below `bound`.
+fn sampled_check(p: &[[f64; 3]], t: f64, x: f64, bound: f64) -> SampleResult {
+    let cell = x.max(if bound.is_finite() { bound } else { x });
+    let grid = Grid::new(p, cell, 3);
+    let mut collided = Vec::new();
+    let mut best: Option<(f64, usize, usize)> = None;
+    let x2 = x * x;
+    grid.for_each_pair_within(p, cell, |i, j, d2| {
+        if d2 <= x2 {
+            collided.push(i);
+            collided.push(j);
+        }
+        if best.is_none_or(|b| (d2, i, j) < b) {
+            best = Some((d2, i, j));
+        }
+    });
+    collided.sort_unstable();
+    collided.dedup();
+    SampleResult {
+        collided,
+        closest: best.map(|(d2, i, j)| Closest {
+            distance_m: d2.sqrt(),
+            t_s: t,
+            pair: (i, j),
+        }),
+    }
+}
+
+/// Cubic Hermite value at fraction `s` of an interval of length `dt` from positions `p0, p1`
+/// and velocities `v0, v1`.
+#[inline]
+fn hermite(p0: [f64; 3], p1: [f64; 3], v0: [f64; 3], v1: [f64; 3], dt: f64, s: f64) -> [f64; 3] {
+    let (s2, s3) = (s * s, s * s * s);
+    let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
+    let h10 = s3 - 2.0 * s2 + s;
+    let h01 = -2.0 * s3 + 3.0 * s2;
+    let h11 = s3 - s2;
+    let mut out = [0.0; 3];
+    for d in 0..3 {
+        out[d] = h00 * p0[d] + h10 * dt * v0[d] + h01 * p1[d] + h11 * dt * v1[d];
+    }
+    out
+}
+
+fn norm(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+fn sub(a: &[f64], b: &[f64]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+/// Bound on the distance of a Hermite curve from its chord midpoint: `|h01 - 1/2| <= 1/2` and
+/// `|h10|, |h11| <= 4/27` on [0, 1].
+#[inline]
+fn motion_bound(dp: [f64; 3], v0: [f64; 3], v1: [f64; 3], dt: f64) -> f64 {
+    0.5 * norm(dp) + 4.0 / 27.0 * dt * (norm(v0) + norm(v1))
+}
+
+/// Closest approach of the relative Hermite curve of a pair: (distance [m], fraction of the
+/// interval). Samples 17 points, then refines the best bracket by golden section.
+fn closest_approach(d0: [f64; 3], d1: [f64; 3], w0: [f64; 3], w1: [f64; 3], dt: f64) -> (f64, f64) {
+    let f = |s: f64| norm(hermite(d0, d1, w0, w1, dt, s));
+    const N: usize = 16;
+    let (mut best_s, mut best) = (0.0, f(0.0));
+    for k in 1..=N {
+        let s = k as f64 / N as f64;
+        let v = f(s);
+        if v < best {
+            best = v;
+            best_s = s;
+        }
+    }
+    let (mut a, mut b) = (
+        (best_s - 1.0 / N as f64).max(0.0),
+        (best_s + 1.0 / N as f64).min(1.0),
+    );
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+    let (mut fc, mut fd) = (f(c), f(d));
+    for _ in 0..40 {
+        if fc < fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - g * (b - a);
+            fc = f(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + g * (b - a);
+            fd = f(d);
+        }
+    }
+    let (s, v) = if fc < fd { (c, fc) } else { (d, fd) };
+    if v < best {
+        (v, s)
+    } else {
+        (best, best_s)
+    }
+}
+
+/// Every pair whose interpolated motion over `[t0, t1]` comes within `x`.
+fn continuous_check(s0: &[[f64; 6]], s1: &[[f64; 6]], t0: f64, t1: f64, x: f64) -> IntervalResult {
+    let n = s0.len();
+    let dt = t1 - t0;
+    let mids: Vec<[f64; 3]> = (0..n)
+        .map(|j| {
+            [
+                0.5 * (s0[j][0] + s1[j][0]),
+                0.5 * (s0[j][1] + s1[j][1]),
+                0.5 * (s0[j][2] + s1[j][2]),
+            ]
+        })
+        .collect();
+    let bounds: Vec<f64> = (0..n)
+        .map(|j| {
+            motion_bound(
+                sub(&s1[j][..3], &s0[j][..3]),
+                [s0[j][3], s0[j][4], s0[j][5]],
+                [s1[j][3], s1[j][4], s1[j][5]],
+                dt,
+            )
+        })
+        .collect();
+    // Grid cell from the 95th percentile of the motion bounds; faster movers are checked
+    // against everyone directly.
+    let mut sorted = bounds.clone();
+    sorted.sort_unstable_by(f64::total_cmp);
+    let cap = sorted[(0.95 * (n - 1) as f64) as usize];
+    let cell = x + 2.0 * cap;
+    let mut collided = Vec::new();
+    let mut closest: Option<Closest> = None;
+    let mut test_pair = |i: usize, j: usize| {
+        let (i, j) = (i.min(j), i.max(j));
+        let d0 = sub(&s0[i][..3], &s0[j][..3]);
+        let d1 = sub(&s1[i][..3], &s1[j][..3]);
+        let w0 = sub(&s0[i][3..], &s0[j][3..]);
+        let w1 = sub(&s1[i][3..], &s1[j][3..]);
+        let mid = [
+            0.5 * (d0[0] + d1[0]),
+            0.5 * (d0[1] + d1[1]),
+            0.5 * (d0[2] + d1[2]),
+        ];
+        // Exact exclusion on the relative curve.
+        if norm(mid) - motion_bound(sub(&d1, &d0), w0, w1, dt) > x {
+            return;
+        }
+        let (dist, s) = closest_approach(d0, d1, w0, w1, dt);
+        let t = t0 + s * dt;
+        if dist <= x {
+            collided.push((i, t));
+            collided.push((j, t));
+        }
+        let c = Closest {
+            distance_m: dist,
+            t_s: t,
+            pair: (i, j),
+        };
+        closest = Some(c.better(closest));
+    };
+    let grid = Grid::new(&mids, cell, 3);
+    grid.for_each_pair_within(&mids, cell, |i, j, d2| {
+        if bounds[i] <= cap && bounds[j] <= cap && d2.sqrt() <= x + bounds[i] + bounds[j] {
+            test_pair(i, j);
+        }
+    });
+    for i in 0..n {
+        if bounds[i] > cap {
+            for j in 0..n {
+                // Pairs of two fast movers are tested once (from the lower index).
+                if j != i && (bounds[j] <= cap || j > i) {
+                    let d = norm(sub(&mids[i], &mids[j]));
+                    if d <= x + bounds[i] + bounds[j] {
+                        test_pair(i, j);
+                    }
+                }
+            }
+        }
+    }
+    collided.sort_unstable_by(|a, b| {
+        (a.0, a.1)
+            .partial_cmp(&(b.0, b.1))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    // Keep the earliest time per deputy.
+    collided.dedup_by_key(|c| c.0);
+    IntervalResult { collided, closest }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::propagation::SampleWindow;
+
+    /// Two deputies on straight lines that cross at 0.5 m separation halfway between samples
+    /// 100 s apart, 50 m apart at both samples: the sampled check misses the pass, the
+    /// continuous one finds it at the right time with the right distance.
+    #[test]
+    fn continuous_check_finds_a_pass_between_samples() {
+        let v = 1.0; // m/s
+        let state = |t: f64| {
+            [
+                [-50.0 + v * t, 0.0, 0.25, v, 0.0, 0.0],
+                [50.0 - v * t, 0.0, -0.25, -v, 0.0, 0.0],
+            ]
+        };
+        let times = [0.0, 100.0];
+        let s: Vec<[f64; 6]> = times.iter().flat_map(|&t| state(t)).collect();
+        let flat: Vec<f64> = s.iter().flatten().copied().collect();
+        let chief = [[0.0; 6]; 2];
+        let w = SampleWindow::new(0, &times, &chief, &flat, 2, 2);
+        let mut acc = CollisionAccumulator::new(1.0, 2, true);
+        acc.on_window(&w);
+        assert_eq!(acc.final_fraction(CollisionCheck::Sampled), 0.0);
+        assert_eq!(acc.final_fraction(CollisionCheck::Continuous), 1.0);
+        let c = acc.closest_continuous().unwrap();
+        assert!((c.distance_m - 0.5).abs() < 1e-9, "{c:?}");
+        assert!((c.t_s - 50.0).abs() < 1e-6, "{c:?}");
+        assert_eq!(
+            acc.first_collision_s(CollisionCheck::Continuous),
+            &[c.t_s, c.t_s]
+        );
+        let at_samples = (100.0f64 * 100.0 + 0.25).sqrt();
+        assert!((acc.closest_sampled().unwrap().distance_m - at_samples).abs() < 1e-9);
+    }
+
+    /// Sampled CF equals a brute-force count on random clouds.
+    #[test]
+    fn sampled_fraction_equals_brute_force() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let n = 400;
+        let samples = 5;
+        let times: Vec<f64> = (0..samples).map(|k| k as f64).collect();
+        let mut flat = Vec::new();
+        for _ in 0..samples {
+            for _ in 0..n {
+                let p: [f64; 3] = [
+                    rng.gen_range(-20.0..20.0),
+                    rng.gen_range(-20.0..20.0),
+                    rng.gen_range(-20.0..20.0),
+                ];
+                flat.extend_from_slice(&[p[0], p[1], p[2], 0.0, 0.0, 0.0]);
+            }
+        }
+        let chief = vec![[0.0; 6]; samples];
+        let w = SampleWindow::new(0, &times, &chief, &flat, 64, n);
+        let mut acc = CollisionAccumulator::new(1.0, n, false);
+        acc.on_window(&w);
+        let mut collided = vec![false; n];
+        let mut best = f64::INFINITY;
+        for k in 0..samples {
+            for i in 0..n {
+                for j in i + 1..n {
+                    let (a, b) = (w.deputy(k, i), w.deputy(k, j));
+                    let d = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2))
+                        .sqrt();
+                    best = best.min(d);
+                    if d <= 1.0 {
+                        collided[i] = true;
+                        collided[j] = true;
+                    }
+                }
+            }
+            let expected = collided.iter().filter(|c| **c).count() as f64 / n as f64;
+            assert_eq!(acc.curve()[k].sampled, expected, "sample {k}");
+        }
+        assert_eq!(acc.closest_sampled().unwrap().distance_m, best);
+    }
+}

@@ -1,0 +1,92 @@
+//! Drift of each deputy (Morgan et al., Section II, Fig. 2, Eq. 1), accumulated as samples
+//! stream.
+//!
+//! `D_j` is the maximum along-track position over the whole run minus the maximum during the
+//! first orbit (`t <= T`). Two conventions for "maximum along-track position": of `|y|` (the
+//! one that reproduces the paper's numbers) and of signed `y`.
+
+/// Which along-track maximum the drift uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum DriftConvention {
+    /// `max |y|` (the default: it reproduces the paper's drift values).
+    #[default]
+    AbsoluteY,
+    /// `max y`.
+    SignedY,
+}
+
+/// Streaming drift accumulator for `n` deputies.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DriftAccumulator {
+    first_orbit_end_s: f64,
+    max_abs_first: Vec<f64>,
+    max_abs_all: Vec<f64>,
+    max_first: Vec<f64>,
+    max_all: Vec<f64>,
+}
+
+impl DriftAccumulator {
+    /// For `n` deputies and a first orbit ending at `period_s`.
+    pub fn new(n: usize, period_s: f64) -> Self {
+        DriftAccumulator {
+            first_orbit_end_s: period_s,
+            max_abs_first: vec![f64::NEG_INFINITY; n],
+            max_abs_all: vec![f64::NEG_INFINITY; n],
+            max_first: vec![f64::NEG_INFINITY; n],
+            max_all: vec![f64::NEG_INFINITY; n],
+        }
+    }
+
+    /// Adds the along-track position `y_m` of deputy `j` at time `t_s`.
+    #[inline]
+    pub fn add(&mut self, t_s: f64, j: usize, y_m: f64) {
+        let a = y_m.abs();
+        self.max_abs_all[j] = self.max_abs_all[j].max(a);
+        self.max_all[j] = self.max_all[j].max(y_m);
+        if t_s <= self.first_orbit_end_s {
+            self.max_abs_first[j] = self.max_abs_first[j].max(a);
+            self.max_first[j] = self.max_first[j].max(y_m);
+        }
+    }
+
+    /// `D_j` of every deputy [m] in `convention`.
+    pub fn drifts_m(&self, convention: DriftConvention) -> Vec<f64> {
+        let (all, first) = match convention {
+            DriftConvention::AbsoluteY => (&self.max_abs_all, &self.max_abs_first),
+            DriftConvention::SignedY => (&self.max_all, &self.max_first),
+        };
+        all.iter().zip(first).map(|(a, f)| a - f).collect()
+    }
+
+    /// The mean drift `D-bar` (Eq. 1) [m].
+    pub fn mean_drift_m(&self, convention: DriftConvention) -> f64 {
+        let d = self.drifts_m(convention);
+        d.iter().sum::<f64>() / d.len().max(1) as f64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn drift_of_a_growing_oscillation() {
+        // y = -(100 + 2 t/T) cos(2 pi t/T): |y| grows by 2 m per orbit, max y by as much.
+        let period = 100.0;
+        let mut acc = DriftAccumulator::new(1, period);
+        let orbits = 10.0;
+        let samples = 6000;
+        for k in 0..=samples {
+            let t = orbits * period * k as f64 / samples as f64;
+            let y = -(100.0 + 2.0 * t / period) * (std::f64::consts::TAU * t / period).cos();
+            acc.add(t, 0, y);
+        }
+        let d_abs = acc.drifts_m(DriftConvention::AbsoluteY)[0];
+        let d_signed = acc.drifts_m(DriftConvention::SignedY)[0];
+        // |y| peaks at t = T (102) in the first orbit and at t = 10 T (120) overall.
+        assert!((d_abs - 18.0).abs() < 1e-9, "{d_abs}");
+        // y peaks at t = T/2 (101) and at t = 9.5 T (119).
+        assert!((d_signed - 18.0).abs() < 1e-2, "{d_signed}");
+        assert_eq!(acc.mean_drift_m(DriftConvention::AbsoluteY), d_abs);
+    }
+}

@@ -1,0 +1,12 @@
+//! Swarm metrics of Morgan et al., Section II, computed while the samples stream:
+//! - [`drift`]: each deputy's drift `D_j` and the mean drift (Eq. 1);
+//! - [`collision`]: the collision fraction CF(t) (Eqs. 2-3), sampled and continuous, the
+//!   closest approach and first-collision times;
+//! - [`grid`]: the spatial hash grid behind every pair search.
+
+pub mod collision;
+pub mod drift;
+pub mod grid;
+
+pub use collision::{CfPoint, Closest, CollisionAccumulator, CollisionCheck};
+pub use drift::{DriftAccumulator, DriftConvention};
