@@ -18,6 +18,9 @@ pub enum Command {
     /// Propagate the deputies of a scenario and write their LVLH states and the chief's hybrid
     /// elements at every sample (states.csv, chief.csv, report.json).
     Propagate(PropagateArgs),
+    /// Deploy a swarm, apply the initial burn of a guidance law, propagate and measure drift
+    /// and collisions (summary.json, collision_fraction.csv, deputies.csv).
+    Run(RunArgs),
 }
 
 /// Arguments of `propagate`.
@@ -28,6 +31,23 @@ pub struct PropagateArgs {
     /// Output directory (created if missing).
     #[arg(long)]
     pub out: PathBuf,
+    /// Print nothing on success.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Arguments of `run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Scenario file (TOML) with [swarm], [guidance] and [metrics] tables.
+    pub scenario: PathBuf,
+    /// Output directory (created if missing).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Also write every sample (states.csv, in the format of `propagate`, with the rows at
+    /// t = 0 holding the state just after the burn) and the deployment (deployment.csv).
+    #[arg(long)]
+    pub keep_trajectories: bool,
     /// Print nothing on success.
     #[arg(long, short)]
     pub quiet: bool,

@@ -7,6 +7,7 @@ mod args;
 mod error;
 mod output;
 mod propagate;
+mod run;
 
 use clap::Parser;
 use error::CliError;
@@ -15,6 +16,7 @@ fn main() {
     let cli = args::Cli::parse();
     let result = match &cli.command {
         args::Command::Propagate(a) => propagate::run(a),
+        args::Command::Run(a) => run::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

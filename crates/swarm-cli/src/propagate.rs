@@ -34,9 +34,25 @@ pub fn prepare_out_dir(dir: &Path) -> Result<(), CliError> {
     })
 }
 
-struct CsvSink {
-    states: PendingFile,
-    chief: PendingFile,
+/// Streams samples to states.csv and chief.csv.
+pub struct CsvSink {
+    /// states.csv.
+    pub states: PendingFile,
+    /// chief.csv.
+    pub chief: PendingFile,
+}
+
+impl CsvSink {
+    /// Creates both files in `dir` with their headers.
+    pub fn create(dir: &Path) -> std::io::Result<Self> {
+        let mut s = CsvSink {
+            states: PendingFile::create(dir, "states.csv")?,
+            chief: PendingFile::create(dir, "chief.csv")?,
+        };
+        writeln!(s.states.w(), "{STATES_HEADER}")?;
+        writeln!(s.chief.w(), "{CHIEF_HEADER}")?;
+        Ok(s)
+    }
 }
 
 impl SampleSink for CsvSink {
@@ -62,12 +78,7 @@ pub fn run(args: &PropagateArgs) -> Result<(), CliError> {
     prepare_out_dir(&args.out)?;
     let io_err =
         |e: std::io::Error| CliError::Runtime(format!("writing {}: {e}", args.out.display()));
-    let mut sink = CsvSink {
-        states: PendingFile::create(&args.out, "states.csv").map_err(io_err)?,
-        chief: PendingFile::create(&args.out, "chief.csv").map_err(io_err)?,
-    };
-    writeln!(sink.states.w(), "{STATES_HEADER}").map_err(io_err)?;
-    writeln!(sink.chief.w(), "{CHIEF_HEADER}").map_err(io_err)?;
+    let mut sink = CsvSink::create(&args.out).map_err(io_err)?;
 
     let start = Instant::now();
     let p = &prepared;

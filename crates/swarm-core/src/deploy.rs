@@ -74,7 +74,8 @@ pub fn spacing_violations(
 /// violates Eq. 42.
 ///
 /// # Errors
-/// [`DeployError::Spacing`] if 1000 rounds do not suffice (the swarm is too dense for X).
+/// [`DeployError::Spacing`] if the violations stop decreasing (25 rounds without progress) or
+/// 1000 rounds do not suffice: the swarm is too dense for X.
 pub fn deploy(
     n: usize,
     sigma_m: f64,
@@ -86,13 +87,22 @@ pub fn deploy(
     let mut positions_m: Vec<[f64; 3]> = (0..n).map(|_| draw(&mut rng, sigma_m)).collect();
     let mut redrawn = 0;
     if spacing == Spacing::Eq42 {
+        // Give up after 1000 rounds, or after 25 rounds without fewer violations than before.
         const MAX_ROUNDS: usize = 1000;
+        const PATIENCE: usize = 25;
+        let (mut fewest, mut since_better) = (usize::MAX, 0);
         for round in 0.. {
             let violations = spacing_violations(&positions_m, collision_distance_m);
             if violations.is_empty() {
                 break;
             }
-            if round == MAX_ROUNDS {
+            if violations.len() < fewest {
+                fewest = violations.len();
+                since_better = 0;
+            } else {
+                since_better += 1;
+            }
+            if round == MAX_ROUNDS || since_better == PATIENCE {
                 return Err(DeployError::Spacing {
                     rounds: round,
                     violations: violations.len(),
@@ -121,8 +131,11 @@ mod tests {
     /// The first draws of seed 1, pinned: a change here changes every published swarm.
     #[test]
     fn the_generator_is_pinned() {
-        let p = gaussian_positions(2, 500.0, 1);
-        let expected = p.clone();
+        let expected = vec![
+            [161.5499379704316, -364.5522218392334, 95.51824097205214],
+            [-87.88371630269162, 1654.2275678914573, -333.7927031905767],
+        ];
+        assert_eq!(gaussian_positions(2, 500.0, 1), expected);
         // Same seed, same numbers, whatever else happened before.
         assert_eq!(gaussian_positions(2, 500.0, 1), expected);
         assert_ne!(gaussian_positions(2, 500.0, 2), expected);

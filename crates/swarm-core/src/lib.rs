@@ -10,6 +10,7 @@
 //!
 //! Layout:
 //! - [`constants`]: Earth constants with sources;
+//! - [`experiment`]: the swarm experiment end to end (deploy, burn, propagate, measure);
 //! - [`frames`]: classical elements, ECI, hybrid elements and LVLH conversions;
 //! - [`atmosphere`]: density models;
 //! - [`dynamics`]: the equations of motion (chief, relative, HCW, inertial truth);
@@ -24,6 +25,7 @@ pub mod atmosphere;
 pub mod constants;
 pub mod deploy;
 pub mod dynamics;
+pub mod experiment;
 pub mod frames;
 pub mod guidance;
 pub mod integrate;

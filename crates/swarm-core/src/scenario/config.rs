@@ -30,9 +30,182 @@ pub struct Scenario {
     /// `[drag]`: drag properties and atmosphere (used by `model = "j2_drag"`).
     #[serde(default)]
     pub drag: Option<DragConfig>,
-    /// `[[deputy]]`: the deputies' initial LVLH states.
+    /// `[[deputy]]`: the deputies' initial LVLH states (`propagate`).
     #[serde(default, rename = "deputy")]
     pub deputies: Vec<DeputyConfig>,
+    /// `[swarm]`: a deployed swarm (`run`).
+    #[serde(default)]
+    pub swarm: Option<SwarmConfig>,
+    /// `[guidance]`: the initial burn (`run`).
+    #[serde(default)]
+    pub guidance: Option<GuidanceConfig>,
+    /// `[metrics]`: collision distance and conventions (`run`).
+    #[serde(default)]
+    pub metrics: Option<MetricsConfig>,
+}
+
+/// Deployment spacing names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SpacingName {
+    /// Independent N(0, sigma) draws.
+    #[default]
+    Random,
+    /// Redraw deputies that violate Eq. 42.
+    Eq42,
+}
+
+/// `[swarm]`: `deputies` positions drawn N(0, `sigma_m`) per LVLH axis with `seed`, zero
+/// relative velocity before the burn (Morgan et al., Section II).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SwarmConfig {
+    /// Number of deputies (default 500).
+    #[serde(default = "default_deputies")]
+    pub deputies: usize,
+    /// Standard deviation of the deployment per axis [m] (default 500).
+    #[serde(default = "default_sigma")]
+    pub sigma_m: f64,
+    /// Seed of the generator (default 1).
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// `random` (default) or `eq42`.
+    #[serde(default)]
+    pub spacing: SpacingName,
+}
+
+fn default_deputies() -> usize {
+    500
+}
+fn default_sigma() -> f64 {
+    500.0
+}
+fn default_seed() -> u64 {
+    1
+}
+
+impl Default for SwarmConfig {
+    fn default() -> Self {
+        SwarmConfig {
+            deputies: default_deputies(),
+            sigma_m: default_sigma(),
+            seed: default_seed(),
+            spacing: SpacingName::default(),
+        }
+    }
+}
+
+impl SwarmConfig {
+    pub(crate) fn validate(&self) -> Result<(), ScenarioError> {
+        if self.deputies == 0 || self.deputies > 10_000_000 {
+            return Err(ScenarioError::new(
+                "swarm.deputies",
+                format!(
+                    "= {} is out of range (allowed: 1 to 10000000)",
+                    self.deputies
+                ),
+            ));
+        }
+        let s = self.sigma_m;
+        in_range("swarm.sigma_m", s, s > 0.0 && s <= 1e5, "> 0 and <= 1e5")
+    }
+}
+
+/// `[guidance]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GuidanceConfig {
+    /// The law (default `j2_energy_matching`); `eqN` aliases accepted.
+    #[serde(default = "default_law")]
+    pub law: crate::guidance::GuidanceLaw,
+}
+
+fn default_law() -> crate::guidance::GuidanceLaw {
+    crate::guidance::GuidanceLaw::J2EnergyMatching
+}
+
+impl Default for GuidanceConfig {
+    fn default() -> Self {
+        GuidanceConfig { law: default_law() }
+    }
+}
+
+/// Collision check names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CollisionCheckName {
+    /// At the output samples (the paper's definition).
+    #[default]
+    Sampled,
+    /// Also between samples, on the interpolated motion.
+    Continuous,
+}
+
+/// Drift convention names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DriftName {
+    /// max |y| (reproduces the paper).
+    #[default]
+    AbsY,
+    /// max y.
+    SignedY,
+}
+
+/// Delta-V convention names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DeltaVName {
+    /// |dx'| + |dy'| + |dz'| (reproduces the paper).
+    #[default]
+    SumAbs,
+    /// Euclidean norm.
+    Euclidean,
+}
+
+/// `[metrics]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MetricsConfig {
+    /// The paper's X [m] (default 1).
+    #[serde(default = "default_collision_distance")]
+    pub collision_distance_m: f64,
+    /// `sampled` (default) or `continuous`.
+    #[serde(default)]
+    pub collision_check: CollisionCheckName,
+    /// `abs_y` (default) or `signed_y`.
+    #[serde(default)]
+    pub drift: DriftName,
+    /// `sum_abs` (default) or `euclidean`: the delta-V reported as `mean_delta_v_m_s`.
+    #[serde(default)]
+    pub delta_v: DeltaVName,
+}
+
+fn default_collision_distance() -> f64 {
+    1.0
+}
+
+impl Default for MetricsConfig {
+    fn default() -> Self {
+        MetricsConfig {
+            collision_distance_m: default_collision_distance(),
+            collision_check: CollisionCheckName::default(),
+            drift: DriftName::default(),
+            delta_v: DeltaVName::default(),
+        }
+    }
+}
+
+impl MetricsConfig {
+    pub(crate) fn validate(&self) -> Result<(), ScenarioError> {
+        let x = self.collision_distance_m;
+        in_range(
+            "metrics.collision_distance_m",
+            x,
+            x > 0.0 && x <= 1e4,
+            "> 0 and <= 1e4",
+        )
+    }
 }
 
 /// `[chief]`: osculating classical elements at t = 0. Defaults: the paper's nominal chief

@@ -111,14 +111,14 @@ impl Scenario {
         if let Some(d) = &self.drag {
             d.validate()?;
         }
-        if self.deputies.is_empty() {
-            return Err(ScenarioError::new(
-                "deputy",
-                "the scenario has no deputy; add at least one [[deputy]] table",
-            ));
-        }
         for (j, d) in self.deputies.iter().enumerate() {
             d.validate(j)?;
+        }
+        if let Some(s) = &self.swarm {
+            s.validate()?;
+        }
+        if let Some(m) = &self.metrics {
+            m.validate()?;
         }
         if self.dynamics.model == ModelName::Hcw
             && self.dynamics.formulation == Formulation::Inertial
@@ -162,11 +162,17 @@ impl Scenario {
         }
     }
 
-    /// Builds the propagation problem.
+    /// The chief, the dynamics, the integration settings and the sample times shared by
+    /// `propagate` and `run`, for `n_deputies` deputies with `1/2 C_d A/m` of the chief
+    /// `chief_half_b`.
     ///
     /// # Errors
-    /// A derived quantity out of range (e.g. the perigee below the surface).
-    pub fn prepare(&self) -> Result<PreparedPropagation, ScenarioError> {
+    /// A value out of range.
+    pub fn prepare_common(
+        &self,
+        n_deputies: usize,
+        chief_half_b: f64,
+    ) -> Result<Common, ScenarioError> {
         self.validate()?;
         let el = self.chief_elements();
         let chief0 = elements_to_hybrid(&el, MU_EARTH_M3_S2);
@@ -181,8 +187,8 @@ impl Scenario {
         let with_drag = self.dynamics.model == ModelName::J2Drag;
         let chief_dynamics = ChiefDynamics {
             field,
-            drag: with_drag.then(|| Drag {
-                half_cd_a_over_m_m2_kg: self.chief_half_b(),
+            drag: with_drag.then_some(Drag {
+                half_cd_a_over_m_m2_kg: chief_half_b,
                 atmosphere,
             }),
         };
@@ -198,17 +204,6 @@ impl Scenario {
                 }),
             }),
         };
-        let deputies0 = self
-            .deputies
-            .iter()
-            .map(|d| {
-                let (p, v) = (d.position_m, d.velocity_m_s);
-                [p[0], p[1], p[2], v[0], v[1], v[2]]
-            })
-            .collect();
-        let deputy_half_b = (0..self.deputies.len())
-            .map(|j| self.deputy_drag(j).half_cd_area_over_mass_m2_kg())
-            .collect();
         let i = &self.integrator;
         let settings = PropagationSettings {
             method: i.method,
@@ -218,7 +213,7 @@ impl Scenario {
             fixed_step_s: i.step_s.unwrap_or(period_s / 200.0),
             h_max_s: i.h_max_s.unwrap_or(period_s / 4.0),
             block_size: i.block_size,
-            window_samples: window_samples(self.output.samples_per_orbit, self.deputies.len()),
+            window_samples: window_samples(self.output.samples_per_orbit, n_deputies),
         };
         if settings.method == Method::Rk4 && settings.fixed_step_s > settings.h_max_s {
             return Err(ScenarioError::new(
@@ -230,20 +225,90 @@ impl Scenario {
             ));
         }
         let times = sample_times(period_s, self.output.orbits, self.output.samples_per_orbit);
-        Ok(PreparedPropagation {
-            problem: SwarmProblem {
-                chief0,
-                chief_dynamics,
-                deputy_dynamics,
-                deputies0,
-                deputy_half_b,
-            },
+        Ok(Common {
+            chief0,
+            chief_dynamics,
+            deputy_dynamics,
+            field,
             settings,
             times,
             period_s,
             formulation: self.dynamics.formulation,
         })
     }
+
+    /// Builds the propagation problem of `swarm-cli propagate`: the `[[deputy]]` states as
+    /// given.
+    ///
+    /// # Errors
+    /// No deputy, a `[swarm]` table (which is for `run`), or a value out of range.
+    pub fn prepare(&self) -> Result<PreparedPropagation, ScenarioError> {
+        if self.swarm.is_some() || self.guidance.is_some() || self.metrics.is_some() {
+            let key = if self.swarm.is_some() {
+                "swarm"
+            } else if self.guidance.is_some() {
+                "guidance"
+            } else {
+                "metrics"
+            };
+            return Err(ScenarioError::new(
+                key,
+                format!("[{key}] belongs to `swarm-cli run`; `propagate` takes [[deputy]] tables"),
+            ));
+        }
+        if self.deputies.is_empty() {
+            return Err(ScenarioError::new(
+                "deputy",
+                "the scenario has no deputy; add at least one [[deputy]] table",
+            ));
+        }
+        let c = self.prepare_common(self.deputies.len(), self.chief_half_b())?;
+        let deputies0 = self
+            .deputies
+            .iter()
+            .map(|d| {
+                let (p, v) = (d.position_m, d.velocity_m_s);
+                [p[0], p[1], p[2], v[0], v[1], v[2]]
+            })
+            .collect();
+        let deputy_half_b = (0..self.deputies.len())
+            .map(|j| self.deputy_drag(j).half_cd_area_over_mass_m2_kg())
+            .collect();
+        Ok(PreparedPropagation {
+            problem: SwarmProblem {
+                chief0: c.chief0,
+                chief_dynamics: c.chief_dynamics,
+                deputy_dynamics: c.deputy_dynamics,
+                deputies0,
+                deputy_half_b,
+            },
+            settings: c.settings,
+            times: c.times,
+            period_s: c.period_s,
+            formulation: c.formulation,
+        })
+    }
+}
+
+/// What `propagate` and `run` share: chief, dynamics, settings and sample times.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Common {
+    /// Chief hybrid elements at t = 0.
+    pub chief0: [f64; 6],
+    /// Chief dynamics.
+    pub chief_dynamics: ChiefDynamics,
+    /// Deputy dynamics.
+    pub deputy_dynamics: DeputyDynamics,
+    /// The gravity field of the model (used by the guidance laws).
+    pub field: GravityField,
+    /// Integration settings.
+    pub settings: PropagationSettings,
+    /// Sample times [s].
+    pub times: Vec<f64>,
+    /// Period of the initial osculating chief orbit [s].
+    pub period_s: f64,
+    /// Formulation.
+    pub formulation: Formulation,
 }
 
 /// Samples per output window: one orbit, or fewer so that a window holds at most about

@@ -43,18 +43,56 @@ fn the_contract_example_parses_and_prepares() {
 #[test]
 fn errors_name_the_key() {
     let cases: Vec<(String, &str)> = vec![
-        (MINIMAL.replace("eccentricity = 0.0", "eccentricity = 1.2"), "chief.eccentricity"),
-        (MINIMAL.replace("eccentricity = 0.0", "eccentricity = nan"), "chief.eccentricity"),
-        (MINIMAL.replace("eccentricity = 0.0", "eccentricity = 0.5"), "chief.eccentricity"),
-        (MINIMAL.replace("rtol = 1e-12", "rtol = -1e-12"), "integrator.rtol"),
-        (MINIMAL.replace("atol = 1e-9", "atol = -1.0"), "integrator.atol"),
-        (MINIMAL.replace("altitude_km = 500.0", "altitude = 500.0"), "chief"),
-        (MINIMAL.replace("model = \"j2\"", "model = \"j3\""), "dynamics.model"),
-        (MINIMAL.replace("method = \"dop853\"", "method = \"euler\""), "integrator.method"),
-        (MINIMAL.replace("orbits = 10.0", "orbits = 0.0"), "output.orbits"),
-        (MINIMAL.replace("position_m = [100.0, -250.0, 40.0]", "position_m = [100.0, nan, 40.0]"), "deputy[0].position_m[1]"),
-        (MINIMAL.replace("position_m = [100.0, -250.0, 40.0]", "position_m = [100.0, 40.0]"), "deputy[0].position_m"),
-        (MINIMAL.replace("[[deputy]]\nposition_m = [100.0, -250.0, 40.0]\nvelocity_m_s = [0.0, -0.22, 0.0]\n", ""), "deputy"),
+        (
+            MINIMAL.replace("eccentricity = 0.0", "eccentricity = 1.2"),
+            "chief.eccentricity",
+        ),
+        (
+            MINIMAL.replace("eccentricity = 0.0", "eccentricity = nan"),
+            "chief.eccentricity",
+        ),
+        (
+            MINIMAL.replace("eccentricity = 0.0", "eccentricity = 0.5"),
+            "chief.eccentricity",
+        ),
+        (
+            MINIMAL.replace("rtol = 1e-12", "rtol = -1e-12"),
+            "integrator.rtol",
+        ),
+        (
+            MINIMAL.replace("atol = 1e-9", "atol = -1.0"),
+            "integrator.atol",
+        ),
+        (
+            MINIMAL.replace("altitude_km = 500.0", "altitude = 500.0"),
+            "chief",
+        ),
+        (
+            MINIMAL.replace("model = \"j2\"", "model = \"j3\""),
+            "dynamics.model",
+        ),
+        (
+            MINIMAL.replace("method = \"dop853\"", "method = \"euler\""),
+            "integrator.method",
+        ),
+        (
+            MINIMAL.replace("orbits = 10.0", "orbits = 0.0"),
+            "output.orbits",
+        ),
+        (
+            MINIMAL.replace(
+                "position_m = [100.0, -250.0, 40.0]",
+                "position_m = [100.0, nan, 40.0]",
+            ),
+            "deputy[0].position_m[1]",
+        ),
+        (
+            MINIMAL.replace(
+                "position_m = [100.0, -250.0, 40.0]",
+                "position_m = [100.0, 40.0]",
+            ),
+            "deputy[0].position_m",
+        ),
         (format!("{MINIMAL}\n[swarmm]\nx = 1\n"), ""),
     ];
     for (text, key) in cases {
@@ -64,6 +102,18 @@ fn errors_name_the_key() {
         assert!(!line.contains('\n'), "multi-line error: {line}");
         assert!(!line.is_empty());
     }
+}
+
+#[test]
+fn propagate_needs_deputies_and_no_swarm() {
+    let none = parse_scenario(&MINIMAL.replace(
+        "[[deputy]]\nposition_m = [100.0, -250.0, 40.0]\nvelocity_m_s = [0.0, -0.22, 0.0]\n",
+        "",
+    ))
+    .unwrap();
+    assert_eq!(none.prepare().unwrap_err().key, "deputy");
+    let both = parse_scenario(&format!("{MINIMAL}\n[swarm]\ndeputies = 3\n")).unwrap();
+    assert_eq!(both.prepare().unwrap_err().key, "swarm");
 }
 
 #[test]

@@ -1,0 +1,209 @@
+//! The summary of a run: the contents of `summary.json`, in a fixed key order.
+//!
+//! Conventions (docs/REPRODUCTION.md): the drift rate is the mean drift divided by the number
+//! of orbits run; `mean_delta_v_m_s` is in the `[metrics] delta_v` convention (default: the
+//! sum of the absolute LVLH components, which reproduces the paper) and both conventions are
+//! always reported; `collision_fraction_final` and `min_pair_distance_m` follow the
+//! `[metrics] collision_check` (default: at the samples, the paper's definition). Timing keys
+//! end in `time_s`; every other value is a deterministic function of the scenario.
+
+use super::{delta_v_value, drift_convention, InitialSwarm};
+use crate::metrics::{CollisionAccumulator, CollisionCheck, DriftAccumulator, DriftConvention};
+use crate::scenario::{CollisionCheckName, Common, MetricsConfig, Scenario};
+use serde::Serialize;
+
+/// The summary of a run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    /// Number of deputies.
+    pub n_deputies: usize,
+    /// Orbits run (periods of the initial osculating chief orbit).
+    pub orbits: f64,
+    /// Output samples per orbit.
+    pub samples_per_orbit: u32,
+    /// Guidance law name.
+    pub law: String,
+    /// Dynamics model name.
+    pub model: String,
+    /// Formulation name.
+    pub formulation: String,
+    /// Integration method.
+    pub method: String,
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance [m, m/s].
+    pub atol: f64,
+    /// Deployment seed.
+    pub seed: u64,
+    /// Deployment standard deviation [m].
+    pub sigma_m: f64,
+    /// Spacing name.
+    pub spacing: String,
+    /// Deputies redrawn to satisfy Eq. 42.
+    pub redrawn_for_eq42: usize,
+    /// Chief altitude of the semi-major axis [km].
+    pub chief_altitude_km: f64,
+    /// Chief eccentricity.
+    pub chief_eccentricity: f64,
+    /// Chief inclination [deg].
+    pub chief_inclination_deg: f64,
+    /// Period of the initial osculating chief orbit [s].
+    pub period_s: f64,
+    /// Drift convention (`abs_y` or `signed_y`).
+    pub drift_convention: String,
+    /// Mean drift / orbits [m/orbit], in the drift convention.
+    pub drift_rate_m_per_orbit: f64,
+    /// Mean drift D-bar (Eq. 1) [m], in the drift convention.
+    pub mean_drift_m: f64,
+    /// Largest drift of a deputy [m], in the drift convention.
+    pub max_drift_m: f64,
+    /// Mean drift with max |y| [m].
+    pub mean_drift_abs_y_m: f64,
+    /// Mean drift with max y [m].
+    pub mean_drift_signed_y_m: f64,
+    /// Collision distance X [m].
+    pub collision_distance_m: f64,
+    /// Collision check (`sampled` or `continuous`).
+    pub collision_check: String,
+    /// CF at the end of the run under the check [0..1].
+    pub collision_fraction_final: f64,
+    /// CF at the end from the samples only.
+    pub collision_fraction_final_sampled: f64,
+    /// CF at the end with the continuous check (null if not run).
+    pub collision_fraction_final_continuous: Option<f64>,
+    /// Deputies that collided under the check.
+    pub collided_deputies: usize,
+    /// Orbit of the first collision under the check (null: none).
+    pub first_collision_orbit: Option<f64>,
+    /// Closest approach under the check [m] (null: a single deputy).
+    pub min_pair_distance_m: Option<f64>,
+    /// Closest approach at the samples [m].
+    pub min_pair_distance_sampled_m: Option<f64>,
+    /// Closest approach between samples [m] (null if not run).
+    pub min_pair_distance_continuous_m: Option<f64>,
+    /// Orbit of the closest approach under the check.
+    pub min_pair_distance_orbit: Option<f64>,
+    /// Delta-V convention (`sum_abs` or `euclidean`).
+    pub delta_v_convention: String,
+    /// Mean delta-V per deputy [m/s], in the delta-V convention.
+    pub mean_delta_v_m_s: f64,
+    /// Mean of |dx'| + |dy'| + |dz'| [m/s].
+    pub mean_delta_v_sum_abs_m_s: f64,
+    /// Mean Euclidean delta-V [m/s].
+    pub mean_delta_v_euclidean_m_s: f64,
+    /// Largest delta-V of a deputy [m/s], in the delta-V convention.
+    pub max_delta_v_m_s: f64,
+    /// Wall time of the run [s].
+    pub wall_time_s: f64,
+    /// Part of it spent in the metrics [s].
+    pub metrics_time_s: f64,
+}
+
+fn mean(v: impl Iterator<Item = f64>) -> f64 {
+    let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
+    s / n.max(1) as f64
+}
+
+impl Summary {
+    /// Assembles the summary of a finished run.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn new(
+        scenario: &Scenario,
+        common: &Common,
+        initial: &InitialSwarm,
+        drift: &DriftAccumulator,
+        collisions: &CollisionAccumulator,
+        metrics: &MetricsConfig,
+        wall_time_s: f64,
+        metrics_time_s: f64,
+    ) -> Summary {
+        let swarm = scenario.swarm.clone().unwrap_or_default();
+        let orbits = scenario.output.orbits;
+        let convention = drift_convention(metrics);
+        let drifts = drift.drifts_m(convention);
+        let mean_drift = mean(drifts.iter().copied());
+        let check = match metrics.collision_check {
+            CollisionCheckName::Sampled => CollisionCheck::Sampled,
+            CollisionCheckName::Continuous => CollisionCheck::Continuous,
+        };
+        let firsts = collisions.first_collision_s(check);
+        let first = firsts.iter().copied().fold(f64::INFINITY, f64::min);
+        let closest = match check {
+            CollisionCheck::Sampled => collisions.closest_sampled(),
+            CollisionCheck::Continuous => collisions
+                .closest_continuous()
+                .or(collisions.closest_sampled()),
+        };
+        let el = scenario.chief_elements();
+        let period = common.period_s;
+        Summary {
+            n_deputies: initial.states.len(),
+            orbits,
+            samples_per_orbit: scenario.output.samples_per_orbit,
+            law: super::law_of(&scenario.guidance).name().to_string(),
+            model: scenario.dynamics.model.name().to_string(),
+            formulation: match scenario.dynamics.formulation {
+                crate::scenario::Formulation::Relative => "relative".into(),
+                crate::scenario::Formulation::Inertial => "inertial".into(),
+            },
+            method: scenario.integrator.method.name().to_string(),
+            rtol: scenario.integrator.rtol,
+            atol: scenario.integrator.atol,
+            seed: swarm.seed,
+            sigma_m: swarm.sigma_m,
+            spacing: match swarm.spacing {
+                crate::scenario::SpacingName::Random => "random".into(),
+                crate::scenario::SpacingName::Eq42 => "eq42".into(),
+            },
+            redrawn_for_eq42: initial.redrawn,
+            chief_altitude_km: (el.a_m - crate::constants::R_EARTH_M) * 1e-3,
+            chief_eccentricity: el.e,
+            chief_inclination_deg: el.inc_rad.to_degrees(),
+            period_s: period,
+            drift_convention: match convention {
+                DriftConvention::AbsoluteY => "abs_y".into(),
+                DriftConvention::SignedY => "signed_y".into(),
+            },
+            drift_rate_m_per_orbit: mean_drift / orbits,
+            mean_drift_m: mean_drift,
+            max_drift_m: drifts.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            mean_drift_abs_y_m: drift.mean_drift_m(DriftConvention::AbsoluteY),
+            mean_drift_signed_y_m: drift.mean_drift_m(DriftConvention::SignedY),
+            collision_distance_m: metrics.collision_distance_m,
+            collision_check: match check {
+                CollisionCheck::Sampled => "sampled".into(),
+                CollisionCheck::Continuous => "continuous".into(),
+            },
+            collision_fraction_final: collisions.final_fraction(check),
+            collision_fraction_final_sampled: collisions.final_fraction(CollisionCheck::Sampled),
+            collision_fraction_final_continuous: collisions
+                .is_continuous()
+                .then(|| collisions.final_fraction(CollisionCheck::Continuous)),
+            collided_deputies: firsts.iter().filter(|t| t.is_finite()).count(),
+            first_collision_orbit: first.is_finite().then_some(first / period),
+            min_pair_distance_m: closest.map(|c| c.distance_m),
+            min_pair_distance_sampled_m: collisions.closest_sampled().map(|c| c.distance_m),
+            min_pair_distance_continuous_m: collisions.closest_continuous().map(|c| c.distance_m),
+            min_pair_distance_orbit: closest.map(|c| c.t_s / period),
+            delta_v_convention: match metrics.delta_v {
+                crate::scenario::DeltaVName::SumAbs => "sum_abs".into(),
+                crate::scenario::DeltaVName::Euclidean => "euclidean".into(),
+            },
+            mean_delta_v_m_s: mean(initial.delta_v.iter().map(|d| delta_v_value(metrics, d))),
+            mean_delta_v_sum_abs_m_s: mean(initial.delta_v.iter().map(|d| d.sum_abs_m_s)),
+            mean_delta_v_euclidean_m_s: mean(initial.delta_v.iter().map(|d| d.euclidean_m_s)),
+            max_delta_v_m_s: initial
+                .delta_v
+                .iter()
+                .map(|d| delta_v_value(metrics, d))
+                .fold(0.0, f64::max),
+            wall_time_s,
+            metrics_time_s,
+        }
+    }
+
+    /// The summary as pretty JSON (keys in declaration order).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+    }
+}
