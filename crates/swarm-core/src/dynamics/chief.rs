@@ -47,6 +47,10 @@ pub struct ChiefFrame {
     pub alpha_z: f64,
     /// eta^2 of the chief [1/s^2] (Eq. 63).
     pub eta2: f64,
+    /// The J2 part of eta^2, `k_J2 / r^5 (1 - 5 sin^2 i sin^2 theta)` [1/s^2].
+    pub eta2_j2: f64,
+    /// `1 / r^3` [1/m^3].
+    pub inv_r3: f64,
     /// zeta of the chief [m/s^2] (Eq. 63).
     pub zeta: f64,
     /// Chief velocity relative to the atmosphere in LVLH [m/s] (Eq. 58).
@@ -147,6 +151,8 @@ impl ChiefDynamics {
             alpha_x,
             alpha_z,
             eta2,
+            eta2_j2: k / (r4 * r) * (1.0 - 5.0 * si * si * st * st),
+            inv_r3: 1.0 / r3,
             zeta,
             v_atm,
             c_va,

@@ -76,19 +76,25 @@ impl RelativeModel {
         let dr2 = 2.0 * r * x + l2;
         let rj2 = r * r + dr2;
         let rj = rj2.sqrt();
+        // One division gives both 1/r_j and 1/(r_j + r).
+        let q = 1.0 / (rj * (rj + r));
+        let inv_rj = (rj + r) * q;
+        let inv_sum = rj * q;
+        let inv_rj2 = inv_rj * inv_rj;
+        let inv_rj3 = inv_rj2 * inv_rj;
+        let inv_rj5 = inv_rj3 * inv_rj2;
         let zj = rx * f.z_hat[0] + y * f.z_hat[1] + z * f.z_hat[2];
-        let (eta2_j, zeta_j) = self.field.eta2_zeta(rj, zj);
+        let (mu, k) = (self.field.mu, self.field.k_j2);
+        // Eq. 63 with r_j^7 (see the module doc).
+        let eta2_j_j2 = k * inv_rj5 * (1.0 - 5.0 * zj * zj * inv_rj2);
+        let eta2_j = mu * inv_rj3 + eta2_j_j2;
+        let zeta_j = 2.0 * k * zj * inv_rj5;
 
         // Point-mass part of eta_j^2 - eta^2 without cancellation:
-        // mu (1/rj^3 - 1/r^3) = -mu (rj^3 - r^3) / (r^3 rj^3), rj^3 - r^3 = (rj - r)(rj^2 + rj r + r^2).
-        let mu = self.field.mu;
-        let r3 = r * r * r;
-        let rj3 = rj2 * rj;
-        let drj = dr2 / (rj + r);
-        let d_mu = -mu * drj * (rj2 + rj * r + r * r) / (r3 * rj3);
-        // J2 part of eta_j^2 - eta^2 (small; direct difference).
-        let d_j2 = (eta2_j - mu / rj3) - (f.eta2 - mu / r3);
-        let d_eta2 = d_mu + d_j2;
+        // mu (1/rj^3 - 1/r^3) = -mu (rj - r)(rj^2 + rj r + r^2) / (r^3 rj^3), rj - r = dr2 / (rj + r).
+        let d_mu = -mu * dr2 * inv_sum * (rj2 + rj * r + r * r) * f.inv_r3 * inv_rj3;
+        // J2 part of eta_j^2 - eta^2 (1e-3 of the total; a direct difference loses nothing).
+        let d_eta2 = d_mu + (eta2_j_j2 - f.eta2_j2);
         let d_zeta = zeta_j - f.zeta;
 
         // Gravity difference -(eta_j^2 R_j + zeta_j Z) + (eta^2 r x_hat + zeta Z).

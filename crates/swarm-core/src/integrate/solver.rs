@@ -280,58 +280,49 @@ impl<S: OdeSystem> Integrator<S> {
     /// `y_stage = y + h * sum_j a_sj k_j`.
     #[inline]
     fn stage_state(&mut self, s: usize, h: f64, from_prev: bool) {
-        let dim = self.dim;
+        let n = self.tab.total_stages;
+        let row = &self.tab.a[s * n..s * n + s];
         let base: &[f64] = if from_prev { &self.y_prev } else { &self.y };
-        self.y_stage.copy_from_slice(base);
-        for j in 0..s {
-            let a = self.tab.a(s, j);
-            if a != 0.0 {
-                let ha = h * a;
-                let kj = &self.k[j * dim..(j + 1) * dim];
-                for (ys, kv) in self.y_stage.iter_mut().zip(kj) {
-                    *ys += ha * kv;
-                }
-            }
-        }
+        lincomb(&mut self.y_stage, Some(base), h, row, &self.k, self.dim);
     }
 
-    /// The scaled error norm of the step from `y` to `y_new` with step `h`.
-    fn error_norm(&self, h: f64) -> f64 {
+    /// The scaled error norm of the step from `y` to `y_new` with step `h`. The error vectors
+    /// are formed in the free work buffers `y_stage` (and `y_out` for DOP853's second estimate).
+    fn error_norm(&mut self, h: f64) -> f64 {
         let (group, groups) = match self.opts.norm {
             ErrorNorm::Rms => (self.dim, 1),
             ErrorNorm::MaxGroupRms { group } => (group, self.dim / group),
         };
+        let stages = self.tab.step_stages;
+        let dim = self.dim;
+        match self.tab.error {
+            ErrorEstimator::None => return 0.0,
+            ErrorEstimator::Embedded { e } => {
+                lincomb(&mut self.y_stage, None, h, &e[..stages], &self.k, dim);
+            }
+            ErrorEstimator::Dop853 { e5, e3 } => {
+                lincomb(&mut self.y_stage, None, 1.0, &e5[..stages], &self.k, dim);
+                lincomb(&mut self.y_out, None, 1.0, &e3[..stages], &self.k, dim);
+            }
+        }
         let mut worst: f64 = 0.0;
         for g in 0..groups {
             let range = g * group..(g + 1) * group;
             let e = match self.tab.error {
                 ErrorEstimator::None => 0.0,
-                ErrorEstimator::Embedded { e } => {
+                ErrorEstimator::Embedded { .. } => {
                     let mut sum = 0.0;
                     for i in range {
-                        let sk = self.scale(i);
-                        let mut ei = 0.0;
-                        for (j, w) in e.iter().enumerate() {
-                            if *w != 0.0 {
-                                ei += w * self.k[j * self.dim + i];
-                            }
-                        }
-                        sum += (h * ei / sk).powi(2);
+                        sum += (self.y_stage[i] / self.scale(i)).powi(2);
                     }
                     (sum / group as f64).sqrt()
                 }
-                ErrorEstimator::Dop853 { e5, e3 } => {
+                ErrorEstimator::Dop853 { .. } => {
                     let (mut s5, mut s3) = (0.0, 0.0);
                     for i in range {
                         let sk = self.scale(i);
-                        let (mut a5, mut a3) = (0.0, 0.0);
-                        for j in 0..self.tab.step_stages {
-                            let kv = self.k[j * self.dim + i];
-                            a5 += e5[j] * kv;
-                            a3 += e3[j] * kv;
-                        }
-                        s5 += (a5 / sk).powi(2);
-                        s3 += (a3 / sk).powi(2);
+                        s5 += (self.y_stage[i] / sk).powi(2);
+                        s3 += (self.y_out[i] / sk).powi(2);
                     }
                     let mut deno = s5 + 0.01 * s3;
                     if deno <= 0.0 {
@@ -476,20 +467,18 @@ impl<S: OdeSystem> Integrator<S> {
         }
     }
 
-    /// `y_new = y + h * sum_j b_j k_j`.
+    /// `y_new = y + h * sum_j b_j k_j` (the FSAL stage excluded: it is `f(y_new)` itself).
     #[inline]
     fn form_solution(&mut self, h: f64) {
-        let dim = self.dim;
-        self.y_new.copy_from_slice(&self.y);
-        for (j, b) in self.tab.b.iter().enumerate() {
-            if *b != 0.0 && j != self.tab.fsal_stage {
-                let hb = h * b;
-                let kj = &self.k[j * dim..(j + 1) * dim];
-                for (yn, kv) in self.y_new.iter_mut().zip(kj) {
-                    *yn += hb * kv;
-                }
-            }
-        }
+        let fsal = self.tab.fsal_stage;
+        lincomb(
+            &mut self.y_new,
+            Some(&self.y),
+            h,
+            &self.tab.b[..fsal],
+            &self.k,
+            self.dim,
+        );
     }
 
     /// Computes the dense-output coefficients of the last accepted step (once per step),
@@ -521,16 +510,14 @@ impl<S: OdeSystem> Integrator<S> {
         }
         let n = tab.total_stages;
         for (m, row) in tab.dense_rows.chunks_exact(n).enumerate() {
-            let out = &mut rest[m * dim..(m + 1) * dim];
-            out.fill(0.0);
-            for (j, d) in row.iter().enumerate() {
-                if *d != 0.0 {
-                    let hd = h * d;
-                    for (o, kv) in out.iter_mut().zip(&self.k[j * dim..(j + 1) * dim]) {
-                        *o += hd * kv;
-                    }
-                }
-            }
+            lincomb(
+                &mut rest[m * dim..(m + 1) * dim],
+                None,
+                h,
+                row,
+                &self.k,
+                dim,
+            );
         }
         self.dense_valid = true;
         Ok(())
@@ -746,13 +733,62 @@ enum Slot {
 pub fn dense_eval(coef: &[f64], dim: usize, s: f64, out: &mut [f64]) {
     let s1 = 1.0 - s;
     let m = coef.len() / dim;
-    for i in 0..dim {
-        let mut acc = coef[(m - 1) * dim + i];
-        for r in (0..m - 1).rev() {
-            // r is 0-based; Hairer's r_{r+1} is followed by s for odd r+1, (1-s) for even.
-            let w = if r % 2 == 0 { s } else { s1 };
-            acc = coef[r * dim + i] + w * acc;
+    out[..dim].copy_from_slice(&coef[(m - 1) * dim..m * dim]);
+    for r in (0..m - 1).rev() {
+        // r is 0-based; Hairer's r_{r+1} is followed by s for odd r+1, (1-s) for even.
+        let w = if r % 2 == 0 { s } else { s1 };
+        for (o, c) in out[..dim].iter_mut().zip(&coef[r * dim..(r + 1) * dim]) {
+            *o = c + w * *o;
         }
-        out[i] = acc;
+    }
+}
+
+/// `out = base + h * sum_j c_j k_j` over the nonzero `c_j` (`base` absent: zero), with `k` the
+/// stage matrix of vectors of length `dim`. Terms are applied four at a time in one pass over
+/// `out`, which the compiler vectorises; no allocation.
+#[inline]
+fn lincomb(out: &mut [f64], base: Option<&[f64]>, h: f64, c: &[f64], k: &[f64], dim: usize) {
+    match base {
+        Some(b) => out.copy_from_slice(b),
+        None => out.fill(0.0),
+    }
+    let mut terms: [(f64, usize); 16] = [(0.0, 0); 16];
+    let mut nt = 0;
+    for (j, cj) in c.iter().enumerate() {
+        if *cj != 0.0 {
+            terms[nt] = (h * cj, j);
+            nt += 1;
+        }
+    }
+    let out = &mut out[..dim];
+    let kv = |j: usize| &k[j * dim..(j + 1) * dim];
+    for g in terms[..nt].chunks(4) {
+        match *g {
+            [(a0, j0), (a1, j1), (a2, j2), (a3, j3)] => {
+                let (k0, k1, k2, k3) = (kv(j0), kv(j1), kv(j2), kv(j3));
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o += a0 * k0[i] + a1 * k1[i] + a2 * k2[i] + a3 * k3[i];
+                }
+            }
+            [(a0, j0), (a1, j1), (a2, j2)] => {
+                let (k0, k1, k2) = (kv(j0), kv(j1), kv(j2));
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o += a0 * k0[i] + a1 * k1[i] + a2 * k2[i];
+                }
+            }
+            [(a0, j0), (a1, j1)] => {
+                let (k0, k1) = (kv(j0), kv(j1));
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o += a0 * k0[i] + a1 * k1[i];
+                }
+            }
+            [(a0, j0)] => {
+                let k0 = kv(j0);
+                for (o, kv0) in out.iter_mut().zip(k0) {
+                    *o += a0 * kv0;
+                }
+            }
+            _ => {}
+        }
     }
 }

@@ -15,7 +15,7 @@
 //! Work is parallel over samples (and intervals) with rayon; results are merged in time order,
 //! so they do not depend on the thread count.
 
-use super::grid::{min_pair_distance, Grid};
+use super::grid::{min_pair_distance, sweep_pairs_within, Grid};
 use crate::propagation::SampleWindow;
 use rayon::prelude::*;
 
@@ -180,7 +180,9 @@ impl CollisionAccumulator {
         let sampled: Vec<SampleResult> = positions
             .par_iter()
             .zip(w.t_s.par_iter())
-            .map(|(p, &t)| sampled_check(p, t, x, bound))
+            .map_init(Vec::new, |scratch, (p, &t)| {
+                sampled_check(p, t, x, bound, scratch)
+            })
             .collect();
 
         let intervals: Vec<Option<IntervalResult>> = if self.continuous {
@@ -261,13 +263,18 @@ impl CollisionAccumulator {
 }
 
 /// Pairs within X at one sample, and the closest pair below `bound`.
-fn sampled_check(p: &[[f64; 3]], t: f64, x: f64, bound: f64) -> SampleResult {
-    let cell = x.max(if bound.is_finite() { bound } else { x });
-    let grid = Grid::new(p, cell, 3);
+fn sampled_check(
+    p: &[[f64; 3]],
+    t: f64,
+    x: f64,
+    bound: f64,
+    scratch: &mut Vec<(f64, u32)>,
+) -> SampleResult {
+    let radius = x.max(if bound.is_finite() { bound } else { x });
     let mut collided = Vec::new();
     let mut best: Option<(f64, usize, usize)> = None;
     let x2 = x * x;
-    grid.for_each_pair_within(p, cell, |i, j, d2| {
+    sweep_pairs_within(p, radius, scratch, |i, j, d2| {
         if d2 <= x2 {
             collided.push(i);
             collided.push(j);

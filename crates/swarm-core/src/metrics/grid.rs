@@ -186,6 +186,52 @@ const HALF_SHELL_3D: [[i64; 3]; 13] = [
     [1, 1, 1],
 ];
 
+/// Sort-and-sweep pair search: the points are sorted along the axis of largest spread and each
+/// point is compared only with the following points less than `radius` away along it. For swarm
+/// clouds and radii much smaller than the cloud (X = 1 m in a cloud of kilometres) this visits a
+/// handful of candidates per point, and costs less than building a grid. Reuses `scratch` for
+/// the sort keys.
+pub fn sweep_pairs_within(
+    points: &[[f64; 3]],
+    radius: f64,
+    scratch: &mut Vec<(f64, u32)>,
+    mut f: impl FnMut(usize, usize, f64),
+) {
+    let n = points.len();
+    if n < 2 {
+        return;
+    }
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for p in points {
+        for d in 0..3 {
+            lo[d] = lo[d].min(p[d]);
+            hi[d] = hi[d].max(p[d]);
+        }
+    }
+    let axis = (0..3)
+        .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
+        .unwrap_or(0);
+    scratch.clear();
+    scratch.extend(points.iter().enumerate().map(|(i, p)| (p[axis], i as u32)));
+    scratch.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let r2 = radius * radius;
+    for a in 0..n {
+        let (ka, ia) = scratch[a];
+        let pa = &points[ia as usize];
+        for &(kb, ib) in &scratch[a + 1..] {
+            if kb - ka > radius {
+                break;
+            }
+            let pb = &points[ib as usize];
+            let d2 = (pa[0] - pb[0]).powi(2) + (pa[1] - pb[1]).powi(2) + (pa[2] - pb[2]).powi(2);
+            if d2 <= r2 {
+                let (i, j) = (ia.min(ib) as usize, ia.max(ib) as usize);
+                f(i, j, d2);
+            }
+        }
+    }
+}
+
 /// All pairs `(i, j)`, `i < j`, with x-y distance at most `radius`, sorted.
 pub fn pairs_within_2d(points: &[[f64; 3]], radius: f64) -> Vec<(usize, usize)> {
     let grid = Grid::new(points, radius, 2);
@@ -301,6 +347,18 @@ mod tests {
                 brute(&p, radius, 2),
                 "2-D n={n}"
             );
+        }
+    }
+
+    #[test]
+    fn sweep_pairs_equal_brute_force() {
+        let mut scratch = Vec::new();
+        for (n, scale, radius) in [(500, 50.0, 3.0), (2000, 100.0, 2.5), (300, 5.0, 1.0)] {
+            let p = cloud(n, scale, n as u64 + 1);
+            let mut got = Vec::new();
+            sweep_pairs_within(&p, radius, &mut scratch, |i, j, _| got.push((i, j)));
+            got.sort_unstable();
+            assert_eq!(got, brute(&p, radius, 3), "n={n}");
         }
     }
 

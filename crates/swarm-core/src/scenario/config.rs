@@ -407,7 +407,7 @@ pub struct IntegratorConfig {
     #[serde(default = "default_atol")]
     pub atol: f64,
     /// Chief tolerance, relative to its initial r, v, h and in rad for its angles
-    /// (default: `rtol`).
+    /// (default: `min(rtol, 1e-13)`).
     pub chief_tol: Option<f64>,
     /// Fixed step of `rk4` [s] (default: period / 200).
     pub step_s: Option<f64>,

@@ -209,7 +209,7 @@ impl Scenario {
             method: i.method,
             rtol: i.rtol,
             atol: i.atol,
-            chief_tol: i.chief_tol.unwrap_or(i.rtol),
+            chief_tol: i.chief_tol.unwrap_or(i.rtol.min(DEFAULT_CHIEF_TOL)),
             fixed_step_s: i.step_s.unwrap_or(period_s / 200.0),
             h_max_s: i.h_max_s.unwrap_or(period_s / 4.0),
             block_size: i.block_size,
@@ -310,6 +310,11 @@ pub struct Common {
     /// Formulation.
     pub formulation: Formulation,
 }
+
+/// The chief's default tolerance cap. The chief is integrated once, so its accuracy is cheap,
+/// and its errors rotate the whole frame: at the deputies' rtol 1e-10 a chief at 1e-10 costs
+/// 1.6 cm over 500 orbits, a chief at 1e-13 1.2 mm (docs/BENCHMARKS.md, tolerance study).
+pub const DEFAULT_CHIEF_TOL: f64 = 1e-13;
 
 /// Samples per output window: one orbit, or fewer so that a window holds at most about
 /// 4 million numbers (32 MB) whatever the swarm size.
