@@ -21,6 +21,9 @@ pub enum Command {
     /// Deploy a swarm, apply the initial burn of a guidance law, propagate and measure drift
     /// and collisions (summary.json, collision_fraction.csv, deputies.csv).
     Run(RunArgs),
+    /// Run a base scenario over the cartesian product of the values in its [sweep] table
+    /// (sweep.csv, plus one run folder per point).
+    Sweep(SweepArgs),
 }
 
 /// Arguments of `propagate`.
@@ -48,6 +51,19 @@ pub struct RunArgs {
     /// t = 0 holding the state just after the burn) and the deployment (deployment.csv).
     #[arg(long)]
     pub keep_trajectories: bool,
+    /// Print nothing on success.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Arguments of `sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Sweep file: a `run` scenario plus a [sweep] table of "dotted.key" = [values].
+    pub sweep: PathBuf,
+    /// Output directory (created if missing).
+    #[arg(long)]
+    pub out: PathBuf,
     /// Print nothing on success.
     #[arg(long, short)]
     pub quiet: bool,

@@ -8,6 +8,7 @@ mod error;
 mod output;
 mod propagate;
 mod run;
+mod sweep;
 
 use clap::Parser;
 use error::CliError;
@@ -17,6 +18,7 @@ fn main() {
     let result = match &cli.command {
         args::Command::Propagate(a) => propagate::run(a),
         args::Command::Run(a) => run::run(a),
+        args::Command::Sweep(a) => sweep::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

@@ -93,6 +93,13 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// Writes a run's collision_fraction.csv, deputies.csv and summary.json into `dir`.
+pub fn write_outputs(dir: &Path, scenario: &Scenario, o: &RunOutput) -> std::io::Result<()> {
+    write_collision_fraction(dir, o)?;
+    write_deputies(dir, scenario, o)?;
+    write_whole(dir, "summary.json", (o.summary.to_json() + "\n").as_bytes()).map(|_| ())
+}
+
 fn write_collision_fraction(dir: &Path, o: &RunOutput) -> std::io::Result<()> {
     let mut f = PendingFile::create(dir, "collision_fraction.csv")?;
     writeln!(f.w(), "{CF_HEADER}")?;

@@ -131,7 +131,7 @@ struct MetricsSink<'f, 'p> {
     drift: DriftAccumulator,
     collisions: CollisionAccumulator,
     forward: Option<&'f mut dyn SampleSink>,
-    progress: &'p mut dyn FnMut(f64) -> bool,
+    progress: &'p mut (dyn FnMut(f64) -> bool + Send),
     t_end: f64,
     metrics_s: f64,
 }
@@ -177,7 +177,7 @@ impl std::error::Error for CancelledError {}
 pub fn run_experiment(
     scenario: &Scenario,
     forward: Option<&mut dyn SampleSink>,
-    progress: &mut dyn FnMut(f64) -> bool,
+    progress: &mut (dyn FnMut(f64) -> bool + Send),
 ) -> Result<RunOutput, RunError> {
     let start = Instant::now();
     let common = prepare_run(scenario)?;

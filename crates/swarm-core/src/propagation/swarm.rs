@@ -137,8 +137,9 @@ impl<'a> SampleWindow<'a> {
 /// Error of a sink (CLI file output, metrics), carried through the propagator.
 pub type SinkError = Box<dyn std::error::Error + Send + Sync>;
 
-/// A consumer of sample windows, called in time order.
-pub trait SampleSink {
+/// A consumer of sample windows, called in time order (from a worker thread, while the next
+/// window is being integrated: hence `Send`).
+pub trait SampleSink: Send {
     /// Receives one window.
     ///
     /// # Errors
@@ -287,8 +288,40 @@ fn block_options(s: &PropagationSettings) -> IntegratorOptions {
     o
 }
 
+/// Integrates one block over the window of samples `s0..s1` (ending at `t_w`), writing its
+/// samples into `out` (`[sample][deputy][6]`).
+#[allow(clippy::too_many_arguments)]
+fn integrate_block(
+    run: &mut BlockRun,
+    out: &mut [f64],
+    eph: &ChiefEphemeris,
+    times: &[f64],
+    s0: usize,
+    s1: usize,
+    t_w: f64,
+    t_final: f64,
+) {
+    if run.failure.is_some() {
+        return;
+    }
+    let Some(integ) = run.integrator.take() else {
+        return;
+    };
+    let mut att = integ.map_system(|d| AttachedBlock { data: d, chief: eph });
+    let nb = run.n;
+    let mut on_sample = |idx: usize, _t: f64, y: &[f64]| {
+        let k = idx - s0;
+        out[k * nb * 6..(k + 1) * nb * 6].copy_from_slice(y);
+    };
+    let outcome = att.advance(t_w, t_final, &times[..s1], &mut run.next_sample, &[], &mut on_sample);
+    if !outcome.is_ok() {
+        run.failure = Some(outcome.to_string());
+    }
+    run.integrator = Some(att.map_system(|a| a.data));
+}
+
 /// Propagates the swarm over `times` (sorted, starting at 0 or later), streaming samples to
-/// `sink`.
+/// `sink`. The sink receives window `k` while the blocks integrate window `k + 1`.
 ///
 /// # Errors
 /// Invalid settings or problem, an integration failure of the chief or of a deputy block, or the
@@ -393,50 +426,74 @@ pub fn propagate_swarm(
     }
 
     let block_size = settings.block_size;
-    let mut buffer = vec![0.0; settings.window_samples.min(times.len()) * n * 6];
-    let mut chief_states: Vec<[f64; 6]> = Vec::with_capacity(settings.window_samples);
+    let window_len = settings.window_samples.min(times.len());
+    // Two buffers: the sink consumes window k while the blocks integrate window k + 1.
+    let mut buffers = [vec![0.0; window_len * n * 6], vec![0.0; window_len * n * 6]];
+    let mut chief_states: [Vec<[f64; 6]>; 2] = [Vec::with_capacity(window_len), Vec::with_capacity(window_len)];
+    // The window waiting for the sink: (first sample, end sample, buffer index).
+    let mut pending: Option<(usize, usize, usize)> = None;
     let mut s0 = 0;
-    while s0 < times.len() {
+    let mut current = 0;
+    while s0 < times.len() || pending.is_some() {
+        let integrate = s0 < times.len();
         let s1 = (s0 + settings.window_samples).min(times.len());
         let w = s1 - s0;
-        let t_w = times[s1 - 1];
-        chief
-            .extend(&mut eph, (t_w + margin).min(t_final), t_final)
-            .map_err(chief_err)?;
-        let buf = &mut buffer[..w * n * 6];
+        let t_w = if integrate { times[s1 - 1] } else { t_final };
+        if integrate {
+            chief
+                .extend(&mut eph, (t_w + margin).min(t_final), t_final)
+                .map_err(chief_err)?;
+        }
+        let (buf_now, buf_prev) = {
+            let [a, b] = &mut buffers;
+            if current == 0 {
+                (a, b)
+            } else {
+                (b, a)
+            }
+        };
+        let (chief_now, chief_prev) = {
+            let [a, b] = &mut chief_states;
+            if current == 0 {
+                (a, b)
+            } else {
+                (b, a)
+            }
+        };
         let eph_ref = &eph;
-        blocks
-            .par_iter_mut()
-            .zip(buf.par_chunks_mut(w * 6 * block_size))
-            .for_each(|(run, out)| {
-                if run.failure.is_some() {
+        let blocks_ref = &mut blocks;
+        let sink_ref = &mut *sink;
+        let (_, sink_result) = rayon::join(
+            || {
+                if !integrate {
                     return;
                 }
-                let Some(integ) = run.integrator.take() else {
-                    return;
-                };
-                let mut att = integ.map_system(|d| AttachedBlock {
-                    data: d,
-                    chief: eph_ref,
-                });
-                let nb = run.n;
-                let mut on_sample = |idx: usize, _t: f64, y: &[f64]| {
-                    let k = idx - s0;
-                    out[k * nb * 6..(k + 1) * nb * 6].copy_from_slice(y);
-                };
-                let outcome = att.advance(
-                    t_w,
-                    t_final,
-                    &times[..s1],
-                    &mut run.next_sample,
-                    &[],
-                    &mut on_sample,
-                );
-                if !outcome.is_ok() {
-                    run.failure = Some(outcome.to_string());
+                let buf = &mut buf_now[..w * n * 6];
+                blocks_ref
+                    .par_iter_mut()
+                    .zip(buf.par_chunks_mut(w * 6 * block_size))
+                    .for_each(|(run, out)| integrate_block(run, out, eph_ref, times, s0, s1, t_w, t_final));
+            },
+            || match pending {
+                Some((p0, p1, _)) => {
+                    let len = p1 - p0;
+                    let window = SampleWindow::new(
+                        p0,
+                        &times[p0..p1],
+                        chief_prev,
+                        &buf_prev[..len * n * 6],
+                        block_size,
+                        n,
+                    );
+                    sink_ref.on_window(&window)
                 }
-                run.integrator = Some(att.map_system(|a| a.data));
-            });
+                None => Ok(()),
+            },
+        );
+        sink_result.map_err(PropagationError::Sink)?;
+        if !integrate {
+            break;
+        }
         if let Some(r) = blocks.iter().find(|r| r.failure.is_some()) {
             return Err(PropagationError::Deputies {
                 first: r.first,
@@ -444,15 +501,14 @@ pub fn propagate_swarm(
                 outcome: r.failure.clone().unwrap_or_default(),
             });
         }
-        chief_states.clear();
+        chief_now.clear();
         for &t in &times[s0..s1] {
-            chief_states.push(
+            chief_now.push(
                 eph.state_at(t)
                     .map_err(|e| PropagationError::Chief(e.to_string()))?,
             );
         }
-        let window = SampleWindow::new(s0, &times[s0..s1], &chief_states, buf, block_size, n);
-        sink.on_window(&window).map_err(PropagationError::Sink)?;
+        pending = Some((s0, s1, current));
         // Keep the chief back to the earliest step any block may still need for dense output.
         let oldest = blocks
             .iter()
@@ -460,6 +516,7 @@ pub fn propagate_swarm(
             .fold(f64::INFINITY, f64::min);
         eph.drop_before(oldest);
         s0 = s1;
+        current = 1 - current;
     }
 
     let mut report = PropagationReport {

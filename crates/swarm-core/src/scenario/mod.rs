@@ -34,9 +34,11 @@
 
 mod config;
 mod error;
+pub mod sweep;
 
 pub use config::*;
 pub use error::ScenarioError;
+pub use sweep::{parse_sweep, Sweep, SweepPoint};
 
 use crate::atmosphere::Atmosphere;
 use crate::constants::{MU_EARTH_M3_S2, R_EARTH_M};

@@ -1,0 +1,104 @@
+//! `swarm-cli sweep`: a base scenario run over the cartesian product of the `[sweep]` values,
+//! one run folder per point and one row per point in sweep.csv.
+
+use crate::args::SweepArgs;
+use crate::error::CliError;
+use crate::output::PendingFile;
+use crate::propagate::prepare_out_dir;
+use crate::run::{cli_error, write_outputs};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::{IsTerminal, Write};
+use swarm_core::experiment::{prepare_run, run_experiment};
+use swarm_core::scenario::sweep::value_text;
+use swarm_core::scenario::parse_sweep;
+
+/// The metric columns of sweep.csv after the swept keys (part of the external contract).
+pub const SWEEP_METRICS: &str =
+    "drift_rate_m_per_orbit,collision_fraction_final,mean_delta_v_m_s,min_pair_distance_m,wall_time_s";
+
+/// Runs the command.
+pub fn run(args: &SweepArgs) -> Result<(), CliError> {
+    let text = std::fs::read_to_string(&args.sweep)
+        .map_err(|e| CliError::Input(format!("cannot read {}: {e}", args.sweep.display())))?;
+    let sweep = parse_sweep(&text).map_err(|e| CliError::Input(format!("{}: {e}", args.sweep.display())))?;
+    // Every point is checked before anything runs or is written.
+    for p in &sweep.points {
+        prepare_run(&p.scenario).map_err(|e| {
+            let (CliError::Input(m) | CliError::Runtime(m)) = cli_error(&args.sweep, e);
+            CliError::Input(format!("{m} (sweep point {})", p.index))
+        })?;
+    }
+    prepare_out_dir(&args.out)?;
+    let io_err = |e: std::io::Error| CliError::Runtime(format!("writing {}: {e}", args.out.display()));
+    let mut table = PendingFile::create(&args.out, "sweep.csv").map_err(io_err)?;
+    writeln!(table.w(), "{},{SWEEP_METRICS}", sweep.keys.join(",")).map_err(io_err)?;
+
+    let total = sweep.points.len() as u64;
+    let bar = if std::io::stderr().is_terminal() && !args.quiet {
+        let b = ProgressBar::new(total);
+        if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} points, {elapsed} elapsed, ~{eta} left  {msg}") {
+            b.set_style(style);
+        }
+        Some(b)
+    } else {
+        None
+    };
+    for p in &sweep.points {
+        let label: Vec<String> = sweep.keys.iter().zip(&p.values).map(|(k, v)| format!("{k}={}", value_text(v))).collect();
+        if let Some(b) = &bar {
+            b.set_message(label.join(" "));
+        }
+        let dir = args.out.join(format!("point_{:04}", p.index));
+        prepare_out_dir(&dir)?;
+        let output = match run_experiment(&p.scenario, None, &mut |_| true) {
+            Ok(o) => o,
+            Err(e) => {
+                let _ = table.w().flush();
+                let kept = table.abandon();
+                let (CliError::Input(m) | CliError::Runtime(m)) = cli_error(&args.sweep, e);
+                return Err(CliError::Runtime(format!(
+                    "sweep point {} ({}): {m}; rows of the finished points are in {}",
+                    p.index,
+                    label.join(" "),
+                    kept.display()
+                )));
+            }
+        };
+        write_outputs(&dir, &p.scenario, &output).map_err(io_err)?;
+        let s = &output.summary;
+        let values: Vec<String> = p.values.iter().map(value_text).collect();
+        writeln!(
+            table.w(),
+            "{},{},{},{},{},{}",
+            values.join(","),
+            s.drift_rate_m_per_orbit,
+            s.collision_fraction_final,
+            s.mean_delta_v_m_s,
+            s.min_pair_distance_m.map_or(String::new(), |d| d.to_string()),
+            s.wall_time_s
+        )
+        .map_err(io_err)?;
+        table.w().flush().map_err(io_err)?;
+        match &bar {
+            Some(b) => b.inc(1),
+            None if !args.quiet => eprintln!(
+                "point {}/{total} {}: drift {:.5} m/orbit, CF {:.3}, dV {:.3} m/s ({:.2} s)",
+                p.index + 1,
+                label.join(" "),
+                s.drift_rate_m_per_orbit,
+                s.collision_fraction_final,
+                s.mean_delta_v_m_s,
+                s.wall_time_s
+            ),
+            None => {}
+        }
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let path = table.finish().map_err(io_err)?;
+    if !args.quiet {
+        eprintln!("{} points -> {}", sweep.points.len(), path.display());
+    }
+    Ok(())
+}
