@@ -9,8 +9,8 @@ use crate::run::{cli_error, write_outputs};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::{IsTerminal, Write};
 use swarm_core::experiment::{prepare_run, run_experiment};
-use swarm_core::scenario::sweep::value_text;
 use swarm_core::scenario::parse_sweep;
+use swarm_core::scenario::sweep::value_text;
 
 /// The metric columns of sweep.csv after the swept keys (part of the external contract).
 pub const SWEEP_METRICS: &str =
@@ -20,7 +20,8 @@ pub const SWEEP_METRICS: &str =
 pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let text = std::fs::read_to_string(&args.sweep)
         .map_err(|e| CliError::Input(format!("cannot read {}: {e}", args.sweep.display())))?;
-    let sweep = parse_sweep(&text).map_err(|e| CliError::Input(format!("{}: {e}", args.sweep.display())))?;
+    let sweep = parse_sweep(&text)
+        .map_err(|e| CliError::Input(format!("{}: {e}", args.sweep.display())))?;
     // Every point is checked before anything runs or is written.
     for p in &sweep.points {
         prepare_run(&p.scenario).map_err(|e| {
@@ -29,14 +30,17 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         })?;
     }
     prepare_out_dir(&args.out)?;
-    let io_err = |e: std::io::Error| CliError::Runtime(format!("writing {}: {e}", args.out.display()));
+    let io_err =
+        |e: std::io::Error| CliError::Runtime(format!("writing {}: {e}", args.out.display()));
     let mut table = PendingFile::create(&args.out, "sweep.csv").map_err(io_err)?;
     writeln!(table.w(), "{},{SWEEP_METRICS}", sweep.keys.join(",")).map_err(io_err)?;
 
     let total = sweep.points.len() as u64;
     let bar = if std::io::stderr().is_terminal() && !args.quiet {
         let b = ProgressBar::new(total);
-        if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} points, {elapsed} elapsed, ~{eta} left  {msg}") {
+        if let Ok(style) = ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} points, {elapsed} elapsed, ~{eta} left  {msg}",
+        ) {
             b.set_style(style);
         }
         Some(b)
@@ -44,7 +48,12 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         None
     };
     for p in &sweep.points {
-        let label: Vec<String> = sweep.keys.iter().zip(&p.values).map(|(k, v)| format!("{k}={}", value_text(v))).collect();
+        let label: Vec<String> = sweep
+            .keys
+            .iter()
+            .zip(&p.values)
+            .map(|(k, v)| format!("{k}={}", value_text(v)))
+            .collect();
         if let Some(b) = &bar {
             b.set_message(label.join(" "));
         }
@@ -74,7 +83,8 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
             s.drift_rate_m_per_orbit,
             s.collision_fraction_final,
             s.mean_delta_v_m_s,
-            s.min_pair_distance_m.map_or(String::new(), |d| d.to_string()),
+            s.min_pair_distance_m
+                .map_or(String::new(), |d| d.to_string()),
             s.wall_time_s
         )
         .map_err(io_err)?;

@@ -21,7 +21,17 @@ fn read_csv(path: &Path) -> (String, Vec<Vec<f64>>) {
     let mut lines = text.lines();
     let header = lines.next().unwrap().to_string();
     let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
+        .map(|l| {
+            l.split(',')
+                .map(|v| {
+                    if v.is_empty() {
+                        f64::NAN
+                    } else {
+                        v.parse::<f64>().unwrap()
+                    }
+                })
+                .collect()
+        })
         .collect();
     (header, rows)
 }
@@ -189,5 +199,233 @@ fn bad_inputs_fail_with_one_line_naming_the_key_and_write_nothing() {
         assert_eq!(err.trim_end().lines().count(), 1, "{key}: {err}");
         assert!(err.contains(key), "expected {key} in: {err}");
         assert!(!out.exists(), "{key}: output directory was created");
+    }
+}
+
+/// A short version of examples/nominal.toml (100 deputies, 20 orbits).
+fn short_nominal(dir: &Path) -> PathBuf {
+    let text = std::fs::read_to_string(example("nominal.toml"))
+        .unwrap()
+        .replace("orbits = 500.0", "orbits = 20.0")
+        .replace("deputies = 500", "deputies = 100");
+    let path = dir.join("nominal_short.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// summary.json without the timing keys (`*time_s`), which are the only non-deterministic ones.
+fn summary_without_timing(path: &Path) -> String {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.contains("time_s\""))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn run_is_bit_identical_on_one_and_two_threads() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = short_nominal(dir.path());
+    let mut outs = Vec::new();
+    for threads in ["1", "2"] {
+        let out = dir.path().join(format!("t{threads}"));
+        let o = bin()
+            .env("RAYON_NUM_THREADS", threads)
+            .args([
+                "run",
+                scenario.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+                "--quiet",
+            ])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        outs.push(out);
+    }
+    assert_eq!(
+        summary_without_timing(&outs[0].join("summary.json")),
+        summary_without_timing(&outs[1].join("summary.json"))
+    );
+    for f in ["collision_fraction.csv", "deputies.csv"] {
+        assert_eq!(
+            std::fs::read(outs[0].join(f)).unwrap(),
+            std::fs::read(outs[1].join(f)).unwrap(),
+            "{f}"
+        );
+    }
+}
+
+#[test]
+fn run_writes_summary_curve_and_trajectories() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = short_nominal(dir.path());
+    let out = dir.path().join("o");
+    let o = bin()
+        .args([
+            "run",
+            scenario.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--keep-trajectories",
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    for key in [
+        "n_deputies",
+        "orbits",
+        "law",
+        "model",
+        "seed",
+        "drift_rate_m_per_orbit",
+        "mean_drift_m",
+        "collision_fraction_final",
+        "mean_delta_v_m_s",
+        "min_pair_distance_m",
+        "wall_time_s",
+    ] {
+        assert!(
+            summary.contains(&format!("\"{key}\":")),
+            "summary.json lacks {key}"
+        );
+    }
+    let (h, cf) = read_csv(&out.join("collision_fraction.csv"));
+    assert_eq!(h, "orbit,t_s,collision_fraction");
+    assert_eq!(cf.len(), 20 * 60 + 1);
+    assert!(
+        cf.windows(2).all(|w| w[1][2] >= w[0][2]),
+        "CF must not decrease"
+    );
+    assert!(cf.iter().all(|r| (0.0..=1.0).contains(&r[2])));
+    let (hd, deployment) = read_csv(&out.join("deployment.csv"));
+    assert_eq!(hd, "deputy,x_m,y_m,z_m");
+    assert_eq!(deployment.len(), 100);
+    let (hs, states) = read_csv(&out.join("states.csv"));
+    assert_eq!(hs, "t_s,deputy,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s");
+    assert_eq!(states.len(), (20 * 60 + 1) * 100);
+    // Rows at t = 0: the deployed positions with the velocity just after the burn.
+    let (_, deputies) = read_csv(&out.join("deputies.csv"));
+    for j in 0..100 {
+        assert_eq!(states[j][0], 0.0);
+        assert_eq!(&states[j][2..5], &deployment[j][1..4]);
+        assert_eq!(
+            &states[j][5..8],
+            &deputies[j][4..7],
+            "post-burn velocity = delta-V from rest"
+        );
+    }
+}
+
+fn expect_input_error(args: &[&str], file_text: &str, key: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.toml");
+    std::fs::write(&path, file_text).unwrap();
+    let out = dir.path().join("out");
+    let mut full: Vec<&str> = args.to_vec();
+    full.extend([path.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let o = bin().args(&full).output().unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{key}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "{key}: {err}");
+    assert!(err.contains(key), "expected {key} in: {err}");
+    assert!(!out.exists(), "{key}: output directory was created");
+}
+
+#[test]
+fn run_and_sweep_errors_name_the_key() {
+    let base = std::fs::read_to_string(example("nominal.toml")).unwrap();
+    expect_input_error(
+        &["run"],
+        &base.replace("law = \"j2_energy_matching\"", "law = \"eq99\""),
+        "guidance.law",
+    );
+    expect_input_error(
+        &["run"],
+        &base.replace("sigma_m = 500.0", "sigma_m = 0.0"),
+        "swarm.sigma_m",
+    );
+    expect_input_error(
+        &["run"],
+        &base.replace("sigma_m = 500.0", "sigma_m = -5.0"),
+        "swarm.sigma_m",
+    );
+    expect_input_error(
+        &["run"],
+        &base.replace("deputies = 500", "deputies = 0"),
+        "swarm.deputies",
+    );
+    expect_input_error(&["run"], &base.replace("[swarm]", "[swarmm]"), "swarmm");
+    let sweep = std::fs::read_to_string(example("inclination.toml")).unwrap();
+    expect_input_error(
+        &["sweep"],
+        &sweep.replace("\"chief.inclination_deg\"", "\"chief.inclination\""),
+        "chief.inclination",
+    );
+    expect_input_error(
+        &["sweep"],
+        &sweep.replace("[0.0, 30.0, 45.0, 60.0, 90.0]", "[]"),
+        "chief.inclination_deg",
+    );
+    expect_input_error(
+        &["sweep"],
+        &sweep.replace("[0.0, 30.0, 45.0, 60.0, 90.0]", "[0.0, 190.0]"),
+        "chief.inclination_deg",
+    );
+}
+
+#[test]
+fn sweep_writes_one_row_per_point() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example("inclination.toml"))
+        .unwrap()
+        .replace("orbits = 500.0", "orbits = 2.0")
+        .replace("deputies = 500", "deputies = 20")
+        .replace("[0.0, 30.0, 45.0, 60.0, 90.0]", "[0.0, 90.0]")
+        .replace("[1, 2, 3, 4, 5]", "[1]");
+    let path = dir.path().join("s.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = dir.path().join("o");
+    let o = bin()
+        .args([
+            "sweep",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "chief.inclination_deg,guidance.law,swarm.seed,drift_rate_m_per_orbit,collision_fraction_final,mean_delta_v_m_s,min_pair_distance_m,wall_time_s"
+    );
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 4);
+    assert!(
+        rows[0].starts_with("0.0,energy_concentric_pro,1,"),
+        "{}",
+        rows[0]
+    );
+    assert!(
+        rows[3].starts_with("90.0,j2_energy_matching,1,"),
+        "{}",
+        rows[3]
+    );
+    for p in 0..4 {
+        assert!(out
+            .join(format!("point_{p:04}"))
+            .join("summary.json")
+            .exists());
     }
 }

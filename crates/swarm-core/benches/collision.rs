@@ -20,7 +20,8 @@ fn window(n: usize, samples: usize) -> (Vec<f64>, Vec<[f64; 6]>, Vec<f64>) {
     let normal = rand_distr::Normal::new(0.0, 500.0).unwrap();
     let s0: Vec<[f64; 6]> = (0..n)
         .map(|_| {
-            let (x, y, z): (f64, f64, f64) = (rng.sample(normal), rng.sample(normal), rng.sample(normal));
+            let (x, y, z): (f64, f64, f64) =
+                (rng.sample(normal), rng.sample(normal), rng.sample(normal));
             [x, y, z, 0.5 * N_RAD_S * y, -2.0 * N_RAD_S * x, 0.0]
         })
         .collect();
@@ -39,7 +40,13 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("collision_window");
     g.sample_size(10);
     let sizes: Vec<(usize, usize)> = match std::env::var("COLLISION_BENCH_SIZES") {
-        Ok(v) => v.split(',').map(|n| { let n: usize = n.parse().unwrap(); (n, if n > 20_000 { 6 } else { 60 }) }).collect(),
+        Ok(v) => v
+            .split(',')
+            .map(|n| {
+                let n: usize = n.parse().unwrap();
+                (n, if n > 20_000 { 6 } else { 60 })
+            })
+            .collect(),
         Err(_) => vec![(500, 60), (5000, 60), (100_000, 6)],
     };
     for (n, samples) in sizes {

@@ -89,7 +89,8 @@ pub struct RunOutput {
 /// An invalid scenario, an impossible Eq. 42 spacing, or a law without solution.
 pub fn initial_swarm(scenario: &Scenario, common: &Common) -> Result<InitialSwarm, RunError> {
     let swarm = scenario.swarm.clone().unwrap_or_default();
-    let law = scenario.guidance.clone().unwrap_or_default().law;
+    let guidance = scenario.guidance.clone().unwrap_or_default();
+    let law = guidance.law;
     let x = scenario
         .metrics
         .clone()
@@ -108,12 +109,19 @@ pub fn initial_swarm(scenario: &Scenario, common: &Common) -> Result<InitialSwar
     let mut delta_v = Vec::with_capacity(d.positions_m.len());
     for (j, p) in d.positions_m.iter().enumerate() {
         let before = [0.0; 3];
-        let v =
-            burn_velocity(law, &common.field, &frame, p, &before).ok_or(RunError::Guidance {
-                law,
-                deputy: j,
-                position_m: *p,
-            })?;
+        let v = burn_velocity(
+            law,
+            &common.field,
+            &frame,
+            p,
+            &before,
+            guidance.keplerian_energy_frame,
+        )
+        .ok_or(RunError::Guidance {
+            law,
+            deputy: j,
+            position_m: *p,
+        })?;
         delta_v.push(DeltaV::between(&before, &v));
         states.push([p[0], p[1], p[2], v[0], v[1], v[2]]);
     }

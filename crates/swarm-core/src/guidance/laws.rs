@@ -125,10 +125,11 @@ fn energy_matched(
     f: &ChiefFrame,
     p: &[f64; 3],
     v_lin: [f64; 3],
+    omega_x: f64,
 ) -> Option<[f64; 3]> {
     let [r, vx, h, ..] = f.x;
     let [x, y, z] = *p;
-    let (wx, wz) = (f.omega_x, f.omega_z);
+    let (wx, wz) = (omega_x, f.omega_z);
     let v_chief = [vx, h / r, 0.0];
     // w x l with w = (wx, 0, wz) (Eq. 7).
     let wl = [-wz * y, wz * x - wx * z, wx * y];
@@ -158,16 +159,33 @@ fn energy_matched(
     ])
 }
 
+/// The frame rotation the Keplerian energy laws (Eqs. 13 and 17) use to turn relative
+/// velocities into inertial ones.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum KeplerianEnergyFrame {
+    /// `omega_x = 0` in Eqs. 7, 11 and 16, as the paper prints them ("in the Keplerian dynamics,
+    /// omega_x = 0"): under J2 the deputy's energy then differs from the chief's by
+    /// `V . (w_x x l)`, and the swarm drifts as with the linear laws (the paper's Tables).
+    #[default]
+    Paper,
+    /// The LVLH frame's actual `omega_x` (Eq. 61): the deputy's Keplerian energy equals the
+    /// chief's exactly, in the J2 simulation too, and the J2 drift of Eqs. 13 and 17 falls by
+    /// about a third (docs/REPRODUCTION.md).
+    Actual,
+}
+
 /// The deputy's LVLH velocity right after the burn of `law` [m/s], at LVLH position `p` [m]
 /// with velocity `v_before` [m/s], for a chief in frame state `f` and the model's gravity
-/// `field` (the J2 energy of Eq. 41 uses `field`; Eqs. 13 and 17 use its point mass only).
-/// Returns `None` when an energy law has no real solution.
+/// `field` (the J2 energy of Eq. 41 uses `field`; Eqs. 13 and 17 use its point mass only, with
+/// the frame rotation `frame`). Returns `None` when an energy law has no real solution.
 pub fn burn_velocity(
     law: GuidanceLaw,
     field: &GravityField,
     f: &ChiefFrame,
     p: &[f64; 3],
     v_before: &[f64; 3],
+    frame: KeplerianEnergyFrame,
 ) -> Option<[f64; 3]> {
     let v_lin = linear_velocity(law, field, f, p);
     match law {
@@ -181,8 +199,12 @@ pub fn burn_velocity(
                 mu: field.mu,
                 k_j2: 0.0,
             };
-            energy_matched(&kepler, f, p, v_lin)
+            let omega_x = match frame {
+                KeplerianEnergyFrame::Paper => 0.0,
+                KeplerianEnergyFrame::Actual => f.omega_x,
+            };
+            energy_matched(&kepler, f, p, v_lin, omega_x)
         }
-        GuidanceLaw::J2EnergyMatching => energy_matched(field, f, p, v_lin),
+        GuidanceLaw::J2EnergyMatching => energy_matched(field, f, p, v_lin, f.omega_x),
     }
 }

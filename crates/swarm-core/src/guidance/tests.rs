@@ -67,10 +67,26 @@ fn hcw_laws_satisfy_the_closed_form_conditions() {
     let (field, f) = frame(Gravity::J2, 0.0, 45.0);
     let n = (field.mu / f.x[0].powi(3)).sqrt();
     for p in POSITIONS {
-        let v5 = burn_velocity(GuidanceLaw::HcwPeriodMatching, &field, &f, &p, &[0.0; 3]).unwrap();
+        let v5 = burn_velocity(
+            GuidanceLaw::HcwPeriodMatching,
+            &field,
+            &f,
+            &p,
+            &[0.0; 3],
+            KeplerianEnergyFrame::Paper,
+        )
+        .unwrap();
         assert!((-6.0 * n * p[0] - 3.0 * v5[1]).abs() < 1e-15);
         assert_eq!([v5[0], v5[2]], [0.0, 0.0]);
-        let v14 = burn_velocity(GuidanceLaw::HcwConcentricPro, &field, &f, &p, &[0.0; 3]).unwrap();
+        let v14 = burn_velocity(
+            GuidanceLaw::HcwConcentricPro,
+            &field,
+            &f,
+            &p,
+            &[0.0; 3],
+            KeplerianEnergyFrame::Paper,
+        )
+        .unwrap();
         assert!((-6.0 * n * p[0] - 3.0 * v14[1]).abs() < 1e-15);
         assert!((4.0 * p[0] + 2.0 * v14[1] / n).abs() < 1e-10);
         assert!((p[1] - 2.0 * v14[0] / n).abs() < 1e-10);
@@ -82,6 +98,7 @@ fn hcw_laws_satisfy_the_closed_form_conditions() {
             &f,
             &p,
             &[0.0; 3],
+            KeplerianEnergyFrame::Paper,
         )
         .unwrap();
         assert_eq!(&v22[..2], &v14[..2]);
@@ -90,35 +107,63 @@ fn hcw_laws_satisfy_the_closed_form_conditions() {
 }
 
 /// Eqs. 13 and 17 give the deputy the chief's Keplerian energy and Eq. 41 its J2 energy, to
-/// rounding: |E| ~ 2.9e7 m^2/s^2, so 1e-7 m^2/s^2 is a few units of the last place.
+/// rounding: |E| ~ 2.9e7 m^2/s^2, so 1e-7 m^2/s^2 is a few units of the last place. The energy
+/// is evaluated with the deputy's inertial velocity of Eq. 7 in the frame the law assumes: the
+/// actual frame rotation for Eq. 41 and for Eqs. 13/17 with `Actual`, `omega_x = 0` for
+/// Eqs. 13/17 as printed (`Paper`; with a Keplerian chief the two coincide).
 #[test]
 fn energy_laws_match_the_chiefs_energy() {
     const ENERGY_TOL_M2_S2: f64 = 1e-7;
-    for (gravity, e, th) in [
+    let cases = [
         (Gravity::Kepler, 0.0, 45.0),
         (Gravity::J2, 0.0, 45.0),
         (Gravity::J2, 0.01, 120.0),
-    ] {
+    ];
+    for (gravity, e, th) in cases {
         let (field, f) = frame(gravity, e, th);
         let kepler = GravityField {
             mu: field.mu,
             k_j2: 0.0,
         };
+        let mut paper_frame = f;
+        paper_frame.omega_x = 0.0;
         for p in POSITIONS {
             for law in [
                 GuidanceLaw::EnergyPeriodMatching,
                 GuidanceLaw::EnergyConcentricPro,
             ] {
-                let v = burn_velocity(law, &field, &f, &p, &[0.0; 3]).unwrap();
+                let actual = KeplerianEnergyFrame::Actual;
+                let v = burn_velocity(law, &field, &f, &p, &[0.0; 3], actual).unwrap();
                 let d = deputy_energy(&kepler, &f, &p, &v) - chief_energy(&kepler, &f);
-                assert!(d.abs() < ENERGY_TOL_M2_S2, "{law}: {d}");
+                assert!(d.abs() < ENERGY_TOL_M2_S2, "{law} (actual frame): {d}");
+                let paper = KeplerianEnergyFrame::Paper;
+                let v = burn_velocity(law, &field, &f, &p, &[0.0; 3], paper).unwrap();
+                let d = deputy_energy(&kepler, &paper_frame, &p, &v) - chief_energy(&kepler, &f);
+                assert!(d.abs() < ENERGY_TOL_M2_S2, "{law} (paper frame): {d}");
             }
+            let law = GuidanceLaw::J2EnergyMatching;
             let v =
-                burn_velocity(GuidanceLaw::J2EnergyMatching, &field, &f, &p, &[0.0; 3]).unwrap();
+                burn_velocity(law, &field, &f, &p, &[0.0; 3], KeplerianEnergyFrame::Paper).unwrap();
             let d = deputy_energy(&field, &f, &p, &v) - chief_energy(&field, &f);
             assert!(d.abs() < ENERGY_TOL_M2_S2, "eq41: {d}");
         }
     }
+}
+
+/// Under J2 the printed Eqs. 13/17 miss the chief's true energy by `V . (w_x x l)`, of order
+/// 1e-2 m^2/s^2 for a few hundred metres of cross-track offset; the actual-frame form does not.
+#[test]
+fn printed_keplerian_energy_laws_ignore_omega_x() {
+    let (field, f) = frame(Gravity::J2, 0.0, 45.0);
+    let kepler = GravityField {
+        mu: field.mu,
+        k_j2: 0.0,
+    };
+    let p = POSITIONS[1];
+    let law = GuidanceLaw::EnergyConcentricPro;
+    let v = burn_velocity(law, &field, &f, &p, &[0.0; 3], KeplerianEnergyFrame::Paper).unwrap();
+    let d = deputy_energy(&kepler, &f, &p, &v) - chief_energy(&kepler, &f);
+    assert!(d.abs() > 1e-3, "{d}");
 }
 
 /// The energy laws keep the direction of their linear velocity in the inertial frame and stay
@@ -142,8 +187,24 @@ fn energy_laws_are_small_corrections_of_their_linear_laws() {
             ),
         ];
         for (energy, linear) in pairs {
-            let a = burn_velocity(energy, &field, &f, &p, &[0.0; 3]).unwrap();
-            let b = burn_velocity(linear, &field, &f, &p, &[0.0; 3]).unwrap();
+            let a = burn_velocity(
+                energy,
+                &field,
+                &f,
+                &p,
+                &[0.0; 3],
+                KeplerianEnergyFrame::Paper,
+            )
+            .unwrap();
+            let b = burn_velocity(
+                linear,
+                &field,
+                &f,
+                &p,
+                &[0.0; 3],
+                KeplerianEnergyFrame::Paper,
+            )
+            .unwrap();
             let d = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
             let l = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
             assert!(d < 0.02 * (1.0 + l * 1e-3), "{energy}: {d} m/s");
@@ -235,6 +296,7 @@ fn delta_v_conventions() {
         &frame(Gravity::J2, 0.0, 45.0).1,
         &[1.0; 3],
         &[0.1, 0.2, 0.3],
+        KeplerianEnergyFrame::Paper,
     );
     assert_eq!(none, Some([0.1, 0.2, 0.3]));
 }

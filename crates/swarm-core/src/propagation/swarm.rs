@@ -307,13 +307,23 @@ fn integrate_block(
     let Some(integ) = run.integrator.take() else {
         return;
     };
-    let mut att = integ.map_system(|d| AttachedBlock { data: d, chief: eph });
+    let mut att = integ.map_system(|d| AttachedBlock {
+        data: d,
+        chief: eph,
+    });
     let nb = run.n;
     let mut on_sample = |idx: usize, _t: f64, y: &[f64]| {
         let k = idx - s0;
         out[k * nb * 6..(k + 1) * nb * 6].copy_from_slice(y);
     };
-    let outcome = att.advance(t_w, t_final, &times[..s1], &mut run.next_sample, &[], &mut on_sample);
+    let outcome = att.advance(
+        t_w,
+        t_final,
+        &times[..s1],
+        &mut run.next_sample,
+        &[],
+        &mut on_sample,
+    );
     if !outcome.is_ok() {
         run.failure = Some(outcome.to_string());
     }
@@ -429,7 +439,10 @@ pub fn propagate_swarm(
     let window_len = settings.window_samples.min(times.len());
     // Two buffers: the sink consumes window k while the blocks integrate window k + 1.
     let mut buffers = [vec![0.0; window_len * n * 6], vec![0.0; window_len * n * 6]];
-    let mut chief_states: [Vec<[f64; 6]>; 2] = [Vec::with_capacity(window_len), Vec::with_capacity(window_len)];
+    let mut chief_states: [Vec<[f64; 6]>; 2] = [
+        Vec::with_capacity(window_len),
+        Vec::with_capacity(window_len),
+    ];
     // The window waiting for the sink: (first sample, end sample, buffer index).
     let mut pending: Option<(usize, usize, usize)> = None;
     let mut s0 = 0;
@@ -472,7 +485,9 @@ pub fn propagate_swarm(
                 blocks_ref
                     .par_iter_mut()
                     .zip(buf.par_chunks_mut(w * 6 * block_size))
-                    .for_each(|(run, out)| integrate_block(run, out, eph_ref, times, s0, s1, t_w, t_final));
+                    .for_each(|(run, out)| {
+                        integrate_block(run, out, eph_ref, times, s0, s1, t_w, t_final)
+                    });
             },
             || match pending {
                 Some((p0, p1, _)) => {

@@ -118,6 +118,10 @@ pub struct GuidanceConfig {
     /// The law (default `j2_energy_matching`); `eqN` aliases accepted.
     #[serde(default = "default_law")]
     pub law: crate::guidance::GuidanceLaw,
+    /// Frame rotation of the Keplerian energy laws (Eqs. 13, 17): `paper` (default, omega_x = 0
+    /// as printed) or `actual`.
+    #[serde(default)]
+    pub keplerian_energy_frame: crate::guidance::KeplerianEnergyFrame,
 }
 
 fn default_law() -> crate::guidance::GuidanceLaw {
@@ -126,7 +130,10 @@ fn default_law() -> crate::guidance::GuidanceLaw {
 
 impl Default for GuidanceConfig {
     fn default() -> Self {
-        GuidanceConfig { law: default_law() }
+        GuidanceConfig {
+            law: default_law(),
+            keplerian_energy_frame: Default::default(),
+        }
     }
 }
 

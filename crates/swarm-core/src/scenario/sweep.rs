@@ -38,7 +38,7 @@ pub fn value_text(v: &Value) -> String {
     match v {
         Value::String(s) => s.clone(),
         Value::Integer(i) => i.to_string(),
-        Value::Float(f) => f.to_string(),
+        Value::Float(_) => v.to_string(),
         Value::Boolean(b) => b.to_string(),
         other => other.to_string(),
     }
@@ -55,7 +55,9 @@ fn set_dotted(table: &mut Table, key: &str, value: Value) -> Result<(), Scenario
     }
     let mut t = table;
     for p in &parts[..parts.len() - 1] {
-        let entry = t.entry(p.to_string()).or_insert_with(|| Value::Table(Table::new()));
+        let entry = t
+            .entry(p.to_string())
+            .or_insert_with(|| Value::Table(Table::new()));
         t = match entry {
             Value::Table(inner) => inner,
             _ => {
@@ -76,33 +78,51 @@ fn set_dotted(table: &mut Table, key: &str, value: Value) -> Result<(), Scenario
 /// A syntax error, a missing or empty `[sweep]` table, an empty value list, or a point whose
 /// scenario is invalid (the error names the sweep key when it is the swept value's fault).
 pub fn parse_sweep(text: &str) -> Result<Sweep, ScenarioError> {
-    let mut root: Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| ScenarioError::new("", e.message().split_whitespace().collect::<Vec<_>>().join(" ")))?;
+    let mut root: Table = text.parse().map_err(|e: toml::de::Error| {
+        ScenarioError::new(
+            "",
+            e.message().split_whitespace().collect::<Vec<_>>().join(" "),
+        )
+    })?;
     let Some(sweep) = root.remove("sweep") else {
         return Err(ScenarioError::new("sweep", "the file has no [sweep] table"));
     };
     let Value::Table(sweep) = sweep else {
-        return Err(ScenarioError::new("sweep", "must be a table of \"dotted.key\" = [values]"));
+        return Err(ScenarioError::new(
+            "sweep",
+            "must be a table of \"dotted.key\" = [values]",
+        ));
     };
     if sweep.is_empty() {
-        return Err(ScenarioError::new("sweep", "the [sweep] table names no parameter"));
+        return Err(ScenarioError::new(
+            "sweep",
+            "the [sweep] table names no parameter",
+        ));
     }
     let mut keys = Vec::new();
     let mut lists = Vec::new();
     for (k, v) in sweep {
         let Value::Array(list) = v else {
-            return Err(ScenarioError::new(&format!("sweep.\"{k}\""), "must be a list of values"));
+            return Err(ScenarioError::new(
+                &format!("sweep.\"{k}\""),
+                "must be a list of values",
+            ));
         };
         if list.is_empty() {
-            return Err(ScenarioError::new(&format!("sweep.\"{k}\""), "the list of values is empty"));
+            return Err(ScenarioError::new(
+                &format!("sweep.\"{k}\""),
+                "the list of values is empty",
+            ));
         }
         keys.push(k);
         lists.push(list);
     }
     let total: usize = lists.iter().map(Vec::len).product();
     if total > 100_000 {
-        return Err(ScenarioError::new("sweep", format!("{total} points is more than the 100000 allowed")));
+        return Err(ScenarioError::new(
+            "sweep",
+            format!("{total} points is more than the 100000 allowed"),
+        ));
     }
     let mut points = Vec::with_capacity(total);
     for index in 0..total {
@@ -120,7 +140,9 @@ pub fn parse_sweep(text: &str) -> Result<Sweep, ScenarioError> {
         let text = toml::to_string(&t).map_err(|e| ScenarioError::new("sweep", e.to_string()))?;
         let scenario = parse_scenario(&text).map_err(|e| {
             // Point the error at the swept key when it concerns it.
-            match keys.iter().zip(&values).find(|(k, _)| e.key.starts_with(k.as_str()) || (!e.key.is_empty() && k.starts_with(&e.key))) {
+            match keys.iter().zip(&values).find(|(k, _)| {
+                e.key.starts_with(k.as_str()) || (!e.key.is_empty() && k.starts_with(&e.key))
+            }) {
                 Some((k, v)) => ScenarioError::new(
                     &format!("sweep.\"{k}\""),
                     format!("value {} (point {index}): {}", value_text(v), e),
@@ -128,7 +150,11 @@ pub fn parse_sweep(text: &str) -> Result<Sweep, ScenarioError> {
                 None => ScenarioError::new(&e.key, format!("{} (sweep point {index})", e.message)),
             }
         })?;
-        points.push(SweepPoint { index, values, scenario });
+        points.push(SweepPoint {
+            index,
+            values,
+            scenario,
+        });
     }
     Ok(Sweep { keys, points })
 }
@@ -137,7 +163,8 @@ pub fn parse_sweep(text: &str) -> Result<Sweep, ScenarioError> {
 mod tests {
     use super::*;
 
-    const BASE: &str = "[chief]\naltitude_km = 500.0\n[swarm]\ndeputies = 10\n[guidance]\nlaw = \"eq41\"\n";
+    const BASE: &str =
+        "[chief]\naltitude_km = 500.0\n[swarm]\ndeputies = 10\n[guidance]\nlaw = \"eq41\"\n";
 
     #[test]
     fn cartesian_product_in_key_order() {
@@ -166,10 +193,16 @@ mod tests {
         assert_eq!(e.key, "sweep.\"chief.inclination_deg\"");
         let out_of_range = format!("{BASE}[sweep]\n\"chief.inclination_deg\" = [0, 200]\n");
         let e = parse_sweep(&out_of_range).unwrap_err();
-        assert!(e.to_string().contains("200") && e.key.contains("chief.inclination_deg"), "{e}");
+        assert!(
+            e.to_string().contains("200") && e.key.contains("chief.inclination_deg"),
+            "{e}"
+        );
         let unknown_law = format!("{BASE}[sweep]\n\"guidance.law\" = [\"eq99\"]\n");
         let e = parse_sweep(&unknown_law).unwrap_err();
-        assert!(e.to_string().contains("guidance.law") && e.to_string().contains("eq99"), "{e}");
+        assert!(
+            e.to_string().contains("guidance.law") && e.to_string().contains("eq99"),
+            "{e}"
+        );
         let none = BASE.to_string();
         assert_eq!(parse_sweep(&none).unwrap_err().key, "sweep");
     }
