@@ -148,26 +148,20 @@ impl CollisionAccumulator {
     /// Consumes one window of samples.
     pub fn on_window(&mut self, w: &SampleWindow<'_>) {
         let n = w.n_deputies();
-        let states: Vec<Vec<[f64; 6]>> = (0..w.len())
-            .into_par_iter()
-            .map(|k| {
-                (0..n)
-                    .map(|j| {
-                        let s = w.deputy(k, j);
-                        [s[0], s[1], s[2], s[3], s[4], s[5]]
-                    })
-                    .collect()
-            })
-            .collect();
-        let positions: Vec<Vec<[f64; 3]>> = states
-            .par_iter()
-            .map(|s| s.iter().map(|v| [v[0], v[1], v[2]]).collect())
-            .collect();
+        let positions_of = |k: usize, out: &mut Vec<[f64; 3]>| {
+            out.clear();
+            out.extend((0..n).map(|j| {
+                let s = w.deputy(k, j);
+                [s[0], s[1], s[2]]
+            }));
+        };
 
         // The search radius for the closest approach: the closest seen so far (exact for the
         // first sample of the run).
         if self.closest_sampled.is_none() {
-            if let Some((d, i, j)) = min_pair_distance(&positions[0]) {
+            let mut p0 = Vec::with_capacity(n);
+            positions_of(0, &mut p0);
+            if let Some((d, i, j)) = min_pair_distance(&p0) {
                 self.closest_sampled = Some(Closest {
                     distance_m: d,
                     t_s: w.t_s[0],
@@ -177,13 +171,32 @@ impl CollisionAccumulator {
         }
         let bound = self.closest_sampled.map_or(f64::INFINITY, |c| c.distance_m);
         let x = self.x_m;
-        let sampled: Vec<SampleResult> = positions
-            .par_iter()
-            .zip(w.t_s.par_iter())
-            .map_init(Vec::new, |scratch, (p, &t)| {
-                sampled_check(p, t, x, bound, scratch)
-            })
+        let sampled: Vec<SampleResult> = (0..w.len())
+            .into_par_iter()
+            .map_init(
+                || (Vec::with_capacity(n), Vec::with_capacity(n)),
+                |(positions, scratch), k| {
+                    positions_of(k, positions);
+                    sampled_check(positions, w.t_s[k], x, bound, scratch)
+                },
+            )
             .collect();
+        // Full states, for the continuous check only.
+        let states: Vec<Vec<[f64; 6]>> = if self.continuous {
+            (0..w.len())
+                .into_par_iter()
+                .map(|k| {
+                    (0..n)
+                        .map(|j| {
+                            let s = w.deputy(k, j);
+                            [s[0], s[1], s[2], s[3], s[4], s[5]]
+                        })
+                        .collect()
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
 
         let intervals: Vec<Option<IntervalResult>> = if self.continuous {
             (0..w.len())
@@ -493,6 +506,39 @@ mod tests {
         );
         let at_samples = (100.0f64 * 100.0 + 0.25).sqrt();
         assert!((acc.closest_sampled().unwrap().distance_m - at_samples).abs() < 1e-9);
+    }
+
+    /// Two deputies on HCW trajectories (closed form, Eq. 4) whose separation is itself an HCW
+    /// motion passing 0.5 m from zero at t* = 3.5 samples, at 1 m/s: tens of metres apart at every
+    /// sample, so the sampled check misses the pass; the continuous check finds it at t* with the
+    /// right distance, to the Hermite interpolant's accuracy.
+    #[test]
+    fn continuous_check_finds_an_hcw_pass_between_samples() {
+        use crate::dynamics::hcw_closed_form;
+        let n = 1.1068e-3;
+        let dt = std::f64::consts::TAU / n / 60.0;
+        let t_star = 3.5 * dt;
+        let a0 = [300.0, -500.0, 120.0, 0.5 * n * -500.0, -2.0 * n * 300.0, 0.0];
+        let d_star = [0.5, 0.0, 0.0, 0.0, 1.0, 0.0];
+        let times: Vec<f64> = (0..8).map(|k| k as f64 * dt).collect();
+        let mut flat = Vec::new();
+        for &t in &times {
+            let a = hcw_closed_form(n, &a0, t);
+            let d = hcw_closed_form(n, &d_star, t - t_star);
+            let b: Vec<f64> = (0..6).map(|i| a[i] + d[i]).collect();
+            flat.extend_from_slice(&a);
+            flat.extend_from_slice(&b);
+        }
+        let chief = vec![[0.0; 6]; times.len()];
+        let w = SampleWindow::new(0, &times, &chief, &flat, 2, 2);
+        let mut acc = CollisionAccumulator::new(1.0, 2, true);
+        acc.on_window(&w);
+        assert_eq!(acc.final_fraction(CollisionCheck::Sampled), 0.0);
+        assert!(acc.closest_sampled().unwrap().distance_m > 40.0);
+        assert_eq!(acc.final_fraction(CollisionCheck::Continuous), 1.0);
+        let c = acc.closest_continuous().unwrap();
+        assert!((c.distance_m - 0.5).abs() < 1e-2, "{c:?}");
+        assert!((c.t_s - t_star).abs() < 0.5, "{c:?} vs {t_star}");
     }
 
     /// Sampled CF equals a brute-force count on random clouds.
