@@ -147,7 +147,7 @@ pub fn problem_with(
         chief_dynamics,
         deputy_dynamics,
         deputies0: deputies,
-        deputy_half_b: half_b,
+        deputy_half_cd_a_over_m_m2_kg: half_b,
     }
 }
 

@@ -226,7 +226,7 @@ fn swarm_propagator_with_hcw_deputies_matches_closed_form() {
         },
         deputy_dynamics: DeputyDynamics::Hcw { n_rad_s: n },
         deputies0: deputies.clone(),
-        deputy_half_b: vec![0.0; count],
+        deputy_half_cd_a_over_m_m2_kg: vec![0.0; count],
     };
     let times = sample_times(period(), ORBITS, SAMPLES_PER_ORBIT);
     let s = settings(Method::Dop853, SWARM_RTOL, SWARM_ATOL, period());

@@ -194,7 +194,7 @@ const CONV_E: f64 = 0.2;
 const CONV_SPAN: f64 = TAU;
 /// Tolerance of the "fixed-step" runs of the adaptive methods: so loose that every error norm
 /// is far below 1, so no step is rejected and the controller's growth proposal is always
-/// clipped back to `h_max = h` (the runs assert 0 rejections and exactly N steps).
+/// clipped back to `h_max_s = h` (the runs assert 0 rejections and exactly N steps).
 const LOOSE_TOL: f64 = 1e6;
 
 /// Step counts per period for DOPRI5: h from 2 pi/100 to 2 pi/560. Measured local slopes
@@ -220,7 +220,7 @@ const DOP853_ORDER_MARGIN: f64 = 0.5;
 const RK4_ORDER_MARGIN: f64 = 0.2;
 
 /// Maximum position error over the step points of one period with `steps` fixed steps.
-/// Adaptive methods run with [`LOOSE_TOL`] and `h_init = h_max = h`; the function asserts that
+/// Adaptive methods run with [`LOOSE_TOL`] and `h_init_s = h_max_s = h`; the function asserts that
 /// the run took exactly `steps` accepted steps and rejected none, i.e. that the step was fixed.
 ///
 /// The maximum over the orbit rather than the error at one instant: the error vector at a
@@ -232,8 +232,8 @@ fn fixed_step_error(method: Method, steps: u64) -> f64 {
     if method == Method::Rk4 {
         opts = options(method, 0.0, 0.0);
     }
-    opts.h_init = h;
-    opts.h_max = h;
+    opts.h_init_s = h;
+    opts.h_max_s = h;
     let y0 = perigee_state(CONV_E);
     let mut integ = Integrator::new(Kepler, method, opts).unwrap();
     integ.reset(0.0, &y0).unwrap();
@@ -288,7 +288,7 @@ fn rk4_converges_at_order_4_and_lands_on_the_end() {
     let t_end = CONV_SPAN;
     let h = t_end / 100.37;
     let mut opts = options(Method::Rk4, 0.0, 0.0);
-    opts.h_init = h;
+    opts.h_init_s = h;
     let (integ, o) = run_to(
         Kepler,
         Method::Rk4,
@@ -335,8 +335,8 @@ const AREN_STATE_TOL: f64 = 1e-9;
 #[test]
 fn dopri5_arenstorf_matches_hairer() {
     let mut opts = options(Method::Rk45, 1e-7, 1e-7);
-    opts.h_init = 0.0; // Hairer's hinit
-    opts.h_max = AREN_XEND; // Hairer's default HMAX = XEND - X
+    opts.h_init_s = 0.0; // Hairer's hinit
+    opts.h_max_s = AREN_XEND; // Hairer's default HMAX = XEND - X
     let (integ, o) = run_to(Arenstorf, Method::Rk45, opts, 0.0, &AREN_Y0, AREN_XEND);
     assert_eq!(o, Outcome::Finished);
     let st = integ.stats();
@@ -415,8 +415,8 @@ const VDP_RHS_WITHOUT_DENSE: u64 = 21553 - 2 + 1 - 3 * 1348;
 
 fn vdp_options() -> IntegratorOptions {
     let mut opts = options(Method::Dop853, 1e-9, 1e-9);
-    opts.h_init = 1e-6;
-    opts.h_max = 2.0;
+    opts.h_init_s = 1e-6;
+    opts.h_max_s = 2.0;
     opts
 }
 
@@ -499,7 +499,7 @@ const AREN_DOP853_TOL: f64 = 1e-9;
 #[test]
 fn dop853_arenstorf_regression_against_port_of_dop853f() {
     let mut opts = options(Method::Dop853, 1e-7, 1e-7);
-    opts.h_max = AREN_XEND;
+    opts.h_max_s = AREN_XEND;
     let (integ, o) = run_to(Arenstorf, Method::Dop853, opts, 0.0, &AREN_Y0, AREN_XEND);
     assert_eq!(o, Outcome::Finished);
     let st = integ.stats();
@@ -705,6 +705,53 @@ fn events_are_located_and_the_integrator_continues() {
     println!("{} events, max |t - exact| = {worst:.2e}", found.len());
 }
 
+/// Windowed driving (`t_bound` beyond `t_end`, as the swarm propagator does): a crossing that
+/// falls after a window's end but inside the step that passed it is reported by the next call,
+/// at the right time; none is lost or duplicated whatever the window length.
+#[test]
+fn events_beyond_a_window_end_are_not_lost() {
+    let e = 0.2;
+    let y0 = perigee_state(e);
+    let t_final = 2.75 * TAU;
+    let g_y = |_t: f64, y: &[f64]| y[1];
+    let events = [Event {
+        g: &g_y,
+        direction: Direction::Either,
+        tol_s: EVENT_TOL_S,
+    }];
+    // Perigee and apogee crossings of y = 0 before t_final.
+    let mut expected: Vec<f64> = (1..6)
+        .map(|k| PI * f64::from(k))
+        .filter(|t| *t < t_final)
+        .collect();
+    expected.sort_by(f64::total_cmp);
+    for window in [0.05, 0.3, 1.0] {
+        let opts = options(Method::Dop853, EVENT_RUN_TOL, EVENT_RUN_TOL);
+        let mut integ = Integrator::new(Kepler, Method::Dop853, opts).unwrap();
+        integ.reset(0.0, &y0).unwrap();
+        let mut found = Vec::new();
+        let mut next = 0;
+        let mut t_end = 0.0;
+        while t_end < t_final {
+            t_end = (t_end + window).min(t_final);
+            loop {
+                match integ.advance(t_end, t_final, &[], &mut next, &events, &mut |_, _, _| {}) {
+                    Outcome::Event { t_s, .. } => found.push(t_s),
+                    Outcome::Finished => break,
+                    o => panic!("unexpected outcome {o:?}"),
+                }
+            }
+        }
+        assert_eq!(found.len(), expected.len(), "window {window}: {found:?}");
+        for (t, te) in found.iter().zip(&expected) {
+            assert!(
+                (t - te).abs() < EVENT_TIME_TOL,
+                "window {window}: {t} vs {te}"
+            );
+        }
+    }
+}
+
 /// Allowed position error after the impulse, against the two-body solution from the post-burn
 /// state over 1.7 periods of the new orbit (the run's tolerance is 1e-13; measured ~1e-12).
 const IMPULSE_POS_TOL: f64 = 1e-10;
@@ -814,7 +861,7 @@ fn step_limit_is_an_outcome() {
         let mut opts = options(method, 1e-10, 1e-10);
         opts.max_steps = 5;
         if method == Method::Rk4 {
-            opts.h_init = 0.01;
+            opts.h_init_s = 0.01;
         }
         let (integ, o) = run_to(Kepler, method, opts, 0.0, &perigee_state(0.1), 100.0);
         let Outcome::StepLimit { t_s } = o else {
@@ -857,7 +904,7 @@ fn non_finite_states_are_outcomes() {
     for method in Method::ALL {
         let mut opts = options(method, 1e-8, 1e-8);
         if method == Method::Rk4 {
-            opts.h_init = 0.01;
+            opts.h_init_s = 0.01;
         }
         // A NaN initial state is refused by reset.
         let mut integ = Integrator::new(Kepler, method, opts.clone()).unwrap();
@@ -897,7 +944,7 @@ fn system_errors_are_outcomes() {
     for method in Method::ALL {
         let mut opts = options(method, 1e-8, 1e-8);
         if method == Method::Rk4 {
-            opts.h_init = 0.01;
+            opts.h_init_s = 0.01;
         }
         // Failing from t = 0.5 on.
         let sys = Ode {

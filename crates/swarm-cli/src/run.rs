@@ -23,7 +23,7 @@ pub fn cli_error(path: &Path, e: RunError) -> CliError {
         RunError::Scenario(_) | RunError::Deploy(_) | RunError::Guidance { .. } => {
             CliError::Input(format!("{}: {e}", path.display()))
         }
-        RunError::Propagation(_) | RunError::Cancelled => {
+        RunError::Propagation(_) | RunError::Incomplete { .. } | RunError::Cancelled => {
             CliError::Runtime(format!("run failed: {e}"))
         }
     }
@@ -48,6 +48,18 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let result = run_experiment(&scenario, forward, &mut |_| true);
     let output = match result {
         Ok(o) => o,
+        Err(RunError::Incomplete { error, partial }) => {
+            // Keep every finished result: the metrics so far and the samples written so far.
+            if let Some(c) = csv {
+                let _ = (c.states.abandon(), c.chief.abandon());
+            }
+            write_outputs(&args.out, &scenario, &partial).map_err(io_err)?;
+            return Err(CliError::Runtime(format!(
+                "run failed after {:.3} orbits: {error}; the metrics up to then are in {}",
+                partial.summary.completed_orbits,
+                args.out.join("summary.json").display()
+            )));
+        }
         Err(e) => {
             let kept = csv.map(|c| [c.states.abandon(), c.chief.abandon()]);
             let mut err = cli_error(&args.scenario, e);

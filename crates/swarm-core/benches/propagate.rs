@@ -52,7 +52,7 @@ fn bench(c: &mut Criterion) {
         chief0,
         chief_dynamics: ChiefDynamics { field, drag: None },
         deputy_dynamics: DeputyDynamics::Nonlinear(RelativeModel { field, drag: None }),
-        deputy_half_b: vec![0.0; 500],
+        deputy_half_cd_a_over_m_m2_kg: vec![0.0; 500],
         deputies0,
     };
     let settings = PropagationSettings {

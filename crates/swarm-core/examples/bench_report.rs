@@ -93,7 +93,7 @@ fn problem(model: &str, deps: Vec<[f64; 6]>) -> SwarmProblem {
         chief0: chief0(),
         chief_dynamics,
         deputy_dynamics,
-        deputy_half_b: vec![b; deps.len()],
+        deputy_half_cd_a_over_m_m2_kg: vec![b; deps.len()],
         deputies0: deps,
     }
 }

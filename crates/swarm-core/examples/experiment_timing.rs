@@ -8,8 +8,8 @@
 //! samples discarded, and prints wall times and the metrics' share.
 
 use std::time::Instant;
-use swarm_core::experiment::{initial_swarm, prepare_run, run_experiment};
-use swarm_core::propagation::{propagate_swarm, SampleSink, SampleWindow, SinkError, SwarmProblem};
+use swarm_core::experiment::{initial_swarm, prepare_run, run_experiment, swarm_problem};
+use swarm_core::propagation::{propagate_swarm, SampleSink, SampleWindow, SinkError};
 use swarm_core::scenario::parse_scenario;
 
 struct Discard;
@@ -39,19 +39,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let common = prepare_run(&scenario)?;
     let initial = initial_swarm(&scenario, &common)?;
     let n = initial.states.len();
-    let problem = SwarmProblem {
-        chief0: common.chief0,
-        chief_dynamics: common.chief_dynamics,
-        deputy_dynamics: common.deputy_dynamics,
-        deputies0: initial.states.clone(),
-        deputy_half_b: vec![
-            common
-                .chief_dynamics
-                .drag
-                .map_or(0.0, |d| d.half_cd_a_over_m_m2_kg);
-            n
-        ],
-    };
+    let problem = swarm_problem(&scenario, &common, &initial);
     let mut prop = f64::INFINITY;
     let mut report = None;
     for _ in 0..3 {

@@ -10,9 +10,9 @@
 //! rtol 1e-13: the largest position difference over the run and the drift rate.
 
 use std::time::Instant;
-use swarm_core::experiment::{initial_swarm, prepare_run};
+use swarm_core::experiment::{initial_swarm, prepare_run, swarm_problem};
 use swarm_core::metrics::{DriftAccumulator, DriftConvention};
-use swarm_core::propagation::{propagate_swarm, SwarmProblem, Trajectory};
+use swarm_core::propagation::{propagate_swarm, Trajectory};
 use swarm_core::scenario::parse_scenario;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -27,19 +27,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let common = prepare_run(&scenario)?;
     let initial = initial_swarm(&scenario, &common)?;
-    let problem = SwarmProblem {
-        chief0: common.chief0,
-        chief_dynamics: common.chief_dynamics,
-        deputy_dynamics: common.deputy_dynamics,
-        deputies0: initial.states[..n].to_vec(),
-        deputy_half_b: vec![
-            common
-                .chief_dynamics
-                .drag
-                .map_or(0.0, |d| d.half_cd_a_over_m_m2_kg);
-            n
-        ],
-    };
+    let mut problem = swarm_problem(&scenario, &common, &initial);
+    problem.deputies0.truncate(n);
+    problem.deputy_half_cd_a_over_m_m2_kg.truncate(n);
     let run = |rtol: f64| -> Result<(Trajectory, f64, f64), Box<dyn std::error::Error>> {
         let mut s = common.settings.clone();
         s.rtol = rtol;

@@ -8,7 +8,7 @@
 //! ascension of the ascending node [rad], inclination [rad] and argument of latitude [rad].
 //! The LVLH-to-ECI rotation is `R3(-Omega) R1(-i) R3(-theta)`; its columns are the LVLH axes in
 //! ECI. Relative velocity is the time derivative of the relative position *in* the rotating
-//! frame, so conversions need the frame's angular velocity `(omega_x, 0, omega_z)` (Morgan
+//! frame, so conversions need the frame's angular velocity `(omega_x_rad_s, 0, omega_z_rad_s)` (Morgan
 //! Eqs. 51-53), which depends on the force model; see [`crate::dynamics::chief`].
 
 use nalgebra::{Matrix3, Vector3};

@@ -1,8 +1,8 @@
 //! The chief (reference) orbit in hybrid elements `[r, v_x, h, Omega, i, theta]` under J2 and
 //! optional drag (Morgan et al., App. A, Eqs. 45-50 and 55-61), and the LVLH frame quantities
-//! that the relative dynamics need: rotation rates `omega_x`, `omega_z` (Eqs. 51-53, 61) and
-//! their time derivatives `alpha_x`, `alpha_z`, which the paper uses in Eq. 62 but never gives.
-//! They are derived here by differentiating Eq. 61 and `omega_z = h/r^2` exactly along the
+//! that the relative dynamics need: rotation rates `omega_x_rad_s`, `omega_z_rad_s` (Eqs. 51-53, 61) and
+//! their time derivatives `alpha_x_rad_s2`, `alpha_z_rad_s2`, which the paper uses in Eq. 62 but never gives.
+//! They are derived here by differentiating Eq. 61 and `omega_z_rad_s = h/r^2` exactly along the
 //! chief's motion (chain rule through r, v_x, h, i, theta and the density); docs/MODELS.md.
 
 use super::drag::Drag;
@@ -37,14 +37,14 @@ pub struct ChiefFrame {
     pub cos_th: f64,
     /// Earth's polar axis Z_hat in LVLH: `(sin th sin i, cos th sin i, cos i)` (Eq. 57).
     pub z_hat: [f64; 3],
-    /// Rotation rate about x, omega_x [rad/s] (Eq. 61).
-    pub omega_x: f64,
-    /// Rotation rate about z, omega_z = h/r^2 [rad/s] (Eq. 53).
-    pub omega_z: f64,
-    /// d omega_x / dt [rad/s^2].
-    pub alpha_x: f64,
-    /// d omega_z / dt [rad/s^2].
-    pub alpha_z: f64,
+    /// Rotation rate about x, omega_x_rad_s [rad/s] (Eq. 61).
+    pub omega_x_rad_s: f64,
+    /// Rotation rate about z, omega_z_rad_s = h/r^2 [rad/s] (Eq. 53).
+    pub omega_z_rad_s: f64,
+    /// d omega_x_rad_s / dt [rad/s^2].
+    pub alpha_x_rad_s2: f64,
+    /// d omega_z_rad_s / dt [rad/s^2].
+    pub alpha_z_rad_s2: f64,
     /// eta^2 of the chief [1/s^2] (Eq. 63).
     pub eta2: f64,
     /// The J2 part of eta^2, `k_J2 / r^5 (1 - 5 sin^2 i sin^2 theta)` [1/s^2].
@@ -54,7 +54,7 @@ pub struct ChiefFrame {
     /// zeta of the chief [m/s^2] (Eq. 63).
     pub zeta: f64,
     /// Chief velocity relative to the atmosphere in LVLH [m/s] (Eq. 58).
-    pub v_atm: [f64; 3],
+    pub v_atm_m_s: [f64; 3],
     /// `C |V_a|` of the chief [1/s] (Eq. 55 with `C = 1/2 C_d A/m rho`); 0 without drag.
     pub c_va: f64,
 }
@@ -71,8 +71,8 @@ impl ChiefDynamics {
         if !(r > 0.0 && h > 0.0) {
             return Err(DynamicsError::Degenerate { r_m: r, h_m2_s: h });
         }
-        let k = self.field.k_j2;
-        let mu = self.field.mu;
+        let k = self.field.k_j2_m5_s2;
+        let mu = self.field.mu_m3_s2;
         let (si, ci) = inc.sin_cos();
         let (st, ct) = th.sin_cos();
         let s2i = 2.0 * si * ci; // sin 2i
@@ -84,8 +84,11 @@ impl ChiefDynamics {
         let we = OMEGA_EARTH_RAD_S;
 
         // Velocity relative to the rotating atmosphere (Eq. 58) and drag factor C |V_a|.
-        let v_atm = [vx, h / r - we * r * ci, we * r * ct * si];
-        let va = (v_atm[0] * v_atm[0] + v_atm[1] * v_atm[1] + v_atm[2] * v_atm[2]).sqrt();
+        let v_atm_m_s = [vx, h / r - we * r * ci, we * r * ct * si];
+        let va = (v_atm_m_s[0] * v_atm_m_s[0]
+            + v_atm_m_s[1] * v_atm_m_s[1]
+            + v_atm_m_s[2] * v_atm_m_s[2])
+            .sqrt();
         let (c_va, drho_dr_over_rho, b_rho) = match &self.drag {
             Some(d) => {
                 let alt = r - R_EARTH_M;
@@ -109,13 +112,13 @@ impl ChiefDynamics {
             h / r2 + 2.0 * k * ci * ci * st * st / (h * r3) + c_va * we * r2 * ci * s2t / (2.0 * h);
 
         // Frame rates (Eqs. 53, 61).
-        let omega_z = h / r2;
+        let omega_z_rad_s = h / r2;
         let t1 = -k * s2i * st / (h * r3);
         let t2 = -c_va * we * r2 * ct * si / h;
-        let omega_x = t1 + t2;
+        let omega_x_rad_s = t1 + t2;
 
         // Their derivatives along the motion.
-        let alpha_z = hdot / r2 - 2.0 * h * rdot / r3;
+        let alpha_z_rad_s2 = hdot / r2 - 2.0 * h * rdot / r3;
         let dt1 = -k / (h * r3) * (2.0 * c2i * incdot * st + s2i * ct * thdot)
             - t1 * (hdot / h + 3.0 * rdot / r);
         let dt2 = if self.drag.is_some() {
@@ -125,7 +128,8 @@ impl ChiefDynamics {
                 hdot / r - h * rdot / r2 - we * (rdot * ci - r * si * incdot),
                 we * (rdot * ct * si - r * st * thdot * si + r * ct * ci * incdot),
             ];
-            let dva_norm = (v_atm[0] * dva[0] + v_atm[1] * dva[1] + v_atm[2] * dva[2]) / va;
+            let dva_norm =
+                (v_atm_m_s[0] * dva[0] + v_atm_m_s[1] * dva[1] + v_atm_m_s[2] * dva[2]) / va;
             // C|V_a| = b rho |V_a|, d/dt = b (rho' rdot |V_a| + rho d|V_a|/dt).
             let dc_va = b_rho * (drho_dr_over_rho * rdot * va + dva_norm);
             let g = r2 * ct * si / h; // t2 = -c_va * we * g
@@ -135,7 +139,7 @@ impl ChiefDynamics {
         } else {
             0.0
         };
-        let alpha_x = dt1 + dt2;
+        let alpha_x_rad_s2 = dt1 + dt2;
 
         let (eta2, zeta) = self.field.eta2_zeta(r, r * si * st);
         Ok(ChiefFrame {
@@ -146,15 +150,15 @@ impl ChiefDynamics {
             sin_th: st,
             cos_th: ct,
             z_hat: [st * si, ct * si, ci],
-            omega_x,
-            omega_z,
-            alpha_x,
-            alpha_z,
+            omega_x_rad_s,
+            omega_z_rad_s,
+            alpha_x_rad_s2,
+            alpha_z_rad_s2,
             eta2,
             eta2_j2: k / (r4 * r) * (1.0 - 5.0 * si * si * st * st),
             inv_r3: 1.0 / r3,
             zeta,
-            v_atm,
+            v_atm_m_s,
             c_va,
         })
     }
@@ -211,7 +215,7 @@ mod tests {
         ]
     }
 
-    /// alpha_x and alpha_z equal the derivatives of omega_x, omega_z along the flow, checked by
+    /// alpha_x_rad_s2 and alpha_z_rad_s2 equal the derivatives of omega_x_rad_s, omega_z_rad_s along the flow, checked by
     /// central differences of the frame rates along `x +- dt * xdot` (second-order accurate).
     #[test]
     fn alpha_is_the_derivative_of_omega() {
@@ -227,23 +231,23 @@ mod tests {
                 m.frame(&x).unwrap()
             };
             let (fp, fm) = (step(1.0), step(-1.0));
-            let ax = (fp.omega_x - fm.omega_x) / (2.0 * dt);
-            let az = (fp.omega_z - fm.omega_z) / (2.0 * dt);
+            let ax = (fp.omega_x_rad_s - fm.omega_x_rad_s) / (2.0 * dt);
+            let az = (fp.omega_z_rad_s - fm.omega_z_rad_s) / (2.0 * dt);
             assert!(
-                (ax - f.alpha_x).abs() <= 1e-7 * f.alpha_x.abs() + 1e-22,
+                (ax - f.alpha_x_rad_s2).abs() <= 1e-7 * f.alpha_x_rad_s2.abs() + 1e-22,
                 "{ax} {}",
-                f.alpha_x
+                f.alpha_x_rad_s2
             );
             assert!(
-                (az - f.alpha_z).abs() <= 1e-7 * f.alpha_z.abs() + 1e-22,
+                (az - f.alpha_z_rad_s2).abs() <= 1e-7 * f.alpha_z_rad_s2.abs() + 1e-22,
                 "{az} {}",
-                f.alpha_z
+                f.alpha_z_rad_s2
             );
         }
     }
 
     /// omega_y = -i' sin th + Omega' cos th sin i vanishes (Eq. 52) and
-    /// omega_x = i' cos th + Omega' sin th sin i (Eq. 51), omega_z = th' + Omega' cos i (Eq. 53).
+    /// omega_x_rad_s = i' cos th + Omega' sin th sin i (Eq. 51), omega_z_rad_s = th' + Omega' cos i (Eq. 53).
     #[test]
     fn frame_rates_satisfy_eqs_51_to_53() {
         let x0 = [6.9e6, -3.0, 5.25e10, 1.0, 0.6, 2.2];
@@ -252,8 +256,8 @@ mod tests {
             let [_, _, _, od, id, td] = f.xdot;
             let (si, st, ct, ci) = (f.sin_i, f.sin_th, f.cos_th, f.cos_i);
             assert!((-id * st + od * ct * si).abs() < 1e-20);
-            assert!((id * ct + od * st * si - f.omega_x).abs() < 1e-20);
-            assert!((td + od * ci - f.omega_z).abs() < 1e-18);
+            assert!((id * ct + od * st * si - f.omega_x_rad_s).abs() < 1e-20);
+            assert!((td + od * ci - f.omega_z_rad_s).abs() < 1e-18);
         }
     }
 

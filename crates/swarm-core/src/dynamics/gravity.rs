@@ -23,17 +23,17 @@ pub enum Gravity {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GravityField {
     /// Gravitational parameter [m^3/s^2].
-    pub mu: f64,
+    pub mu_m3_s2: f64,
     /// k_J2 = 3/2 J2 mu Re^2 [m^5/s^2]; 0 for a point mass.
-    pub k_j2: f64,
+    pub k_j2_m5_s2: f64,
 }
 
 impl GravityField {
     /// Earth's field with or without J2.
     pub fn earth(g: Gravity) -> Self {
         GravityField {
-            mu: MU_EARTH_M3_S2,
-            k_j2: match g {
+            mu_m3_s2: MU_EARTH_M3_S2,
+            k_j2_m5_s2: match g {
                 Gravity::Kepler => 0.0,
                 Gravity::J2 => K_J2_M5_S2,
             },
@@ -46,15 +46,15 @@ impl GravityField {
         let r2 = r * r;
         let inv_r3 = 1.0 / (r2 * r);
         let inv_r5 = inv_r3 / r2;
-        let eta2 = self.mu * inv_r3 + self.k_j2 * inv_r5 * (1.0 - 5.0 * z * z / r2);
-        (eta2, 2.0 * self.k_j2 * z * inv_r5)
+        let eta2 = self.mu_m3_s2 * inv_r3 + self.k_j2_m5_s2 * inv_r5 * (1.0 - 5.0 * z * z / r2);
+        (eta2, 2.0 * self.k_j2_m5_s2 * z * inv_r5)
     }
 
     /// Potential energy per unit mass U [m^2/s^2] (Morgan Eqs. 36-37):
     /// `U = -mu/R - k_J2/R^3 (1/3 - Z^2/R^2)`.
     #[inline]
     pub fn potential(&self, r: f64, z: f64) -> f64 {
-        -self.mu / r - self.k_j2 / (r * r * r) * (1.0 / 3.0 - z * z / (r * r))
+        -self.mu_m3_s2 / r - self.k_j2_m5_s2 / (r * r * r) * (1.0 / 3.0 - z * z / (r * r))
     }
 }
 

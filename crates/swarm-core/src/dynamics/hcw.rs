@@ -1,6 +1,6 @@
 //! The Hill-Clohessy-Wiltshire equations (circular reference orbit of mean motion `n`):
 //! `x'' = 3 n^2 x + 2 n y'`, `y'' = -2 n x'`, `z'' = -n^2 z`, and their closed-form solution
-//! (Morgan et al. Eq. 4, with `omega_z = n`).
+//! (Morgan et al. Eq. 4, with `omega_z_rad_s = n`).
 
 use crate::integrate::OdeSystem;
 use std::convert::Infallible;
@@ -44,8 +44,10 @@ impl OdeSystem for Hcw {
     }
 }
 
-/// The HCW state at time `t` [s] from the state `s0` at t = 0 (Morgan Eq. 4).
-pub fn hcw_closed_form(n: f64, s0: &[f64; 6], t: f64) -> [f64; 6] {
+/// The HCW state at time `t_s` [s] from the state `s0` [m, m/s] at t = 0, for mean motion
+/// `n_rad_s` [rad/s] (Morgan Eq. 4).
+pub fn hcw_closed_form(n_rad_s: f64, s0: &[f64; 6], t_s: f64) -> [f64; 6] {
+    let (n, t) = (n_rad_s, t_s);
     let (s, c) = (n * t).sin_cos();
     let [x0, y0, z0, xd0, yd0, zd0] = *s0;
     [

@@ -4,7 +4,7 @@
 //!
 //! The equations are evaluated in the vector form they come from,
 //! `l'' = a_j(R_j) - a(r) - 2 w x l' - alpha x l - w x (w x l)` with `R_j = r x_hat + l`,
-//! `w = (omega_x, 0, omega_z)`, `alpha = (alpha_x, 0, alpha_z)`: expanding it term by term gives
+//! `w = (omega_x_rad_s, 0, omega_z_rad_s)`, `alpha = (alpha_x_rad_s2, 0, alpha_z_rad_s2)`: expanding it term by term gives
 //! Eq. 62 exactly (docs/MODELS.md). Two corrections to the printed paper, both proven against the
 //! inertial truth model in `tests/relative_vs_inertial.rs`:
 //! - `eta_j^2` has `5 k_J2 r_jZ^2 / r_j^7`, not `/ r_j^5` (see [`super::gravity`]);
@@ -67,7 +67,12 @@ impl RelativeModel {
         let (x, y, z) = (s[0], s[1], s[2]);
         let (xd, yd, zd) = (s[3], s[4], s[5]);
         let r = f.x[0];
-        let (wx, wz, ax, az) = (f.omega_x, f.omega_z, f.alpha_x, f.alpha_z);
+        let (wx, wz, ax, az) = (
+            f.omega_x_rad_s,
+            f.omega_z_rad_s,
+            f.alpha_x_rad_s2,
+            f.alpha_z_rad_s2,
+        );
 
         // Deputy position from the Earth's centre, in LVLH.
         let rx = r + x;
@@ -84,7 +89,7 @@ impl RelativeModel {
         let inv_rj3 = inv_rj2 * inv_rj;
         let inv_rj5 = inv_rj3 * inv_rj2;
         let zj = rx * f.z_hat[0] + y * f.z_hat[1] + z * f.z_hat[2];
-        let (mu, k) = (self.field.mu, self.field.k_j2);
+        let (mu, k) = (self.field.mu_m3_s2, self.field.k_j2_m5_s2);
         // Eq. 63 with r_j^7 (see the module doc).
         let eta2_j_j2 = k * inv_rj5 * (1.0 - 5.0 * zj * zj * inv_rj2);
         let eta2_j = mu * inv_rj3 + eta2_j_j2;
@@ -112,9 +117,9 @@ impl RelativeModel {
         if let Some(d) = &self.drag {
             // V_aj = V_a + l' + w x l (- w_e x l).
             let mut v = [
-                f.v_atm[0] + xd - wz * y,
-                f.v_atm[1] + yd + wz * x - wx * z,
-                f.v_atm[2] + zd + wx * y,
+                f.v_atm_m_s[0] + xd - wz * y,
+                f.v_atm_m_s[1] + yd + wz * x - wx * z,
+                f.v_atm_m_s[2] + zd + wx * y,
             ];
             if d.velocity == DragVelocity::Exact {
                 let we = [
@@ -134,7 +139,7 @@ impl RelativeModel {
             let vn = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
             let cj = half_b * rho * vn;
             for k in 0..3 {
-                a[k] += -cj * v[k] + f.c_va * f.v_atm[k];
+                a[k] += -cj * v[k] + f.c_va * f.v_atm_m_s[k];
             }
         }
         Ok(a)
@@ -160,15 +165,20 @@ mod tests {
 
         let (x, y, z, xd, yd, zd) = (s[0], s[1], s[2], s[3], s[4], s[5]);
         let (r, si, ci, st, ct) = (f.x[0], f.sin_i, f.cos_i, f.sin_th, f.cos_th);
-        let k = field.k_j2;
-        let mu = field.mu;
+        let k = field.k_j2_m5_s2;
+        let mu = field.mu_m3_s2;
         let rj = ((r + x).powi(2) + y * y + z * z).sqrt();
         let rjz = (r + x) * si * st + y * si * ct + z * ci;
         let zeta = 2.0 * k * si * st / r.powi(4);
         let zeta_j = 2.0 * k * rjz / rj.powi(5);
         let eta2 = mu / r.powi(3) + k / r.powi(5) - 5.0 * k * si * si * st * st / r.powi(5);
         let eta2_j = mu / rj.powi(3) + k / rj.powi(5) - 5.0 * k * rjz * rjz / rj.powi(7);
-        let (wx, wz, ax, az) = (f.omega_x, f.omega_z, f.alpha_x, f.alpha_z);
+        let (wx, wz, ax, az) = (
+            f.omega_x_rad_s,
+            f.omega_z_rad_s,
+            f.alpha_x_rad_s2,
+            f.alpha_z_rad_s2,
+        );
         let xdd = 2.0 * yd * wz - x * (eta2_j - wz * wz) + y * az
             - z * wx * wz
             - (zeta_j - zeta) * si * st

@@ -35,7 +35,7 @@ pub enum RunError {
     #[error("swarm.spacing: {0}")]
     Deploy(#[from] DeployError),
     /// A guidance law has no solution for a deputy.
-    #[error("guidance.law: {law} has no real solution for deputy {deputy} at {position_m:?} m")]
+    #[error("guidance.law: {law} gives no finite burn for deputy {deputy} at {position_m:?} m (an energy law with no real matching speed, or theta0 at a pole for Eqs. 22/34/41: set guidance.tan_theta0_limit)")]
     Guidance {
         /// The law.
         law: GuidanceLaw,
@@ -44,9 +44,18 @@ pub enum RunError {
         /// Its position [m].
         position_m: [f64; 3],
     },
-    /// The propagation failed (windows before the failure were delivered).
+    /// The propagation could not start.
     #[error("{0}")]
     Propagation(#[from] PropagationError),
+    /// The propagation failed part-way; `partial` holds the metrics of every sample before the
+    /// failure (its summary's `status` says what happened).
+    #[error("{error}")]
+    Incomplete {
+        /// What failed.
+        error: PropagationError,
+        /// The results up to the failure.
+        partial: Box<RunOutput>,
+    },
     /// Cancelled by the progress callback.
     #[error("cancelled")]
     Cancelled,
@@ -109,19 +118,13 @@ pub fn initial_swarm(scenario: &Scenario, common: &Common) -> Result<InitialSwar
     let mut delta_v = Vec::with_capacity(d.positions_m.len());
     for (j, p) in d.positions_m.iter().enumerate() {
         let before = [0.0; 3];
-        let v = burn_velocity(
-            law,
-            &common.field,
-            &frame,
-            p,
-            &before,
-            guidance.keplerian_energy_frame,
-        )
-        .ok_or(RunError::Guidance {
-            law,
-            deputy: j,
-            position_m: *p,
-        })?;
+        let v = burn_velocity(law, &common.field, &frame, p, &before, &guidance.options()).ok_or(
+            RunError::Guidance {
+                law,
+                deputy: j,
+                position_m: *p,
+            },
+        )?;
         delta_v.push(DeltaV::between(&before, &v));
         states.push([p[0], p[1], p[2], v[0], v[1], v[2]]);
     }
@@ -133,6 +136,18 @@ pub fn initial_swarm(scenario: &Scenario, common: &Common) -> Result<InitialSwar
     })
 }
 
+/// The propagation problem of a deployed swarm: the chief and dynamics of `common`, the
+/// post-burn states of `initial`, every deputy with the `[drag]` table's properties.
+pub fn swarm_problem(scenario: &Scenario, common: &Common, initial: &InitialSwarm) -> SwarmProblem {
+    SwarmProblem {
+        chief0: common.chief0,
+        chief_dynamics: common.chief_dynamics,
+        deputy_dynamics: common.deputy_dynamics,
+        deputies0: initial.states.clone(),
+        deputy_half_cd_a_over_m_m2_kg: vec![scenario.swarm_deputy_half_b(); initial.states.len()],
+    }
+}
+
 /// The sink that computes the metrics, forwards samples to an optional extra sink and reports
 /// progress.
 struct MetricsSink<'f, 'p> {
@@ -142,6 +157,8 @@ struct MetricsSink<'f, 'p> {
     progress: &'p mut (dyn FnMut(f64) -> bool + Send),
     t_end: f64,
     metrics_s: f64,
+    /// Time of the last sample received [s].
+    last_t_s: f64,
 }
 
 impl SampleSink for MetricsSink<'_, '_> {
@@ -158,7 +175,11 @@ impl SampleSink for MetricsSink<'_, '_> {
         if let Some(f) = self.forward.as_deref_mut() {
             f.on_window(w)?;
         }
-        let done = w.t_s[w.len() - 1] / self.t_end;
+        let Some(&last) = w.t_s.last() else {
+            return Ok(());
+        };
+        self.last_t_s = last;
+        let done = last / self.t_end;
         if (self.progress)(done) {
             Ok(())
         } else {
@@ -192,19 +213,7 @@ pub fn run_experiment(
     let initial = initial_swarm(scenario, &common)?;
     let metrics_cfg = scenario.metrics.clone().unwrap_or_default();
     let n = initial.states.len();
-    let problem = SwarmProblem {
-        chief0: common.chief0,
-        chief_dynamics: common.chief_dynamics,
-        deputy_dynamics: common.deputy_dynamics,
-        deputies0: initial.states.clone(),
-        deputy_half_b: vec![
-            common
-                .chief_dynamics
-                .drag
-                .map_or(0.0, |d| d.half_cd_a_over_m_m2_kg);
-            n
-        ],
-    };
+    let problem = swarm_problem(scenario, &common, &initial);
     let continuous = metrics_cfg.collision_check == CollisionCheckName::Continuous;
     let t_end = *common.times.last().unwrap_or(&1.0);
     let mut sink = MetricsSink {
@@ -214,6 +223,7 @@ pub fn run_experiment(
         progress,
         t_end,
         metrics_s: 0.0,
+        last_t_s: 0.0,
     };
     let result = match common.formulation {
         Formulation::Relative => {
@@ -223,14 +233,19 @@ pub fn run_experiment(
             propagate_inertial(&problem, &common.settings, &common.times, &mut sink)
         }
     };
-    let report = match result {
-        Ok(r) => r,
+    let (report, failure) = match result {
+        Ok(r) => (r, None),
         Err(PropagationError::Sink(e)) if e.is::<CancelledError>() => {
             return Err(RunError::Cancelled)
         }
-        Err(e) => return Err(e.into()),
+        Err(e) => (PropagationReport::default(), Some(e)),
     };
     let wall_time_s = start.elapsed().as_secs_f64();
+    let completed_orbits = sink.last_t_s / common.period_s;
+    let status = match &failure {
+        None => "completed".to_string(),
+        Some(e) => format!("failed after {completed_orbits:.3} orbits: {e}"),
+    };
     let summary = Summary::new(
         scenario,
         &common,
@@ -238,19 +253,27 @@ pub fn run_experiment(
         &sink.drift,
         &sink.collisions,
         &metrics_cfg,
+        (status, completed_orbits),
         wall_time_s,
         sink.metrics_s,
     );
     let drift_m = sink.drift.drifts_m(drift_convention(&metrics_cfg));
     let check = collision_check(&metrics_cfg);
-    Ok(RunOutput {
+    let output = RunOutput {
         summary,
         collision_fraction: sink.collisions.curve().to_vec(),
         first_collision_s: sink.collisions.first_collision_s(check).to_vec(),
         drift_m,
         initial,
         report,
-    })
+    };
+    match failure {
+        None => Ok(output),
+        Some(error) => Err(RunError::Incomplete {
+            error,
+            partial: Box::new(output),
+        }),
+    }
 }
 
 /// The shared preparation of a `run` scenario.

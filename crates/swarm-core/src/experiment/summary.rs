@@ -93,6 +93,11 @@ pub struct Summary {
     pub mean_delta_v_euclidean_m_s: f64,
     /// Largest delta-V of a deputy [m/s], in the delta-V convention.
     pub max_delta_v_m_s: f64,
+    /// `completed`, or `failed after N orbits: why` (the metrics then cover the samples before
+    /// the failure).
+    pub status: String,
+    /// Orbits covered by the metrics.
+    pub completed_orbits: f64,
     /// Wall time of the run [s].
     pub wall_time_s: f64,
     /// Part of it spent in the metrics [s].
@@ -114,6 +119,7 @@ impl Summary {
         drift: &DriftAccumulator,
         collisions: &CollisionAccumulator,
         metrics: &MetricsConfig,
+        (status, completed_orbits): (String, f64),
         wall_time_s: f64,
         metrics_time_s: f64,
     ) -> Summary {
@@ -197,6 +203,8 @@ impl Summary {
                 .iter()
                 .map(|d| delta_v_value(metrics, d))
                 .fold(0.0, f64::max),
+            status,
+            completed_orbits,
             wall_time_s,
             metrics_time_s,
         }

@@ -43,7 +43,7 @@ pub struct GradientFrame {
     pub alpha_rad: f64,
     /// beta: rotation about y' to the gradient-aligned frame [rad] (Eq. 26).
     pub beta_rad: f64,
-    /// omega_z'' = sqrt(|grad U_J2| / r) [rad/s] (Eq. 28).
+    /// omega_z_rad_s'' = sqrt(|grad U_J2| / r) [rad/s] (Eq. 28).
     pub omega_z2_rad_s: f64,
 }
 
@@ -51,9 +51,9 @@ pub struct GradientFrame {
 pub fn gradient_frame(field: &GravityField, f: &ChiefFrame) -> GradientFrame {
     let r = f.x[0];
     let (si, ci, st, ct) = (f.sin_i, f.cos_i, f.sin_th, f.cos_th);
-    let k_r4 = field.k_j2 / (r * r * r * r);
+    let k_r4 = field.k_j2_m5_s2 / (r * r * r * r);
     let g = [
-        field.mu / (r * r) + k_r4 * (1.0 - 3.0 * si * si * st * st),
+        field.mu_m3_s2 / (r * r) + k_r4 * (1.0 - 3.0 * si * si * st * st),
         k_r4 * si * si * 2.0 * st * ct,
         k_r4 * 2.0 * si * ci * st,
     ];
@@ -82,15 +82,17 @@ fn concentric_crosstrack_matrix(w: f64, tan_th: f64) -> Matrix3<f64> {
 
 /// The linear (HCW-type) relative velocity of a law at LVLH position `p` [m] -> [m/s]: Eq. 5,
 /// 14, 22 or 34 itself, or the linear part of an energy law (Eqs. 13, 17, 41). `None` gives
-/// zero.
+/// zero. `tan(theta0)` of Eqs. 22 and 34 is limited to `+-tan_theta0_limit`.
 pub fn linear_velocity(
     law: GuidanceLaw,
     field: &GravityField,
     f: &ChiefFrame,
     p: &[f64; 3],
+    tan_theta0_limit: f64,
 ) -> [f64; 3] {
+    let tan_th = (f.sin_th / f.cos_th).clamp(-tan_theta0_limit, tan_theta0_limit);
     let r = f.x[0];
-    let n = (field.mu / (r * r * r)).sqrt();
+    let n = (field.mu_m3_s2 / (r * r * r)).sqrt();
     let [x, y, z] = *p;
     match law {
         GuidanceLaw::None => [0.0; 3],
@@ -100,14 +102,11 @@ pub fn linear_velocity(
         GuidanceLaw::HcwConcentricPro | GuidanceLaw::EnergyConcentricPro => {
             [0.5 * n * y, -2.0 * n * x, 0.0]
         }
-        GuidanceLaw::HcwConcentricProCrosstrack => {
-            let tan_th = f.sin_th / f.cos_th;
-            [0.5 * n * y, -2.0 * n * x, -n * z * tan_th]
-        }
+        GuidanceLaw::HcwConcentricProCrosstrack => [0.5 * n * y, -2.0 * n * x, -n * z * tan_th],
         GuidanceLaw::J2GradientConcentricPro | GuidanceLaw::J2EnergyMatching => {
             let gf = gradient_frame(field, f);
             let rot = gradient_rotation(&gf);
-            let m = concentric_crosstrack_matrix(gf.omega_z2_rad_s, f.sin_th / f.cos_th);
+            let m = concentric_crosstrack_matrix(gf.omega_z2_rad_s, tan_th);
             // Eq. 33 applied to Eq. 32: l' = R^T M R l (Eq. 34).
             let v = rot.transpose() * m * rot * Vector3::new(x, y, z);
             [v.x, v.y, v.z]
@@ -125,11 +124,11 @@ fn energy_matched(
     f: &ChiefFrame,
     p: &[f64; 3],
     v_lin: [f64; 3],
-    omega_x: f64,
+    omega_x_rad_s: f64,
 ) -> Option<[f64; 3]> {
     let [r, vx, h, ..] = f.x;
     let [x, y, z] = *p;
-    let (wx, wz) = (omega_x, f.omega_z);
+    let (wx, wz) = (omega_x_rad_s, f.omega_z_rad_s);
     let v_chief = [vx, h / r, 0.0];
     // w x l with w = (wx, 0, wz) (Eq. 7).
     let wl = [-wz * y, wz * x - wx * z, wx * y];
@@ -164,15 +163,34 @@ fn energy_matched(
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum KeplerianEnergyFrame {
-    /// `omega_x = 0` in Eqs. 7, 11 and 16, as the paper prints them ("in the Keplerian dynamics,
-    /// omega_x = 0"): under J2 the deputy's energy then differs from the chief's by
+    /// `omega_x_rad_s = 0` in Eqs. 7, 11 and 16, as the paper prints them ("in the Keplerian dynamics,
+    /// omega_x_rad_s = 0"): under J2 the deputy's energy then differs from the chief's by
     /// `V . (w_x x l)`, and the swarm drifts as with the linear laws (the paper's Tables).
     #[default]
     Paper,
-    /// The LVLH frame's actual `omega_x` (Eq. 61): the deputy's Keplerian energy equals the
+    /// The LVLH frame's actual `omega_x_rad_s` (Eq. 61): the deputy's Keplerian energy equals the
     /// chief's exactly, in the J2 simulation too, and the J2 drift of Eqs. 13 and 17 falls by
     /// about a third (docs/REPRODUCTION.md).
     Actual,
+}
+
+/// Options of the guidance laws.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct GuidanceOptions {
+    /// Frame rotation of Eqs. 13 and 17.
+    pub keplerian_energy_frame: KeplerianEnergyFrame,
+    /// Largest |tan(theta0)| used by Eqs. 22, 34 and 41; the paper recommends 1 when burning
+    /// away from the equator (Section IV.A). Infinity (the default) uses tan(theta0) as it is.
+    pub tan_theta0_limit: f64,
+}
+
+impl Default for GuidanceOptions {
+    fn default() -> Self {
+        GuidanceOptions {
+            keplerian_energy_frame: KeplerianEnergyFrame::Paper,
+            tan_theta0_limit: f64::INFINITY,
+        }
+    }
 }
 
 /// The deputy's LVLH velocity right after the burn of `law` [m/s], at LVLH position `p` [m]
@@ -185,9 +203,21 @@ pub fn burn_velocity(
     f: &ChiefFrame,
     p: &[f64; 3],
     v_before: &[f64; 3],
-    frame: KeplerianEnergyFrame,
+    opts: &GuidanceOptions,
 ) -> Option<[f64; 3]> {
-    let v_lin = linear_velocity(law, field, f, p);
+    let v = burn_velocity_unchecked(law, field, f, p, v_before, opts)?;
+    v.iter().all(|c| c.is_finite()).then_some(v)
+}
+
+fn burn_velocity_unchecked(
+    law: GuidanceLaw,
+    field: &GravityField,
+    f: &ChiefFrame,
+    p: &[f64; 3],
+    v_before: &[f64; 3],
+    opts: &GuidanceOptions,
+) -> Option<[f64; 3]> {
+    let v_lin = linear_velocity(law, field, f, p, opts.tan_theta0_limit);
     match law {
         GuidanceLaw::None => Some(*v_before),
         GuidanceLaw::HcwPeriodMatching
@@ -196,15 +226,15 @@ pub fn burn_velocity(
         | GuidanceLaw::J2GradientConcentricPro => Some(v_lin),
         GuidanceLaw::EnergyPeriodMatching | GuidanceLaw::EnergyConcentricPro => {
             let kepler = GravityField {
-                mu: field.mu,
-                k_j2: 0.0,
+                mu_m3_s2: field.mu_m3_s2,
+                k_j2_m5_s2: 0.0,
             };
-            let omega_x = match frame {
+            let omega_x_rad_s = match opts.keplerian_energy_frame {
                 KeplerianEnergyFrame::Paper => 0.0,
-                KeplerianEnergyFrame::Actual => f.omega_x,
+                KeplerianEnergyFrame::Actual => f.omega_x_rad_s,
             };
-            energy_matched(&kepler, f, p, v_lin, omega_x)
+            energy_matched(&kepler, f, p, v_lin, omega_x_rad_s)
         }
-        GuidanceLaw::J2EnergyMatching => energy_matched(field, f, p, v_lin, f.omega_x),
+        GuidanceLaw::J2EnergyMatching => energy_matched(field, f, p, v_lin, f.omega_x_rad_s),
     }
 }

@@ -14,19 +14,20 @@
 //!
 //! Conventions (docs/MODELS.md, "Guidance"):
 //! - The HCW conditions use the mean motion `n = sqrt(mu / r^3)` at the chief's current radius,
-//!   as the paper states under Eq. 5; Eq. 34 uses `omega_z'' = sqrt(|grad U_J2| / r)` (Eq. 28).
+//!   as the paper states under Eq. 5; Eq. 34 uses `omega_z_rad_s'' = sqrt(|grad U_J2| / r)` (Eq. 28).
 //! - The energy laws turn the linear relative velocity into an inertial one with the LVLH
-//!   frame's rotation `(omega_x, 0, h/r^2)` (Eq. 7 / Eq. 40), scale it to the energy of the
+//!   frame's rotation `(omega_x_rad_s, 0, h/r^2)` (Eq. 7 / Eq. 40), scale it to the energy of the
 //!   chief (Eq. 9 or Eq. 38), and turn it back (Eqs. 12, 15, 39). Eq. 41 uses the frame's
-//!   actual `omega_x`, as printed, so the deputy's J2 energy equals the chief's exactly.
-//!   Eqs. 13 and 17 use `omega_x = 0` as printed ([`KeplerianEnergyFrame::Paper`], the default)
-//!   or the actual `omega_x` ([`KeplerianEnergyFrame::Actual`]); see that type.
+//!   actual `omega_x_rad_s`, as printed, so the deputy's J2 energy equals the chief's exactly.
+//!   Eqs. 13 and 17 use `omega_x_rad_s = 0` as printed ([`KeplerianEnergyFrame::Paper`], the default)
+//!   or the actual `omega_x_rad_s` ([`KeplerianEnergyFrame::Actual`]); see that type.
 //! - `theta_0` is the chief's argument of latitude at the burn.
 
 mod laws;
 
 pub use laws::{
-    burn_velocity, gradient_frame, linear_velocity, DeltaV, GradientFrame, KeplerianEnergyFrame,
+    burn_velocity, gradient_frame, linear_velocity, DeltaV, GradientFrame, GuidanceOptions,
+    KeplerianEnergyFrame,
 };
 
 use serde::{Deserialize, Serialize};

@@ -30,7 +30,7 @@ const POSITIONS: [[f64; 3]; 4] = [
 /// Energy per unit mass of a deputy at `p` with relative velocity `v`, Eq. 35's right side.
 fn deputy_energy(field: &GravityField, f: &ChiefFrame, p: &[f64; 3], v: &[f64; 3]) -> f64 {
     let [r, vx, h, ..] = f.x;
-    let (wx, wz) = (f.omega_x, f.omega_z);
+    let (wx, wz) = (f.omega_x_rad_s, f.omega_z_rad_s);
     // Eq. 7 / Eq. 67.
     let vj = [
         vx + v[0] - p[1] * wz,
@@ -65,7 +65,7 @@ fn names_and_aliases_round_trip() {
 #[test]
 fn hcw_laws_satisfy_the_closed_form_conditions() {
     let (field, f) = frame(Gravity::J2, 0.0, 45.0);
-    let n = (field.mu / f.x[0].powi(3)).sqrt();
+    let n = (field.mu_m3_s2 / f.x[0].powi(3)).sqrt();
     for p in POSITIONS {
         let v5 = burn_velocity(
             GuidanceLaw::HcwPeriodMatching,
@@ -73,7 +73,7 @@ fn hcw_laws_satisfy_the_closed_form_conditions() {
             &f,
             &p,
             &[0.0; 3],
-            KeplerianEnergyFrame::Paper,
+            &GuidanceOptions::default(),
         )
         .unwrap();
         assert!((-6.0 * n * p[0] - 3.0 * v5[1]).abs() < 1e-15);
@@ -84,7 +84,7 @@ fn hcw_laws_satisfy_the_closed_form_conditions() {
             &f,
             &p,
             &[0.0; 3],
-            KeplerianEnergyFrame::Paper,
+            &GuidanceOptions::default(),
         )
         .unwrap();
         assert!((-6.0 * n * p[0] - 3.0 * v14[1]).abs() < 1e-15);
@@ -98,7 +98,7 @@ fn hcw_laws_satisfy_the_closed_form_conditions() {
             &f,
             &p,
             &[0.0; 3],
-            KeplerianEnergyFrame::Paper,
+            &GuidanceOptions::default(),
         )
         .unwrap();
         assert_eq!(&v22[..2], &v14[..2]);
@@ -109,7 +109,7 @@ fn hcw_laws_satisfy_the_closed_form_conditions() {
 /// Eqs. 13 and 17 give the deputy the chief's Keplerian energy and Eq. 41 its J2 energy, to
 /// rounding: |E| ~ 2.9e7 m^2/s^2, so 1e-7 m^2/s^2 is a few units of the last place. The energy
 /// is evaluated with the deputy's inertial velocity of Eq. 7 in the frame the law assumes: the
-/// actual frame rotation for Eq. 41 and for Eqs. 13/17 with `Actual`, `omega_x = 0` for
+/// actual frame rotation for Eq. 41 and for Eqs. 13/17 with `Actual`, `omega_x_rad_s = 0` for
 /// Eqs. 13/17 as printed (`Paper`; with a Keplerian chief the two coincide).
 #[test]
 fn energy_laws_match_the_chiefs_energy() {
@@ -122,28 +122,31 @@ fn energy_laws_match_the_chiefs_energy() {
     for (gravity, e, th) in cases {
         let (field, f) = frame(gravity, e, th);
         let kepler = GravityField {
-            mu: field.mu,
-            k_j2: 0.0,
+            mu_m3_s2: field.mu_m3_s2,
+            k_j2_m5_s2: 0.0,
         };
         let mut paper_frame = f;
-        paper_frame.omega_x = 0.0;
+        paper_frame.omega_x_rad_s = 0.0;
         for p in POSITIONS {
             for law in [
                 GuidanceLaw::EnergyPeriodMatching,
                 GuidanceLaw::EnergyConcentricPro,
             ] {
-                let actual = KeplerianEnergyFrame::Actual;
+                let actual = &GuidanceOptions {
+                    keplerian_energy_frame: KeplerianEnergyFrame::Actual,
+                    ..Default::default()
+                };
                 let v = burn_velocity(law, &field, &f, &p, &[0.0; 3], actual).unwrap();
                 let d = deputy_energy(&kepler, &f, &p, &v) - chief_energy(&kepler, &f);
                 assert!(d.abs() < ENERGY_TOL_M2_S2, "{law} (actual frame): {d}");
-                let paper = KeplerianEnergyFrame::Paper;
+                let paper = &GuidanceOptions::default();
                 let v = burn_velocity(law, &field, &f, &p, &[0.0; 3], paper).unwrap();
                 let d = deputy_energy(&kepler, &paper_frame, &p, &v) - chief_energy(&kepler, &f);
                 assert!(d.abs() < ENERGY_TOL_M2_S2, "{law} (paper frame): {d}");
             }
             let law = GuidanceLaw::J2EnergyMatching;
             let v =
-                burn_velocity(law, &field, &f, &p, &[0.0; 3], KeplerianEnergyFrame::Paper).unwrap();
+                burn_velocity(law, &field, &f, &p, &[0.0; 3], &GuidanceOptions::default()).unwrap();
             let d = deputy_energy(&field, &f, &p, &v) - chief_energy(&field, &f);
             assert!(d.abs() < ENERGY_TOL_M2_S2, "eq41: {d}");
         }
@@ -156,12 +159,12 @@ fn energy_laws_match_the_chiefs_energy() {
 fn printed_keplerian_energy_laws_ignore_omega_x() {
     let (field, f) = frame(Gravity::J2, 0.0, 45.0);
     let kepler = GravityField {
-        mu: field.mu,
-        k_j2: 0.0,
+        mu_m3_s2: field.mu_m3_s2,
+        k_j2_m5_s2: 0.0,
     };
     let p = POSITIONS[1];
     let law = GuidanceLaw::EnergyConcentricPro;
-    let v = burn_velocity(law, &field, &f, &p, &[0.0; 3], KeplerianEnergyFrame::Paper).unwrap();
+    let v = burn_velocity(law, &field, &f, &p, &[0.0; 3], &GuidanceOptions::default()).unwrap();
     let d = deputy_energy(&kepler, &f, &p, &v) - chief_energy(&kepler, &f);
     assert!(d.abs() > 1e-3, "{d}");
 }
@@ -193,7 +196,7 @@ fn energy_laws_are_small_corrections_of_their_linear_laws() {
                 &f,
                 &p,
                 &[0.0; 3],
-                KeplerianEnergyFrame::Paper,
+                &GuidanceOptions::default(),
             )
             .unwrap();
             let b = burn_velocity(
@@ -202,7 +205,7 @@ fn energy_laws_are_small_corrections_of_their_linear_laws() {
                 &f,
                 &p,
                 &[0.0; 3],
-                KeplerianEnergyFrame::Paper,
+                &GuidanceOptions::default(),
             )
             .unwrap();
             let d = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
@@ -217,21 +220,39 @@ fn energy_laws_are_small_corrections_of_their_linear_laws() {
 fn eq34_reduces_to_eq22_without_j2() {
     let (field, f) = frame(Gravity::J2, 0.0, 45.0);
     let p = POSITIONS[1];
-    let e22 = linear_velocity(GuidanceLaw::HcwConcentricProCrosstrack, &field, &f, &p);
+    let e22 = linear_velocity(
+        GuidanceLaw::HcwConcentricProCrosstrack,
+        &field,
+        &f,
+        &p,
+        f64::INFINITY,
+    );
     let kepler = GravityField {
-        mu: field.mu,
-        k_j2: 0.0,
+        mu_m3_s2: field.mu_m3_s2,
+        k_j2_m5_s2: 0.0,
     };
-    let e34_0 = linear_velocity(GuidanceLaw::J2GradientConcentricPro, &kepler, &f, &p);
+    let e34_0 = linear_velocity(
+        GuidanceLaw::J2GradientConcentricPro,
+        &kepler,
+        &f,
+        &p,
+        f64::INFINITY,
+    );
     for k in 0..3 {
         assert!((e34_0[k] - e22[k]).abs() < 1e-15, "{k}");
     }
     let gap = |scale: f64| {
         let g = GravityField {
-            mu: field.mu,
-            k_j2: field.k_j2 * scale,
+            mu_m3_s2: field.mu_m3_s2,
+            k_j2_m5_s2: field.k_j2_m5_s2 * scale,
         };
-        let v = linear_velocity(GuidanceLaw::J2GradientConcentricPro, &g, &f, &p);
+        let v = linear_velocity(
+            GuidanceLaw::J2GradientConcentricPro,
+            &g,
+            &f,
+            &p,
+            f64::INFINITY,
+        );
         (0..3).map(|k| (v[k] - e22[k]).abs()).fold(0.0, f64::max)
     };
     let full = gap(1.0);
@@ -270,7 +291,13 @@ fn eq34_matches_the_printed_matrix() {
         ],
     ];
     for p in POSITIONS {
-        let v = linear_velocity(GuidanceLaw::J2GradientConcentricPro, &field, &f, &p);
+        let v = linear_velocity(
+            GuidanceLaw::J2GradientConcentricPro,
+            &field,
+            &f,
+            &p,
+            f64::INFINITY,
+        );
         for i in 0..3 {
             let printed = w * (m[i][0] * p[0] + m[i][1] * p[1] + m[i][2] * p[2]);
             assert!(
@@ -296,7 +323,37 @@ fn delta_v_conventions() {
         &frame(Gravity::J2, 0.0, 45.0).1,
         &[1.0; 3],
         &[0.1, 0.2, 0.3],
-        KeplerianEnergyFrame::Paper,
+        &GuidanceOptions::default(),
     );
     assert_eq!(none, Some([0.1, 0.2, 0.3]));
+}
+
+/// theta0 at a pole: Eq. 22's `z0' = -n z0 tan(theta0)` diverges and the law has no finite
+/// answer (None); with the paper's recommended cap |tan(theta0)| <= 1 it is finite and equals
+/// the law at theta0 = 45 deg in its cross-track part.
+#[test]
+fn polar_theta0_is_refused_or_capped() {
+    let (field, f) = frame(Gravity::J2, 0.0, 90.0);
+    let p = POSITIONS[0];
+    let law = GuidanceLaw::HcwConcentricProCrosstrack;
+    let mut exact = f;
+    exact.cos_th = 0.0;
+    assert_eq!(
+        burn_velocity(
+            law,
+            &field,
+            &exact,
+            &p,
+            &[0.0; 3],
+            &GuidanceOptions::default()
+        ),
+        None
+    );
+    let capped = GuidanceOptions {
+        tan_theta0_limit: 1.0,
+        ..Default::default()
+    };
+    let v = burn_velocity(law, &field, &exact, &p, &[0.0; 3], &capped).unwrap();
+    let n = (field.mu_m3_s2 / f.x[0].powi(3)).sqrt();
+    assert!((v[2] + n * p[2]).abs() < 1e-15);
 }

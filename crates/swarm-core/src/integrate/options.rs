@@ -14,7 +14,7 @@ pub enum Method {
     Rk45,
     /// Dormand-Prince 8(5,3) with PI step control and 7th-order dense output.
     Dop853,
-    /// Classical RK4 with a fixed step (`h_init`), for embedded use.
+    /// Classical RK4 with a fixed step (`h_init_s`), for embedded use.
     Rk4,
 }
 
@@ -129,10 +129,11 @@ pub struct IntegratorOptions {
     pub atol: Tolerance,
     /// Initial step [s of the independent variable]; 0 lets Hairer's `hinit` choose. For RK4
     /// this is the fixed step and must be positive.
-    pub h_init: f64,
+    pub h_init_s: f64,
     /// Largest step; infinity for no limit.
-    pub h_max: f64,
-    /// Maximum number of step attempts per driver call.
+    pub h_max_s: f64,
+    /// Maximum number of step attempts per driver call (per `step` or `advance`; the swarm
+    /// propagator calls `advance` once per output window).
     pub max_steps: u64,
     /// Step-size controller.
     pub controller: Controller,
@@ -146,8 +147,8 @@ impl IntegratorOptions {
         IntegratorOptions {
             rtol: Tolerance::Scalar(rtol),
             atol: Tolerance::Scalar(atol),
-            h_init: 0.0,
-            h_max: f64::INFINITY,
+            h_init_s: 0.0,
+            h_max_s: f64::INFINITY,
             max_steps: 100_000_000,
             controller: Controller::hairer(method),
             norm: ErrorNorm::Rms,
@@ -173,10 +174,11 @@ impl IntegratorOptions {
             }
         }
         let fixed = !tableau.is_adaptive();
-        if !(self.h_init.is_finite() && (self.h_init > 0.0 || (!fixed && self.h_init == 0.0))) {
+        if !(self.h_init_s.is_finite() && (self.h_init_s > 0.0 || (!fixed && self.h_init_s == 0.0)))
+        {
             return Err(OptionsError::Invalid {
-                name: "h_init",
-                value: self.h_init,
+                name: "h_init_s",
+                value: self.h_init_s,
                 allowed: if fixed {
                     "> 0 (the fixed step of rk4)"
                 } else {
@@ -184,11 +186,18 @@ impl IntegratorOptions {
                 },
             });
         }
-        if self.h_max.is_nan() || self.h_max <= 0.0 {
+        if self.h_max_s.is_nan() || self.h_max_s <= 0.0 {
             return Err(OptionsError::Invalid {
-                name: "h_max",
-                value: self.h_max,
+                name: "h_max_s",
+                value: self.h_max_s,
                 allowed: "> 0",
+            });
+        }
+        if fixed && self.h_init_s > self.h_max_s {
+            return Err(OptionsError::Invalid {
+                name: "h_init_s",
+                value: self.h_init_s,
+                allowed: "<= h_max_s (the fixed step of rk4 may not exceed the largest step)",
             });
         }
         if self.max_steps == 0 {

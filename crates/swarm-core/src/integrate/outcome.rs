@@ -7,8 +7,9 @@ use std::fmt;
 pub enum Outcome<E> {
     /// The requested end time was reached.
     Finished,
-    /// An event function crossed zero; the integrator has stepped past it and its dense output
-    /// covers `t_s`.
+    /// An event function crossed zero; the integrator has been rolled back to the located time
+    /// `t_s` (on the far side of the crossing, within the event's tolerance), where its state
+    /// may be changed with `reset_state` before integrating on.
     Event {
         /// Index of the event in the slice passed to the driver.
         index: usize,
@@ -20,7 +21,7 @@ pub enum Outcome<E> {
         /// Time reached [s].
         t_s: f64,
     },
-    /// The step size fell below the resolution of the time variable (or `h_min`).
+    /// The step size fell below the resolution of the time variable.
     StepUnderflow {
         /// Time reached [s].
         t_s: f64,
@@ -77,8 +78,8 @@ pub struct Stats {
     pub rejected: u64,
     /// Right-hand-side evaluations.
     pub rhs_evaluations: u64,
-    /// Right-hand-side evaluations spent on dense output only (DOP853's extra stages, RK4's
-    /// end-point derivative); included in `rhs_evaluations`.
+    /// Right-hand-side evaluations spent on dense output only (DOP853's 3 extra stages);
+    /// included in `rhs_evaluations`.
     pub dense_evaluations: u64,
 }
 

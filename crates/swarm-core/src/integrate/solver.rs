@@ -35,6 +35,8 @@ pub struct Integrator<S: OdeSystem> {
     dense: Vec<f64>,
     /// Event function values at the current time (scratch of [`Integrator::advance`]).
     g_prev: Vec<f64>,
+    /// An event located in the current step beyond the last `advance` call's end.
+    pending_event: Option<(usize, f64)>,
     h: f64,
     err_old: f64,
     rejected_last: bool,
@@ -86,6 +88,7 @@ impl<S: OdeSystem> Integrator<S> {
             k: vec![0.0; tab.total_stages * dim],
             dense: vec![0.0; tab.dense_coefficients() * dim],
             g_prev: Vec::new(),
+            pending_event: None,
             h: 0.0,
             err_old: 1e-4,
             rejected_last: false,
@@ -120,6 +123,7 @@ impl<S: OdeSystem> Integrator<S> {
             k: self.k,
             dense: self.dense,
             g_prev: self.g_prev,
+            pending_event: self.pending_event,
             h: self.h,
             err_old: self.err_old,
             rejected_last: self.rejected_last,
@@ -177,7 +181,7 @@ impl<S: OdeSystem> Integrator<S> {
     }
 
     /// Sets the initial time and state, evaluates `f(t0, y0)` and chooses the initial step
-    /// (Hairer's `hinit` unless `h_init > 0`).
+    /// (Hairer's `hinit` unless `h_init_s > 0`).
     ///
     /// # Errors
     /// [`Outcome::NonFinite`] for a non-finite `y0` or wrong length, or the system's error.
@@ -191,12 +195,13 @@ impl<S: OdeSystem> Integrator<S> {
         self.y_prev.copy_from_slice(y0);
         self.err_old = 1e-4;
         self.rejected_last = false;
+        self.pending_event = None;
         self.has_step = false;
         self.dense_valid = false;
         self.fsal_pending = false;
         self.eval(t0, Slot::State, 0)?;
-        self.h = if self.opts.h_init > 0.0 {
-            self.opts.h_init
+        self.h = if self.opts.h_init_s > 0.0 {
+            self.opts.h_init_s
         } else {
             self.initial_step()?
         };
@@ -218,6 +223,7 @@ impl<S: OdeSystem> Integrator<S> {
         self.has_step = false;
         self.dense_valid = false;
         self.fsal_pending = false;
+        self.pending_event = None;
         self.eval(self.t, Slot::State, 0)
     }
 
@@ -250,7 +256,7 @@ impl<S: OdeSystem> Integrator<S> {
         } else {
             (dny / dnf).sqrt() * 0.01
         };
-        h = h.min(self.opts.h_max);
+        h = h.min(self.opts.h_max_s);
         for i in 0..dim {
             self.y_stage[i] = self.y[i] + h * self.k[i];
         }
@@ -269,7 +275,7 @@ impl<S: OdeSystem> Integrator<S> {
         } else {
             (0.01 / der12).powf(1.0 / f64::from(self.tab.hinit_order))
         };
-        let h = (100.0 * h.abs()).min(h1).min(self.opts.h_max);
+        let h = (100.0 * h.abs()).min(h1).min(self.opts.h_max_s);
         if h.is_finite() && h > 0.0 {
             Ok(h)
         } else {
@@ -354,6 +360,10 @@ impl<S: OdeSystem> Integrator<S> {
     /// [`Outcome::StepUnderflow`], [`Outcome::NonFinite`] or the system's error; the state is
     /// left at the last accepted step.
     pub fn step(&mut self, t_bound: f64) -> StepResult<S::Error> {
+        if t_bound.is_nan() || t_bound <= self.t {
+            // Nothing to do: the integrator only moves forward.
+            return Ok(());
+        }
         let mut attempts_left = self.opts.max_steps;
         self.step_limited(t_bound, &mut attempts_left)
     }
@@ -368,13 +378,19 @@ impl<S: OdeSystem> Integrator<S> {
         }
         let adaptive = tab.is_adaptive();
         let mut non_finite = 0u32;
+        let mut stage_failures = 0u32;
+        let mut last_stage_failure: Option<Outcome<S::Error>> = None;
         loop {
             if *attempts_left == 0 {
                 return Err(Outcome::StepLimit { t_s: self.t });
             }
             *attempts_left -= 1;
             if 0.1 * self.h.abs() <= self.t.abs() * UROUND || self.h <= 0.0 {
-                // A step size driven down by non-finite estimates is a non-finite failure.
+                // A step size driven down by failing stages or non-finite estimates is that
+                // failure, not an underflow.
+                if let Some(o) = last_stage_failure.take() {
+                    return Err(o);
+                }
                 if non_finite > 0 {
                     return Err(Outcome::NonFinite { t_s: self.t });
                 }
@@ -393,17 +409,46 @@ impl<S: OdeSystem> Integrator<S> {
             }
             self.stats.steps += 1;
 
-            // Stages of the attempt.
+            // Stages of the attempt. On the landing step the c = 1 stages are evaluated at
+            // t_bound itself, never one rounding past it.
+            let t_start = self.t;
+            let stage_time = |c: f64| {
+                if last && c == 1.0 {
+                    t_bound
+                } else {
+                    t_start + c * h
+                }
+            };
             let mut fsal_done = false;
+            let mut stage_failure = None;
             for s in 1..tab.step_stages {
-                if s == tab.fsal_stage {
+                let r = if s == tab.fsal_stage {
                     self.form_solution(h);
-                    self.eval(self.t + h, Slot::New, s)?;
                     fsal_done = true;
+                    self.eval(stage_time(1.0), Slot::New, s)
                 } else {
                     self.stage_state(s, h, false);
-                    self.eval(self.t + tab.c[s] * h, Slot::Stage, s)?;
+                    self.eval(stage_time(tab.c[s]), Slot::Stage, s)
+                };
+                if let Err(o) = r {
+                    stage_failure = Some(o);
+                    break;
                 }
+            }
+            if let Some(o) = stage_failure {
+                // A trial stage can leave the model's domain (below the surface, say) only
+                // because the step is too long: shrink it, a bounded number of times.
+                stage_failures += 1;
+                if !adaptive || stage_failures > MAX_NON_FINITE_RETRIES {
+                    return Err(o);
+                }
+                last_stage_failure = Some(o);
+                self.h = h * self.opts.controller.fac_min;
+                self.rejected_last = true;
+                if self.stats.accepted > 0 {
+                    self.stats.rejected += 1;
+                }
+                continue;
             }
             if !fsal_done {
                 self.form_solution(h);
@@ -456,7 +501,7 @@ impl<S: OdeSystem> Integrator<S> {
             self.dense_valid = false;
             self.has_step = true;
             if adaptive {
-                let mut h_new = (h / fac).min(self.opts.h_max);
+                let mut h_new = (h / fac).min(self.opts.h_max_s);
                 if self.rejected_last {
                     h_new = h_new.min(h);
                 }
@@ -575,6 +620,19 @@ impl<S: OdeSystem> Integrator<S> {
         events: &[Event<'_>],
         on_sample: &mut dyn FnMut(usize, f64, &[f64]),
     ) -> Outcome<S::Error> {
+        // An event of the current step located beyond the previous call's end.
+        if let Some((index, te)) = self.pending_event {
+            if te <= t_end {
+                self.pending_event = None;
+                if let Err(o) = self.emit_samples(samples, next, te, on_sample) {
+                    return o;
+                }
+                if let Err(o) = self.roll_back_to(te) {
+                    return o;
+                }
+                return Outcome::Event { index, t_s: te };
+            }
+        }
         // Samples of the current step left over from the previous call.
         if let Err(o) = self.emit_samples(samples, next, t_end.min(self.t), on_sample) {
             return o;
@@ -640,6 +698,9 @@ impl<S: OdeSystem> Integrator<S> {
                     }
                     return Outcome::Event { index, t_s: te };
                 }
+                // The step passed t_end and the crossing lies beyond it: report it from the
+                // next call, before any further step.
+                self.pending_event = Some((index, te));
             }
             if let Err(o) = self.emit_samples(samples, next, t_end.min(self.t), on_sample) {
                 return o;

@@ -2,20 +2,22 @@
 //! first-collision times, accumulated window by window as samples stream.
 //!
 //! - **Sampled** (the paper's definition): at every output sample, every pair closer than X is
-//!   found with a spatial grid ([`super::grid`]); a deputy counts as collided from the first
-//!   sample at which it is within X of any other.
+//!   found by sort-and-sweep ([`super::grid::sweep_pairs_within`]); a deputy counts as collided
+//!   from the first sample at which it is within X of any other.
 //! - **Continuous**: between consecutive samples each deputy follows the cubic Hermite
 //!   interpolant of its sampled positions and velocities, and every pair whose interpolants come
-//!   within X is found: candidate pairs from a grid over the chord midpoints inflated by each
-//!   deputy's motion bound, an exact exclusion test on the pair's relative motion, then the
-//!   minimum of the pair's distance on the interpolants. With 60 samples per orbit the Hermite
+//!   within X is found: candidate pairs by sort-and-sweep over the chord midpoints' intervals
+//!   inflated by each deputy's motion bound, an exact exclusion test on the pair's relative
+//!   motion, then the minimum of the pair's distance on the interpolants (a 17-point scan
+//!   refined by golden section: exact for the near-straight relative motion over one interval;
+//!   a dip narrower than 1/16 of an interval between two scan points could be missed). With 60 samples per orbit the Hermite
 //!   interpolant of LEO relative motion is accurate to about `(n dt)^4 / 384 |l|`, 3e-4 m for
 //!   |l| = 1 km, far below X = 1 m; a sampled check misses passes that fall between samples.
 //!
 //! Work is parallel over samples (and intervals) with rayon; results are merged in time order,
 //! so they do not depend on the thread count.
 
-use super::grid::{min_pair_distance, sweep_pairs_within, Grid};
+use super::grid::{min_pair_distance, sweep_pairs_within};
 use crate::propagation::SampleWindow;
 use rayon::prelude::*;
 
@@ -148,6 +150,9 @@ impl CollisionAccumulator {
     /// Consumes one window of samples.
     pub fn on_window(&mut self, w: &SampleWindow<'_>) {
         let n = w.n_deputies();
+        if n == 0 || w.is_empty() {
+            return;
+        }
         let positions_of = |k: usize, out: &mut Vec<[f64; 3]>| {
             out.clear();
             out.extend((0..n).map(|j| {
@@ -198,6 +203,11 @@ impl CollisionAccumulator {
             Vec::new()
         };
 
+        // The closest approach between samples is searched below the closest seen anywhere so
+        // far (never above the closest sample pair of this window's first sample).
+        let cbound = self
+            .closest_continuous
+            .map_or(bound, |c| c.distance_m.min(bound));
         let intervals: Vec<Option<IntervalResult>> = if self.continuous {
             (0..w.len())
                 .into_par_iter()
@@ -210,7 +220,7 @@ impl CollisionAccumulator {
                     } else {
                         (w.t_s[k - 1], states[k - 1].as_slice())
                     };
-                    Some(continuous_check(s0, &states[k], t0, w.t_s[k], x))
+                    Some(continuous_check(s0, &states[k], t0, w.t_s[k], x, cbound))
                 })
                 .collect()
         } else {
@@ -384,7 +394,14 @@ fn closest_approach(d0: [f64; 3], d1: [f64; 3], w0: [f64; 3], w1: [f64; 3], dt: 
 }
 
 /// Every pair whose interpolated motion over `[t0, t1]` comes within `x`.
-fn continuous_check(s0: &[[f64; 6]], s1: &[[f64; 6]], t0: f64, t1: f64, x: f64) -> IntervalResult {
+fn continuous_check(
+    s0: &[[f64; 6]],
+    s1: &[[f64; 6]],
+    t0: f64,
+    t1: f64,
+    x: f64,
+    bound: f64,
+) -> IntervalResult {
     let n = s0.len();
     let dt = t1 - t0;
     let mids: Vec<[f64; 3]> = (0..n)
@@ -406,12 +423,9 @@ fn continuous_check(s0: &[[f64; 6]], s1: &[[f64; 6]], t0: f64, t1: f64, x: f64) 
             )
         })
         .collect();
-    // Grid cell from the 95th percentile of the motion bounds; faster movers are checked
-    // against everyone directly.
-    let mut sorted = bounds.clone();
-    sorted.sort_unstable_by(f64::total_cmp);
-    let cap = sorted[(0.95 * (n - 1) as f64) as usize];
-    let cell = x + 2.0 * cap;
+    // A pair matters if it can come within `reach`: X for the collision fraction, or the
+    // closest approach seen so far, so that the closest approach is exact too.
+    let reach = x.max(bound);
     let mut collided = Vec::new();
     let mut closest: Option<Closest> = None;
     let mut test_pair = |i: usize, j: usize| {
@@ -426,7 +440,7 @@ fn continuous_check(s0: &[[f64; 6]], s1: &[[f64; 6]], t0: f64, t1: f64, x: f64) 
             0.5 * (d0[2] + d1[2]),
         ];
         // Exact exclusion on the relative curve.
-        if norm(mid) - motion_bound(sub(&d1, &d0), w0, w1, dt) > x {
+        if norm(mid) - motion_bound(sub(&d1, &d0), w0, w1, dt) > reach {
             return;
         }
         let (dist, s) = closest_approach(d0, d1, w0, w1, dt);
@@ -442,22 +456,34 @@ fn continuous_check(s0: &[[f64; 6]], s1: &[[f64; 6]], t0: f64, t1: f64, x: f64) 
         };
         closest = Some(c.better(closest));
     };
-    let grid = Grid::new(&mids, cell, 3);
-    grid.for_each_pair_within(&mids, cell, |i, j, d2| {
-        if bounds[i] <= cap && bounds[j] <= cap && d2.sqrt() <= x + bounds[i] + bounds[j] {
-            test_pair(i, j);
+    // Sort-and-sweep on intervals inflated by each deputy's motion bound, along the axis of
+    // largest spread of the chord midpoints: a pair can come within `reach` only if its
+    // intervals overlap there.
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for m in &mids {
+        for d in 0..3 {
+            lo[d] = lo[d].min(m[d]);
+            hi[d] = hi[d].max(m[d]);
         }
-    });
-    for i in 0..n {
-        if bounds[i] > cap {
-            for j in 0..n {
-                // Pairs of two fast movers are tested once (from the lower index).
-                if j != i && (bounds[j] <= cap || j > i) {
-                    let d = norm(sub(&mids[i], &mids[j]));
-                    if d <= x + bounds[i] + bounds[j] {
-                        test_pair(i, j);
-                    }
-                }
+    }
+    let axis = (0..3)
+        .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
+        .unwrap_or(0);
+    let mut spans: Vec<(f64, f64, usize)> = (0..n)
+        .map(|j| {
+            let half = bounds[j] + 0.5 * reach;
+            (mids[j][axis] - half, mids[j][axis] + half, j)
+        })
+        .collect();
+    spans.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
+    for a in 0..n {
+        let (_, hi_a, i) = spans[a];
+        for &(lo_b, _, j) in &spans[a + 1..] {
+            if lo_b > hi_a {
+                break;
+            }
+            if norm(sub(&mids[i], &mids[j])) <= reach + bounds[i] + bounds[j] {
+                test_pair(i, j);
             }
         }
     }
@@ -518,7 +544,14 @@ mod tests {
         let n = 1.1068e-3;
         let dt = std::f64::consts::TAU / n / 60.0;
         let t_star = 3.5 * dt;
-        let a0 = [300.0, -500.0, 120.0, 0.5 * n * -500.0, -2.0 * n * 300.0, 0.0];
+        let a0 = [
+            300.0,
+            -500.0,
+            120.0,
+            0.5 * n * -500.0,
+            -2.0 * n * 300.0,
+            0.0,
+        ];
         let d_star = [0.5, 0.0, 0.0, 0.0, 1.0, 0.0];
         let times: Vec<f64> = (0..8).map(|k| k as f64 * dt).collect();
         let mut flat = Vec::new();

@@ -43,7 +43,8 @@ impl DriftAccumulator {
         let a = y_m.abs();
         self.max_abs_all[j] = self.max_abs_all[j].max(a);
         self.max_all[j] = self.max_all[j].max(y_m);
-        if t_s <= self.first_orbit_end_s {
+        // The first orbit includes the sample at t = T, whatever the rounding of k T / spo.
+        if t_s <= self.first_orbit_end_s * (1.0 + 1e-12) {
             self.max_abs_first[j] = self.max_abs_first[j].max(a);
             self.max_first[j] = self.max_first[j].max(y_m);
         }

@@ -137,9 +137,9 @@ impl ChiefPropagator {
         let mut opts = IntegratorOptions::new(method, 0.0, 0.0);
         opts.rtol = Tolerance::PerComponent(vec![0.0; 6]);
         opts.atol = Tolerance::PerComponent(scale.iter().map(|s| tol * s).collect());
-        opts.h_max = h_max_s;
+        opts.h_max_s = h_max_s;
         if method == Method::Rk4 {
-            opts.h_init = fixed_step_s;
+            opts.h_init_s = fixed_step_s;
         }
         Ok(ChiefPropagator {
             integrator: Integrator::new(dynamics, method, opts)?,

@@ -27,7 +27,7 @@ pub fn initial_eci_states(problem: &SwarmProblem) -> Result<Vec<f64>, Propagatio
         .frame(&x0)
         .map_err(|e| PropagationError::Chief(e.to_string()))?;
     let c = lvlh_to_eci_rotation(x0[3], x0[4], x0[5]);
-    let omega = Vector3::new(f.omega_x, 0.0, f.omega_z);
+    let omega = Vector3::new(f.omega_x_rad_s, 0.0, f.omega_z_rad_s);
     let mut y = Vec::with_capacity(6 * (problem.deputies0.len() + 1));
     y.extend_from_slice(&chief.to_array());
     for d in &problem.deputies0 {
@@ -48,7 +48,7 @@ pub fn inertial_system(problem: &SwarmProblem) -> Result<InertialBodies, Propaga
         ));
     };
     let mut drag = vec![problem.chief_dynamics.drag];
-    for b in &problem.deputy_half_b {
+    for b in &problem.deputy_half_cd_a_over_m_m2_kg {
         drag.push(model.drag.map(|d| Drag {
             half_cd_a_over_m_m2_kg: *b,
             atmosphere: d.atmosphere,
@@ -77,23 +77,21 @@ pub fn propagate_inertial(
     sink: &mut dyn SampleSink,
 ) -> Result<PropagationReport, PropagationError> {
     let n = problem.deputies0.len();
-    if n == 0 || problem.deputy_half_b.len() != n {
+    if n == 0 || problem.deputy_half_cd_a_over_m_m2_kg.len() != n {
         return Err(PropagationError::Problem(
             "the swarm needs at least one deputy and one drag value per deputy".into(),
         ));
     }
-    let t_final = *times.last().unwrap_or(&0.0);
-    if times.windows(2).any(|w| w[1] < w[0]) || times[0] < 0.0 || t_final <= 0.0 {
-        return Err(PropagationError::Problem(
-            "sample times must be sorted, >= 0 and end after 0".into(),
-        ));
-    }
+    super::swarm::check_times(times)?;
+    let t_final = times[times.len() - 1];
     let system = inertial_system(problem)?;
     let y0 = initial_eci_states(problem)?;
     let mut opts = IntegratorOptions::new(settings.method, settings.rtol, settings.atol);
-    opts.h_max = settings.h_max_s.min(t_final);
+    // Every spacecraft meets the tolerance on its own, as in the relative propagator.
+    opts.norm = crate::integrate::ErrorNorm::MaxGroupRms { group: 6 };
+    opts.h_max_s = settings.h_max_s.min(t_final);
     if settings.method == Method::Rk4 {
-        opts.h_init = settings.fixed_step_s;
+        opts.h_init_s = settings.fixed_step_s;
     }
     let dynamics = problem.chief_dynamics;
     let mut integ = Integrator::new(system, settings.method, opts)?;
@@ -132,7 +130,7 @@ pub fn propagate_inertial(
                 }
             };
             let c = lvlh_to_eci_rotation(x[3], x[4], x[5]);
-            let omega = Vector3::new(f.omega_x, 0.0, f.omega_z);
+            let omega = Vector3::new(f.omega_x_rad_s, 0.0, f.omega_z_rad_s);
             let k = idx - s0;
             for j in 0..n {
                 let d = CartesianState::from_slice(&y[6 * (j + 1)..6 * (j + 2)]);

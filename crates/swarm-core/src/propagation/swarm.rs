@@ -52,7 +52,8 @@ pub struct PropagationSettings {
     pub h_max_s: f64,
     /// Deputies per block.
     pub block_size: usize,
-    /// Samples per output window (memory: window x n x 6 values).
+    /// Samples per output window (memory: two buffers of window x n x 6 values, one being
+    /// integrated while the sink reads the other).
     pub window_samples: usize,
 }
 
@@ -68,7 +69,7 @@ pub struct SwarmProblem {
     /// Deputy LVLH states at t = 0 [m, m/s].
     pub deputies0: Vec<[f64; 6]>,
     /// `1/2 C_d A/m` of each deputy [m^2/kg] (unused without drag).
-    pub deputy_half_b: Vec<f64>,
+    pub deputy_half_cd_a_over_m_m2_kg: Vec<f64>,
 }
 
 /// The samples of one output window.
@@ -280,12 +281,27 @@ fn block_options(s: &PropagationSettings) -> IntegratorOptions {
     let mut o = IntegratorOptions::new(s.method, s.rtol, s.atol);
     o.rtol = Tolerance::Scalar(s.rtol);
     o.atol = Tolerance::Scalar(s.atol);
-    o.h_max = s.h_max_s;
+    o.h_max_s = s.h_max_s;
     o.norm = ErrorNorm::MaxGroupRms { group: 6 };
     if s.method == Method::Rk4 {
-        o.h_init = s.fixed_step_s;
+        o.h_init_s = s.fixed_step_s;
     }
     o
+}
+
+/// Checks that sample times are non-empty, finite, sorted, >= 0 and end after 0.
+pub(crate) fn check_times(times: &[f64]) -> Result<(), PropagationError> {
+    let ok = !times.is_empty()
+        && times.iter().all(|t| t.is_finite() && *t >= 0.0)
+        && times.windows(2).all(|w| w[0] <= w[1])
+        && times[times.len() - 1] > 0.0;
+    if ok {
+        Ok(())
+    } else {
+        Err(PropagationError::Problem(
+            "sample times must be finite, sorted, >= 0, and end after t = 0".into(),
+        ))
+    }
 }
 
 /// Integrates one block over the window of samples `s0..s1` (ending at `t_w`), writing its
@@ -343,16 +359,12 @@ pub fn propagate_swarm(
     sink: &mut dyn SampleSink,
 ) -> Result<PropagationReport, PropagationError> {
     let n = problem.deputies0.len();
-    if n == 0 || problem.deputy_half_b.len() != n {
+    if n == 0 || problem.deputy_half_cd_a_over_m_m2_kg.len() != n {
         return Err(PropagationError::Problem(
             "the swarm needs at least one deputy and one drag value per deputy".into(),
         ));
     }
-    if times.is_empty() || times.windows(2).any(|w| w[1] < w[0]) || times[0] < 0.0 {
-        return Err(PropagationError::Problem(
-            "sample times must be sorted and >= 0".into(),
-        ));
-    }
+    check_times(times)?;
     if settings.block_size == 0 || settings.window_samples == 0 {
         return Err(PropagationError::Problem(
             "block_size and window_samples must be >= 1".into(),
@@ -373,7 +385,7 @@ pub fn propagate_swarm(
     let margin = settings.h_max_s;
     if !(margin.is_finite() && margin > 0.0) {
         return Err(PropagationError::Problem(
-            "h_max must be finite and > 0".into(),
+            "h_max_s must be finite and > 0".into(),
         ));
     }
 
@@ -402,7 +414,7 @@ pub fn propagate_swarm(
         let nb = settings.block_size.min(n - first);
         let data = BlockData {
             model: problem.deputy_dynamics,
-            half_b: problem.deputy_half_b[first..first + nb].to_vec(),
+            half_b: problem.deputy_half_cd_a_over_m_m2_kg[first..first + nb].to_vec(),
         };
         let mut y0 = Vec::with_capacity(6 * nb);
         for s in &problem.deputies0[first..first + nb] {
@@ -452,10 +464,28 @@ pub fn propagate_swarm(
         let s1 = (s0 + settings.window_samples).min(times.len());
         let w = s1 - s0;
         let t_w = if integrate { times[s1 - 1] } else { t_final };
-        if integrate {
+        let chief_failure = if integrate {
             chief
                 .extend(&mut eph, (t_w + margin).min(t_final), t_final)
-                .map_err(chief_err)?;
+                .err()
+        } else {
+            None
+        };
+        if let Some(o) = chief_failure {
+            // Deliver the finished window before reporting.
+            if let Some((p0, p1, b)) = pending {
+                let len = p1 - p0;
+                let window = SampleWindow::new(
+                    p0,
+                    &times[p0..p1],
+                    &chief_states[b],
+                    &buffers[b][..len * n * 6],
+                    block_size,
+                    n,
+                );
+                sink.on_window(&window).map_err(PropagationError::Sink)?;
+            }
+            return Err(chief_err(o));
         }
         let (buf_now, buf_prev) = {
             let [a, b] = &mut buffers;

@@ -118,10 +118,30 @@ pub struct GuidanceConfig {
     /// The law (default `j2_energy_matching`); `eqN` aliases accepted.
     #[serde(default = "default_law")]
     pub law: crate::guidance::GuidanceLaw,
-    /// Frame rotation of the Keplerian energy laws (Eqs. 13, 17): `paper` (default, omega_x = 0
+    /// Frame rotation of the Keplerian energy laws (Eqs. 13, 17): `paper` (default, omega_x_rad_s = 0
     /// as printed) or `actual`.
     #[serde(default)]
     pub keplerian_energy_frame: crate::guidance::KeplerianEnergyFrame,
+    /// Cap on |tan(theta0)| in Eqs. 22, 34, 41 (the paper recommends 1 off the equator);
+    /// absent: no cap.
+    pub tan_theta0_limit: Option<f64>,
+}
+
+impl GuidanceConfig {
+    /// The options of the guidance functions.
+    pub fn options(&self) -> crate::guidance::GuidanceOptions {
+        crate::guidance::GuidanceOptions {
+            keplerian_energy_frame: self.keplerian_energy_frame,
+            tan_theta0_limit: self.tan_theta0_limit.unwrap_or(f64::INFINITY),
+        }
+    }
+
+    pub(crate) fn validate(&self) -> Result<(), ScenarioError> {
+        if let Some(t) = self.tan_theta0_limit {
+            in_range("guidance.tan_theta0_limit", t, t > 0.0, "> 0")?;
+        }
+        Ok(())
+    }
 }
 
 fn default_law() -> crate::guidance::GuidanceLaw {
@@ -133,6 +153,7 @@ impl Default for GuidanceConfig {
         GuidanceConfig {
             law: default_law(),
             keplerian_energy_frame: Default::default(),
+            tan_theta0_limit: None,
         }
     }
 }

@@ -122,6 +122,24 @@ impl Scenario {
         if let Some(m) = &self.metrics {
             m.validate()?;
         }
+        if let Some(g) = &self.guidance {
+            g.validate()?;
+        }
+        if let Some(m) = &self.metrics {
+            // The continuous check interpolates between samples; below 20 per orbit the cubic
+            // Hermite error, (2 pi / spo)^4 / 384 |l|, reaches 1 % of a kilometre orbit.
+            if m.collision_check == CollisionCheckName::Continuous
+                && self.output.samples_per_orbit < 20
+            {
+                return Err(ScenarioError::new(
+                    "output.samples_per_orbit",
+                    format!(
+                        "= {} is too coarse for metrics.collision_check = \"continuous\" (allowed: >= 20)",
+                        self.output.samples_per_orbit
+                    ),
+                ));
+            }
+        }
         if self.dynamics.model == ModelName::Hcw
             && self.dynamics.formulation == Formulation::Inertial
         {
@@ -154,6 +172,8 @@ impl Scenario {
                 mass_kg: c.mass_kg,
             }
             .half_cd_area_over_mass_m2_kg(),
+            // A deployed swarm (`run`): every deputy has the [drag] table's properties.
+            None if self.deputies.is_empty() => self.swarm_deputy_half_b(),
             None => {
                 let n = self.deputies.len() as f64;
                 (0..self.deputies.len())
@@ -239,6 +259,18 @@ impl Scenario {
         })
     }
 
+    /// `1/2 C_d A/m` [m^2/kg] of every deputy of a deployed swarm (`run`): the `[drag]` table's
+    /// properties (the paper's femtosat by default).
+    pub fn swarm_deputy_half_b(&self) -> f64 {
+        let d = self.drag.clone().unwrap_or_default();
+        DragProperties {
+            cd: d.cd,
+            area_m2: d.area_m2,
+            mass_kg: d.mass_kg,
+        }
+        .half_cd_area_over_mass_m2_kg()
+    }
+
     /// Builds the propagation problem of `swarm-cli propagate`: the `[[deputy]]` states as
     /// given.
     ///
@@ -273,7 +305,7 @@ impl Scenario {
                 [p[0], p[1], p[2], v[0], v[1], v[2]]
             })
             .collect();
-        let deputy_half_b = (0..self.deputies.len())
+        let deputy_half_cd_a_over_m_m2_kg = (0..self.deputies.len())
             .map(|j| self.deputy_drag(j).half_cd_area_over_mass_m2_kg())
             .collect();
         Ok(PreparedPropagation {
@@ -282,7 +314,7 @@ impl Scenario {
                 chief_dynamics: c.chief_dynamics,
                 deputy_dynamics: c.deputy_dynamics,
                 deputies0,
-                deputy_half_b,
+                deputy_half_cd_a_over_m_m2_kg,
             },
             settings: c.settings,
             times: c.times,
