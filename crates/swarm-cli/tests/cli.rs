@@ -364,6 +364,13 @@ fn run_and_sweep_errors_name_the_key() {
         "swarm.deputies",
     );
     expect_input_error(&["run"], &base.replace("[swarm]", "[swarmm]"), "swarmm");
+    expect_input_error(
+        &["run"],
+        &base
+            .replace("collision_check = \"sampled\"", "collision_check = \"continuous\"")
+            .replace("samples_per_orbit = 60", "samples_per_orbit = 10"),
+        "output.samples_per_orbit",
+    );
     let sweep = std::fs::read_to_string(example("inclination.toml")).unwrap();
     expect_input_error(
         &["sweep"],
@@ -428,4 +435,52 @@ fn sweep_writes_one_row_per_point() {
             .join("summary.json")
             .exists());
     }
+}
+
+#[test]
+fn run_with_drag_uses_the_drag_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(short_nominal(dir.path()))
+        .unwrap()
+        .replace("model = \"j2\"", "model = \"j2_drag\"")
+        .replace("orbits = 20.0", "orbits = 3.0");
+    let heavy = format!("{text}\n[drag]\nmass_kg = 10.0\n");
+    let mut drifts = Vec::new();
+    for (name, t) in [("femtosat", text), ("heavy", heavy)] {
+        let path = dir.path().join(format!("{name}.toml"));
+        std::fs::write(&path, t).unwrap();
+        let out = dir.path().join(name);
+        let o = bin().args(["run", path.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]).output().unwrap();
+        assert!(o.status.success(), "{name}: {}", String::from_utf8_lossy(&o.stderr));
+        let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+        assert!(summary.contains("\"status\": \"completed\""), "{summary}");
+        assert!(!summary.contains("NaN") && !summary.contains("null,\n  \"mean_drift_m\""));
+        drifts.push(summary);
+    }
+    assert_ne!(drifts[0], drifts[1], "the [drag] table must change the deputies' drag");
+}
+
+#[test]
+fn a_run_that_fails_part_way_keeps_its_results() {
+    // The femtosat chief at 200 km with drag re-enters within a few orbits: exit code 1, and
+    // summary.json records the metrics of the completed windows with a failed status.
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(short_nominal(dir.path()))
+        .unwrap()
+        .replace("model = \"j2\"", "model = \"j2_drag\"")
+        .replace("altitude_km = 500.0", "altitude_km = 200.0")
+        .replace("orbits = 20.0", "orbits = 200.0");
+    let path = dir.path().join("reentry.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = dir.path().join("o");
+    let o = bin()
+        .args(["run", path.to_str().unwrap(), "--out", out.to_str().unwrap(), "--keep-trajectories"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(summary.contains("\"status\": \"failed after"), "{summary}");
+    assert!(out.join("states.csv.partial").exists());
+    let (_, cf) = read_csv(&out.join("collision_fraction.csv"));
+    assert!(!cf.is_empty(), "the completed windows' CF curve is kept");
 }
