@@ -45,10 +45,25 @@ TABLE3 = {  # inclination [deg]
 HEADLINE = {  # law: (equation, paper drift m/orbit, paper collisions, paper dV m/s)
     "hcw_period_matching": ("Eq. 5", "18.4", "CF > 0.5 within the first few orbits", "0.9"),
     "energy_period_matching": ("Eq. 13", "similar to Eq. 5", "similar to Eq. 5", "-"),
-    "hcw_concentric_pro": ("Eq. 14", "20.0", "nearly collision-free for 60 orbits; about half collide by orbit 200", "1.1"),
+    "hcw_concentric_pro": (
+        "Eq. 14",
+        "20.0",
+        "nearly collision-free for 60 orbits; about half collide by orbit 200",
+        "1.1",
+    ),
     "energy_concentric_pro": ("Eq. 17", "20.41 (Table 1)", "58 % (Table 1)", "-"),
-    "hcw_concentric_pro_crosstrack": ("Eq. 22", "15.5", "CF < 0.1 for 80 orbits, < 0.5 for 500", "1.55"),
-    "j2_gradient_concentric_pro": ("Eq. 34", "2.6", "CF < 0.1 for 100 orbits, then up to 0.75", "1.55"),
+    "hcw_concentric_pro_crosstrack": (
+        "Eq. 22",
+        "15.5",
+        "CF < 0.1 for 80 orbits, < 0.5 for 500",
+        "1.55",
+    ),
+    "j2_gradient_concentric_pro": (
+        "Eq. 34",
+        "2.6",
+        "CF < 0.1 for 100 orbits, then up to 0.75",
+        "1.55",
+    ),
     "j2_energy_matching": ("Eq. 41", "0.00755", "CF < 2 % for 500 orbits", "1.55"),
 }
 
@@ -102,7 +117,9 @@ def stats(values: list[float]) -> str:
     return f"{mean:.4g} ± {sd:.2g}"
 
 
-def group(rows: list[dict[str, str]], keys: list[str]) -> dict[tuple[str, ...], list[dict[str, str]]]:
+def group(
+    rows: list[dict[str, str]], keys: list[str]
+) -> dict[tuple[str, ...], list[dict[str, str]]]:
     out: dict[tuple[str, ...], list[dict[str, str]]] = {}
     for r in rows:
         out.setdefault(tuple(r[k] for k in keys), []).append(r)
@@ -113,19 +130,28 @@ def col(rows: list[dict[str, str]], key: str, scale: float = 1.0) -> list[float]
     return [float(r[key]) * scale for r in rows]
 
 
-def headline(rows: list[dict[str, str]]) -> list[str]:
+def headline(all_rows: list[dict[str, str]]) -> list[str]:
+    rows = [r for r in all_rows if r.get("metrics.collision_check", "sampled") == "sampled"]
+    continuous = {
+        (r["guidance.law"], r["swarm.seed"]): r
+        for r in all_rows
+        if r.get("metrics.collision_check") == "continuous"
+    }
     seeds = len({r["swarm.seed"] for r in rows})
     lines = [
         "## Sections III-IV: every guidance law at the nominal chief",
         "",
-        f"500 deputies N(0, 0.5 km), 500 km circular, i = 45 deg, theta0 = 45 deg, 500 orbits, J2, "
-        f"60 samples per orbit, X = 1 m; mean ± standard deviation over {seeds} seeds "
-        "(`examples/methods.toml`). Drift rate = mean drift (max |y| convention) / orbits; delta-V = "
-        "sum of absolute LVLH components (both conventions in every summary.json). CF is the paper's "
-        "sampled definition.",
+        (
+            f"500 deputies N(0, 0.5 km), 500 km circular, i = 45 deg, theta0 = 45 deg, 500 orbits, J2, "
+            f"60 samples per orbit, X = 1 m; mean ± standard deviation over {seeds} seeds "
+            "(`examples/methods.toml`). Drift rate = mean drift (max |y| convention) / orbits; delta-V = "
+            "sum of absolute LVLH components (both conventions in every summary.json). CF is the paper's "
+            "sampled definition; the last column is the continuous check (every pass closer than X "
+            "between samples, see the sampling section below)."
+        ),
         "",
-        "| law | paper drift [m/orbit] | ours | paper delta-V [m/s] | ours | ours Euclidean | paper collisions | ours CF at orbit 5 / 60 / 200 / 500 |",
-        "|---|---|---|---|---|---|---|---|",
+        "| law | paper drift [m/orbit] | ours | paper delta-V [m/s] | ours | ours Euclidean | paper collisions | ours CF (sampled) at orbit 5 / 60 / 200 / 500 | ours CF (continuous) at orbit 5 / 60 / 200 / 500 |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     by_law = group(rows, ["guidance.law"])
     for law, (eq, p_drift, p_cf, p_dv) in HEADLINE.items():
@@ -136,9 +162,18 @@ def headline(rows: list[dict[str, str]]) -> list[str]:
         euclid = [s["mean_delta_v_euclidean_m_s"] for s in summaries]
         cfs = [cf_at(r, [5, 60, 200, 500]) for r in rs]
         cf_text = " / ".join(f"{statistics.mean(c[i] for c in cfs):.3f}" for i in range(4))
+        cont = [
+            continuous[(law, r["swarm.seed"])] for r in rs if (law, r["swarm.seed"]) in continuous
+        ]
+        ccfs = [cf_at(r, [5, 60, 200, 500]) for r in cont]
+        ccf_text = (
+            " / ".join(f"{statistics.mean(c[i] for c in ccfs):.3f}" for i in range(4))
+            if ccfs
+            else "-"
+        )
         lines.append(
             f"| {eq} `{law}` | {p_drift} | {stats(col(rs, 'drift_rate_m_per_orbit'))} | {p_dv} | "
-            f"{stats(col(rs, 'mean_delta_v_m_s'))} | {stats(euclid)} | {p_cf} | {cf_text} |"
+            f"{stats(col(rs, 'mean_delta_v_m_s'))} | {stats(euclid)} | {p_cf} | {cf_text} | {ccf_text} |"
         )
     return lines
 
@@ -150,7 +185,13 @@ def read_summary(row: dict[str, str]) -> dict[str, float]:
         return json.load(f)
 
 
-def table(title: str, rows: list[dict[str, str]], key: str, paper: dict[float, tuple[float, float, float, float]], label: str) -> list[str]:
+def table(
+    title: str,
+    rows: list[dict[str, str]],
+    key: str,
+    paper: dict[float, tuple[float, float, float, float]],
+    label: str,
+) -> list[str]:
     seeds = len({r["swarm.seed"] for r in rows})
     lines = [
         f"## {title}",
@@ -180,11 +221,13 @@ def sampling(rows: list[dict[str, str]]) -> list[str]:
     lines = [
         "## Why the paper's collision fractions are higher: sampling",
         "",
-        "The paper counts a collision when two deputies are within X = 1 m *at an output sample* "
-        "(60 per orbit). Deputies on PROs of a few hundred metres move tens of metres between samples, "
-        "so most close passes fall between samples. The continuous check finds every pass on the "
-        "interpolated motion (cubic Hermite through the sampled positions and velocities, accurate to "
-        "about 3e-4 m here). Eq. 17 swarm at the nominal chief, 500 orbits (`examples/cf_sampling.toml`):",
+        (
+            "The paper counts a collision when two deputies are within X = 1 m *at an output sample* "
+            "(60 per orbit). Deputies on PROs of a few hundred metres move tens of metres between samples, "
+            "so most close passes fall between samples. The continuous check finds every pass on the "
+            "interpolated motion (cubic Hermite through the sampled positions and velocities, accurate to "
+            "about 3e-4 m here). Eq. 17 swarm at the nominal chief, 500 orbits (`examples/cf_sampling.toml`):"
+        ),
         "",
         "| samples per orbit | check | CF after 500 orbits (mean ± sd over seeds) | closest approach [m] |",
         "|---|---|---|---|",
@@ -199,7 +242,9 @@ def sampling(rows: list[dict[str, str]]) -> list[str]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--quick", action="store_true", help="2 seeds and 100 orbits (smoke test)")
     parser.add_argument("--output", default=str(ROOT / "docs" / "REPRODUCTION.md"))
     args = parser.parse_args()
@@ -211,9 +256,13 @@ def main() -> None:
     header = (ROOT / "docs" / "REPRODUCTION.intro.md").read_text().rstrip().split("\n")
     lines = header + [""]
     lines += headline(methods) + [""]
-    lines += table("Table 1: altitude", altitude, "chief.altitude_km", TABLE1, "altitude [km]") + [""]
+    lines += table("Table 1: altitude", altitude, "chief.altitude_km", TABLE1, "altitude [km]") + [
+        ""
+    ]
     lines += table("Table 2: eccentricity", eccentricity, "chief.eccentricity", TABLE2, "e") + [""]
-    lines += table("Table 3: inclination", inclination, "chief.inclination_deg", TABLE3, "i [deg]") + [""]
+    lines += table(
+        "Table 3: inclination", inclination, "chief.inclination_deg", TABLE3, "i [deg]"
+    ) + [""]
     lines += sampling(cf) + [""]
     tail = ROOT / "docs" / "REPRODUCTION.discussion.md"
     if tail.exists():

@@ -367,7 +367,10 @@ fn run_and_sweep_errors_name_the_key() {
     expect_input_error(
         &["run"],
         &base
-            .replace("collision_check = \"sampled\"", "collision_check = \"continuous\"")
+            .replace(
+                "collision_check = \"sampled\"",
+                "collision_check = \"continuous\"",
+            )
             .replace("samples_per_orbit = 60", "samples_per_orbit = 10"),
         "output.samples_per_orbit",
     );
@@ -450,14 +453,30 @@ fn run_with_drag_uses_the_drag_table() {
         let path = dir.path().join(format!("{name}.toml"));
         std::fs::write(&path, t).unwrap();
         let out = dir.path().join(name);
-        let o = bin().args(["run", path.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]).output().unwrap();
-        assert!(o.status.success(), "{name}: {}", String::from_utf8_lossy(&o.stderr));
+        let o = bin()
+            .args([
+                "run",
+                path.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+                "--quiet",
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
         let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
         assert!(summary.contains("\"status\": \"completed\""), "{summary}");
         assert!(!summary.contains("NaN") && !summary.contains("null,\n  \"mean_drift_m\""));
         drifts.push(summary);
     }
-    assert_ne!(drifts[0], drifts[1], "the [drag] table must change the deputies' drag");
+    assert_ne!(
+        drifts[0], drifts[1],
+        "the [drag] table must change the deputies' drag"
+    );
 }
 
 #[test]
@@ -474,10 +493,21 @@ fn a_run_that_fails_part_way_keeps_its_results() {
     std::fs::write(&path, text).unwrap();
     let out = dir.path().join("o");
     let o = bin()
-        .args(["run", path.to_str().unwrap(), "--out", out.to_str().unwrap(), "--keep-trajectories"])
+        .args([
+            "run",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--keep-trajectories",
+        ])
         .output()
         .unwrap();
-    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
     assert!(summary.contains("\"status\": \"failed after"), "{summary}");
     assert!(out.join("states.csv.partial").exists());

@@ -166,8 +166,8 @@ impl SampleSink for MetricsSink<'_, '_> {
         let start = Instant::now();
         for k in 0..w.len() {
             let t = w.t_s[k];
-            for j in 0..w.n_deputies() {
-                self.drift.add(t, j, w.deputy(k, j)[1]);
+            for (j, s) in w.deputies_at(k).enumerate() {
+                self.drift.add(t, j, s[1]);
             }
         }
         self.collisions.on_window(w);

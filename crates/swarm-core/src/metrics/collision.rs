@@ -17,7 +17,7 @@
 //! Work is parallel over samples (and intervals) with rayon; results are merged in time order,
 //! so they do not depend on the thread count.
 
-use super::grid::{min_pair_distance, sweep_pairs_within};
+use super::grid::{min_pair_distance, sweep_pairs_within, SweepScratch};
 use crate::propagation::SampleWindow;
 use rayon::prelude::*;
 
@@ -155,10 +155,7 @@ impl CollisionAccumulator {
         }
         let positions_of = |k: usize, out: &mut Vec<[f64; 3]>| {
             out.clear();
-            out.extend((0..n).map(|j| {
-                let s = w.deputy(k, j);
-                [s[0], s[1], s[2]]
-            }));
+            out.extend(w.deputies_at(k).map(|s| [s[0], s[1], s[2]]));
         };
 
         // The search radius for the closest approach: the closest seen so far (exact for the
@@ -179,7 +176,7 @@ impl CollisionAccumulator {
         let sampled: Vec<SampleResult> = (0..w.len())
             .into_par_iter()
             .map_init(
-                || (Vec::with_capacity(n), Vec::with_capacity(n)),
+                || (Vec::with_capacity(n), SweepScratch::default()),
                 |(positions, scratch), k| {
                     positions_of(k, positions);
                     sampled_check(positions, w.t_s[k], x, bound, scratch)
@@ -191,11 +188,8 @@ impl CollisionAccumulator {
             (0..w.len())
                 .into_par_iter()
                 .map(|k| {
-                    (0..n)
-                        .map(|j| {
-                            let s = w.deputy(k, j);
-                            [s[0], s[1], s[2], s[3], s[4], s[5]]
-                        })
+                    w.deputies_at(k)
+                        .map(|s| [s[0], s[1], s[2], s[3], s[4], s[5]])
                         .collect()
                 })
                 .collect()
@@ -291,7 +285,7 @@ fn sampled_check(
     t: f64,
     x: f64,
     bound: f64,
-    scratch: &mut Vec<(f64, u32)>,
+    scratch: &mut SweepScratch,
 ) -> SampleResult {
     let radius = x.max(if bound.is_finite() { bound } else { x });
     let mut collided = Vec::new();

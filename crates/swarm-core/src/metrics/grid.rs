@@ -186,15 +186,45 @@ const HALF_SHELL_3D: [[i64; 3]; 13] = [
     [1, 1, 1],
 ];
 
-/// Sort-and-sweep pair search: the points are sorted along the axis of largest spread and each
-/// point is compared only with the following points less than `radius` away along it. For swarm
-/// clouds and radii much smaller than the cloud (X = 1 m in a cloud of kilometres) this visits a
-/// handful of candidates per point, and costs less than building a grid. Reuses `scratch` for
-/// the sort keys.
+/// Scratch space of [`sweep_pairs_within`], reused across calls.
+#[derive(Clone, Debug, Default)]
+pub struct SweepScratch {
+    keys: Vec<u64>,
+    tmp: Vec<u64>,
+}
+
+/// Sorts `a` by its upper 32 bits (LSD radix, 4 passes of 8 bits), using `tmp`.
+fn radix_sort_upper32(a: &mut Vec<u64>, tmp: &mut Vec<u64>) {
+    tmp.clear();
+    tmp.resize(a.len(), 0);
+    for pass in 0..4 {
+        let shift = 32 + 8 * pass;
+        let mut count = [0usize; 257];
+        for v in a.iter() {
+            count[((v >> shift) & 0xff) as usize + 1] += 1;
+        }
+        for b in 0..256 {
+            count[b + 1] += count[b];
+        }
+        for v in a.iter() {
+            let b = ((v >> shift) & 0xff) as usize;
+            tmp[count[b]] = *v;
+            count[b] += 1;
+        }
+        std::mem::swap(a, tmp);
+    }
+}
+
+/// Sort-and-sweep pair search: the points are sorted along the axis of largest spread (radix
+/// sort on the coordinate quantised to 32 bits) and each point is compared only with the
+/// following points less than `radius` away along it. For swarm clouds and radii much smaller
+/// than the cloud (X = 1 m in a cloud of kilometres) this visits a handful of candidates per
+/// point, in O(n) time plus the candidates. Calls `f(i, j, d2)` for every pair `i < j` with
+/// squared 3-D distance `d2 <= radius^2`.
 pub fn sweep_pairs_within(
     points: &[[f64; 3]],
     radius: f64,
-    scratch: &mut Vec<(f64, u32)>,
+    scratch: &mut SweepScratch,
     mut f: impl FnMut(usize, usize, f64),
 ) {
     let n = points.len();
@@ -211,22 +241,34 @@ pub fn sweep_pairs_within(
     let axis = (0..3)
         .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
         .unwrap_or(0);
-    scratch.clear();
-    scratch.extend(points.iter().enumerate().map(|(i, p)| (p[axis], i as u32)));
-    scratch.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let span = (hi[axis] - lo[axis]).max(f64::MIN_POSITIVE);
+    if !span.is_finite() {
+        return;
+    }
+    let scale = f64::from(u32::MAX) / span;
+    let quantum = span / f64::from(u32::MAX);
+    scratch.keys.clear();
+    scratch.keys.extend(points.iter().enumerate().map(|(i, p)| {
+        let q = ((p[axis] - lo[axis]) * scale) as u32;
+        (u64::from(q) << 32) | i as u64
+    }));
+    radix_sort_upper32(&mut scratch.keys, &mut scratch.tmp);
+    let keys = &scratch.keys;
     let r2 = radius * radius;
+    // Keys equal to within one quantum may be out of coordinate order: stop only beyond it.
+    let reach = radius + 2.0 * quantum;
     for a in 0..n {
-        let (ka, ia) = scratch[a];
-        let pa = &points[ia as usize];
-        for &(kb, ib) in &scratch[a + 1..] {
-            if kb - ka > radius {
+        let ia = (keys[a] & 0xffff_ffff) as usize;
+        let pa = &points[ia];
+        for kb in &keys[a + 1..] {
+            let ib = (kb & 0xffff_ffff) as usize;
+            let pb = &points[ib];
+            if pb[axis] - pa[axis] > reach {
                 break;
             }
-            let pb = &points[ib as usize];
             let d2 = (pa[0] - pb[0]).powi(2) + (pa[1] - pb[1]).powi(2) + (pa[2] - pb[2]).powi(2);
             if d2 <= r2 {
-                let (i, j) = (ia.min(ib) as usize, ia.max(ib) as usize);
-                f(i, j, d2);
+                f(ia.min(ib), ia.max(ib), d2);
             }
         }
     }
@@ -352,8 +394,13 @@ mod tests {
 
     #[test]
     fn sweep_pairs_equal_brute_force() {
-        let mut scratch = Vec::new();
-        for (n, scale, radius) in [(500, 50.0, 3.0), (2000, 100.0, 2.5), (300, 5.0, 1.0)] {
+        let mut scratch = SweepScratch::default();
+        for (n, scale, radius) in [
+            (500, 50.0, 3.0),
+            (2000, 100.0, 2.5),
+            (300, 5.0, 1.0),
+            (3000, 1e4, 40.0),
+        ] {
             let p = cloud(n, scale, n as u64 + 1);
             let mut got = Vec::new();
             sweep_pairs_within(&p, radius, &mut scratch, |i, j, _| got.push((i, j)));

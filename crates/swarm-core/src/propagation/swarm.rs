@@ -133,6 +133,19 @@ impl<'a> SampleWindow<'a> {
         let off = w * 6 * first + (k * nb + (j - first)) * 6;
         &self.states[off..off + 6]
     }
+
+    /// The states of every deputy at sample `k`, in deputy order, without per-deputy index
+    /// arithmetic (block by block).
+    pub fn deputies_at(&self, k: usize) -> impl Iterator<Item = &'a [f64]> + 'a {
+        let w = self.t_s.len();
+        let (bs, n, states) = (self.block_size, self.n_deputies, self.states);
+        (0..n.div_ceil(bs)).flat_map(move |b| {
+            let first = b * bs;
+            let nb = bs.min(n - first);
+            let off = w * 6 * first + k * nb * 6;
+            states[off..off + nb * 6].chunks_exact(6)
+        })
+    }
 }
 
 /// Error of a sink (CLI file output, metrics), carried through the propagator.
