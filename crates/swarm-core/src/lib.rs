@@ -23,9 +23,11 @@
 
 pub mod atmosphere;
 pub mod constants;
+pub mod control;
 pub mod deploy;
 pub mod dynamics;
 pub mod experiment;
+pub mod formation;
 pub mod frames;
 pub mod guidance;
 pub mod integrate;

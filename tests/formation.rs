@@ -1,0 +1,1 @@
+//! Formation design and control (Vadali et al.): end-to-end tests (work in progress).
