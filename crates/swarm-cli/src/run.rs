@@ -11,6 +11,8 @@ use swarm_core::scenario::Scenario;
 
 /// Header of collision_fraction.csv (part of the external contract).
 pub const CF_HEADER: &str = "orbit,t_s,collision_fraction";
+/// Header of drift.csv: the mean drift after each sample.
+pub const DRIFT_HEADER: &str = "orbit,t_s,mean_drift_m";
 /// Header of deployment.csv (part of the external contract).
 pub const DEPLOYMENT_HEADER: &str = "deputy,x_m,y_m,z_m";
 /// Header of deputies.csv.
@@ -108,6 +110,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
 /// Writes a run's collision_fraction.csv, deputies.csv and summary.json into `dir`.
 pub fn write_outputs(dir: &Path, scenario: &Scenario, o: &RunOutput) -> std::io::Result<()> {
     write_collision_fraction(dir, o)?;
+    write_drift(dir, o)?;
     write_deputies(dir, scenario, o)?;
     write_whole(dir, "summary.json", (o.summary.to_json() + "\n").as_bytes()).map(|_| ())
 }
@@ -124,6 +127,16 @@ fn write_collision_fraction(dir: &Path, o: &RunOutput) -> std::io::Result<()> {
             p.sampled
         };
         writeln!(f.w(), "{},{},{}", p.t_s / period, p.t_s, cf)?;
+    }
+    f.finish().map(|_| ())
+}
+
+fn write_drift(dir: &Path, o: &RunOutput) -> std::io::Result<()> {
+    let mut f = PendingFile::create(dir, "drift.csv")?;
+    writeln!(f.w(), "{DRIFT_HEADER}")?;
+    let period = o.summary.period_s;
+    for (p, d) in o.collision_fraction.iter().zip(&o.mean_drift_curve_m) {
+        writeln!(f.w(), "{},{},{d}", p.t_s / period, p.t_s)?;
     }
     f.finish().map(|_| ())
 }

@@ -86,6 +86,9 @@ pub struct RunOutput {
     pub initial: InitialSwarm,
     /// Drift of each deputy [m] in the scenario's convention.
     pub drift_m: Vec<f64>,
+    /// The mean drift after each sample (same times as `collision_fraction`) [m]: the curves of
+    /// the paper's Figs. 3-9, panel a.
+    pub mean_drift_curve_m: Vec<f64>,
     /// First-collision time of each deputy [s] (infinity: never), under the scenario's check.
     pub first_collision_s: Vec<f64>,
     /// Integrator work.
@@ -159,6 +162,9 @@ struct MetricsSink<'f, 'p> {
     metrics_s: f64,
     /// Time of the last sample received [s].
     last_t_s: f64,
+    /// Mean drift after each sample [m].
+    drift_curve: Vec<f64>,
+    drift_convention: DriftConvention,
 }
 
 impl SampleSink for MetricsSink<'_, '_> {
@@ -169,6 +175,8 @@ impl SampleSink for MetricsSink<'_, '_> {
             for (j, s) in w.deputies_at(k).enumerate() {
                 self.drift.add(t, j, s[1]);
             }
+            self.drift_curve
+                .push(self.drift.mean_drift_m(self.drift_convention));
         }
         self.collisions.on_window(w);
         self.metrics_s += start.elapsed().as_secs_f64();
@@ -224,6 +232,8 @@ pub fn run_experiment(
         t_end,
         metrics_s: 0.0,
         last_t_s: 0.0,
+        drift_curve: Vec::with_capacity(common.times.len()),
+        drift_convention: drift_convention(&metrics_cfg),
     };
     let result = match common.formulation {
         Formulation::Relative => {
@@ -264,6 +274,7 @@ pub fn run_experiment(
         collision_fraction: sink.collisions.curve().to_vec(),
         first_collision_s: sink.collisions.first_collision_s(check).to_vec(),
         drift_m,
+        mean_drift_curve_m: sink.drift_curve,
         initial,
         report,
     };

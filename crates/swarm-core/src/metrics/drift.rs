@@ -59,10 +59,14 @@ impl DriftAccumulator {
         all.iter().zip(first).map(|(a, f)| a - f).collect()
     }
 
-    /// The mean drift `D-bar` (Eq. 1) [m].
+    /// The mean drift `D-bar` (Eq. 1) [m], over the samples added so far.
     pub fn mean_drift_m(&self, convention: DriftConvention) -> f64 {
-        let d = self.drifts_m(convention);
-        d.iter().sum::<f64>() / d.len().max(1) as f64
+        let (all, first) = match convention {
+            DriftConvention::AbsoluteY => (&self.max_abs_all, &self.max_abs_first),
+            DriftConvention::SignedY => (&self.max_all, &self.max_first),
+        };
+        let sum: f64 = all.iter().zip(first).map(|(a, f)| a - f).sum();
+        sum / all.len().max(1) as f64
     }
 }
 

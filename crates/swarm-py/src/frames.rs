@@ -1,0 +1,185 @@
+//! Frame and element conversions over arrays of states.
+
+use crate::arrays::{array, rows};
+use crate::errors::argument;
+use crate::gil::quick;
+use nalgebra::Vector3;
+use numpy::PyReadonlyArrayDyn;
+use pyo3::prelude::*;
+use swarm_core::constants::MU_EARTH_M3_S2;
+use swarm_core::dynamics::{ChiefDynamics, Gravity, GravityField};
+use swarm_core::frames::{
+    eci_to_elements, eci_to_hybrid as to_hybrid, eci_to_lvlh as to_lvlh, elements_to_eci,
+    hybrid_to_eci as from_hybrid, lvlh_to_eci as from_lvlh, lvlh_to_eci_rotation, CartesianState,
+    ClassicalElements,
+};
+
+fn gravity(model: &str) -> PyResult<GravityField> {
+    match model {
+        "kepler" | "hcw" => Ok(GravityField::earth(Gravity::Kepler)),
+        "j2" => Ok(GravityField::earth(Gravity::J2)),
+        other => Err(argument(
+            "model",
+            format!("'{other}' is not one of kepler, j2 (the force model of the frame rates)"),
+        )),
+    }
+}
+
+fn flat6(v: impl IntoIterator<Item = [f64; 6]>) -> Vec<f64> {
+    v.into_iter().flatten().collect()
+}
+
+/// Classical elements `(n, 6)` `[a_m, e, inc_rad, raan_rad, argp_rad, nu_rad]` to ECI states
+/// `(n, 6)` `[x_m, y_m, z_m, vx_m_s, vy_m_s, vz_m_s]`.
+#[pyfunction]
+pub fn classical_to_eci<'py>(
+    py: Python<'py>,
+    elements: PyReadonlyArrayDyn<'py, f64>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let r = rows("elements", &elements, 6, false)?;
+    for (k, e) in r.iter().enumerate() {
+        if !(e[0] > 0.0 && (0.0..1.0).contains(&e[1])) {
+            return Err(argument(
+                "elements",
+                format!(
+                    "row {k}: need a_m > 0 and 0 <= e < 1, got a_m = {}, e = {}",
+                    e[0], e[1]
+                ),
+            ));
+        }
+    }
+    let out = quick(py, || {
+        flat6(r.iter().map(|e| {
+            let el = ClassicalElements {
+                a_m: e[0],
+                e: e[1],
+                inc_rad: e[2],
+                raan_rad: e[3],
+                argp_rad: e[4],
+                nu_rad: e[5],
+            };
+            elements_to_eci(&el, MU_EARTH_M3_S2).to_array()
+        }))
+    })?;
+    array(py, out, &[r.len(), 6])
+}
+
+/// ECI states `(n, 6)` to classical elements `(n, 6)` (see [`classical_to_eci`]).
+#[pyfunction]
+pub fn eci_to_classical<'py>(
+    py: Python<'py>,
+    states: PyReadonlyArrayDyn<'py, f64>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let r = rows("states", &states, 6, false)?;
+    let out = quick(py, || {
+        flat6(r.iter().map(|s| {
+            let e = eci_to_elements(&CartesianState::from_slice(s), MU_EARTH_M3_S2);
+            [e.a_m, e.e, e.inc_rad, e.raan_rad, e.argp_rad, e.nu_rad]
+        }))
+    })?;
+    array(py, out, &[r.len(), 6])
+}
+
+/// ECI states `(n, 6)` to hybrid elements `(n, 6)` `[r_m, vx_m_s, h_m2_s, raan_rad, inc_rad,
+/// argl_rad]`.
+#[pyfunction]
+pub fn eci_to_hybrid<'py>(
+    py: Python<'py>,
+    states: PyReadonlyArrayDyn<'py, f64>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let r = rows("states", &states, 6, false)?;
+    let out = quick(py, || {
+        flat6(r.iter().map(|s| to_hybrid(&CartesianState::from_slice(s))))
+    })?;
+    array(py, out, &[r.len(), 6])
+}
+
+/// Hybrid elements `(n, 6)` to ECI states `(n, 6)`.
+#[pyfunction]
+pub fn hybrid_to_eci<'py>(
+    py: Python<'py>,
+    hybrid: PyReadonlyArrayDyn<'py, f64>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let r = rows("hybrid", &hybrid, 6, false)?;
+    for (k, x) in r.iter().enumerate() {
+        if !(x[0] > 0.0 && x[2] > 0.0) {
+            return Err(argument(
+                "hybrid",
+                format!("row {k}: need r_m > 0 and h_m2_s > 0"),
+            ));
+        }
+    }
+    let out = quick(py, || {
+        flat6(
+            r.iter()
+                .map(|x| from_hybrid(&[x[0], x[1], x[2], x[3], x[4], x[5]]).to_array()),
+        )
+    })?;
+    array(py, out, &[r.len(), 6])
+}
+
+/// The chief's ECI state, LVLH-to-ECI rotation and frame angular velocity (Morgan Eqs. 51-53)
+/// under `model`.
+fn chief_frame(
+    chief: &[f64],
+    model: &str,
+) -> PyResult<(CartesianState, nalgebra::Matrix3<f64>, Vector3<f64>)> {
+    let c = CartesianState::from_slice(chief);
+    let x = to_hybrid(&c);
+    let f = ChiefDynamics {
+        field: gravity(model)?,
+        drag: None,
+    }
+    .frame(&x)
+    .map_err(|e| argument("chief", e))?;
+    let rot = lvlh_to_eci_rotation(x[3], x[4], x[5]);
+    Ok((c, rot, Vector3::new(f.omega_x_rad_s, 0.0, f.omega_z_rad_s)))
+}
+
+/// Deputies' ECI states `(n, 6)` to their LVLH states relative to the chief's ECI state `(6,)`,
+/// with the frame rotating as the chief's force model `model` dictates.
+#[pyfunction]
+#[pyo3(signature = (chief, deputies, model = "j2"))]
+pub fn eci_to_lvlh<'py>(
+    py: Python<'py>,
+    chief: PyReadonlyArrayDyn<'py, f64>,
+    deputies: PyReadonlyArrayDyn<'py, f64>,
+    model: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let c = rows("chief", &chief, 6, true)?;
+    if c.len() != 1 {
+        return Err(argument("chief", "expected one state of shape (6,)"));
+    }
+    let d = rows("deputies", &deputies, 6, false)?;
+    let (cs, rot, omega) = chief_frame(&c[0], model)?;
+    let out = quick(py, || {
+        flat6(
+            d.iter()
+                .map(|s| to_lvlh(&cs, &rot, &omega, &CartesianState::from_slice(s))),
+        )
+    })?;
+    array(py, out, &[d.len(), 6])
+}
+
+/// Deputies' LVLH states `(n, 6)` to ECI, the inverse of [`eci_to_lvlh`].
+#[pyfunction]
+#[pyo3(signature = (chief, deputies, model = "j2"))]
+pub fn lvlh_to_eci<'py>(
+    py: Python<'py>,
+    chief: PyReadonlyArrayDyn<'py, f64>,
+    deputies: PyReadonlyArrayDyn<'py, f64>,
+    model: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let c = rows("chief", &chief, 6, true)?;
+    if c.len() != 1 {
+        return Err(argument("chief", "expected one state of shape (6,)"));
+    }
+    let d = rows("deputies", &deputies, 6, false)?;
+    let (cs, rot, omega) = chief_frame(&c[0], model)?;
+    let out = quick(py, || {
+        flat6(d.iter().map(|s| {
+            from_lvlh(&cs, &rot, &omega, &[s[0], s[1], s[2], s[3], s[4], s[5]]).to_array()
+        }))
+    })?;
+    array(py, out, &[d.len(), 6])
+}

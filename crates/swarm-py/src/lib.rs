@@ -1,0 +1,37 @@
+//! `swarmrs._swarmrs`: the native half of the Python package. Bindings only convert between
+//! numpy arrays / Python objects and `swarm-core`; the physics, the numbers and the errors are
+//! swarm-core's. The pure-Python package `swarmrs` (python/swarmrs) wraps these functions with
+//! argument normalisation, docstrings, typing and plots.
+
+use pyo3::prelude::*;
+
+mod arrays;
+mod errors;
+mod frames;
+mod gil;
+mod guidance;
+mod metrics;
+mod runs;
+mod scenario;
+
+/// The native module.
+#[pymodule]
+fn _swarmrs(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<scenario::NativeScenario>()?;
+    m.add_function(wrap_pyfunction!(scenario::sweep_points, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::toml_of_json, m)?)?;
+    m.add_function(wrap_pyfunction!(runs::run, m)?)?;
+    m.add_function(wrap_pyfunction!(runs::propagate, m)?)?;
+    m.add_function(wrap_pyfunction!(frames::classical_to_eci, m)?)?;
+    m.add_function(wrap_pyfunction!(frames::eci_to_classical, m)?)?;
+    m.add_function(wrap_pyfunction!(frames::eci_to_hybrid, m)?)?;
+    m.add_function(wrap_pyfunction!(frames::hybrid_to_eci, m)?)?;
+    m.add_function(wrap_pyfunction!(frames::eci_to_lvlh, m)?)?;
+    m.add_function(wrap_pyfunction!(frames::lvlh_to_eci, m)?)?;
+    m.add_function(wrap_pyfunction!(guidance::burn, m)?)?;
+    m.add_function(wrap_pyfunction!(guidance::law_names, m)?)?;
+    m.add_function(wrap_pyfunction!(metrics::drift, m)?)?;
+    m.add_function(wrap_pyfunction!(metrics::collisions, m)?)?;
+    Ok(())
+}

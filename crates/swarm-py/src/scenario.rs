@@ -1,0 +1,98 @@
+//! Scenarios: parsed and validated by swarm-core, exchanged with Python as TOML or JSON text.
+
+use crate::errors;
+use pyo3::prelude::*;
+use swarm_core::scenario::{parse_scenario, parse_sweep, sweep::value_text, Scenario};
+
+/// A validated scenario (the `swarmrs.Scenario` Python class wraps one).
+#[pyclass(module = "swarmrs._swarmrs", name = "NativeScenario", frozen)]
+#[derive(Clone)]
+pub struct NativeScenario {
+    pub(crate) inner: Scenario,
+}
+
+#[pymethods]
+impl NativeScenario {
+    /// Parses and validates TOML text.
+    #[staticmethod]
+    fn from_toml(py: Python<'_>, text: &str) -> PyResult<Self> {
+        parse_scenario(text)
+            .map(|inner| NativeScenario { inner })
+            .map_err(|e| errors::scenario(py, &e))
+    }
+
+    /// Parses and validates JSON text (the form of a Python dict).
+    #[staticmethod]
+    fn from_json(py: Python<'_>, text: &str) -> PyResult<Self> {
+        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
+            errors::swarm_error(py, "ScenarioError", format!("not a scenario dict: {e}"))
+        })?;
+        let table: toml::Value = toml::Value::try_from(value).map_err(|e| {
+            errors::swarm_error(py, "ScenarioError", format!("not a scenario dict: {e}"))
+        })?;
+        let text = toml::to_string(&table)
+            .map_err(|e| errors::swarm_error(py, "ScenarioError", e.to_string()))?;
+        Self::from_toml(py, &text)
+    }
+
+    /// The scenario as TOML text (every key, defaults included).
+    fn to_toml(&self, py: Python<'_>) -> PyResult<String> {
+        toml::to_string(&self.inner)
+            .map_err(|e| errors::swarm_error(py, "SwarmError", e.to_string()))
+    }
+
+    /// The scenario as JSON text (every key, defaults included).
+    fn to_json(&self, py: Python<'_>) -> PyResult<String> {
+        let text = self.to_toml(py)?;
+        let table: toml::Value = toml::from_str(&text)
+            .map_err(|e| errors::swarm_error(py, "SwarmError", e.to_string()))?;
+        serde_json::to_string(&table)
+            .map_err(|e| errors::swarm_error(py, "SwarmError", e.to_string()))
+    }
+
+    /// `"run"` for a deployed swarm (`[swarm]`), `"propagate"` for given `[[deputy]]` tables.
+    fn kind(&self) -> &'static str {
+        if self.inner.swarm.is_some() || self.inner.deputies.is_empty() {
+            "run"
+        } else {
+            "propagate"
+        }
+    }
+
+    /// Period of the initial osculating chief orbit [s].
+    fn period_s(&self) -> f64 {
+        self.inner.period_s()
+    }
+}
+
+/// One sweep point for Python: the values as text, the values as JSON, the scenario as TOML.
+type PointTexts = (Vec<String>, String, String);
+
+/// Expands a sweep (TOML text with a `[sweep]` table): `(keys, [(values_as_text,
+/// values_as_json, scenario_toml)])`, validating every point.
+#[pyfunction]
+pub fn sweep_points(py: Python<'_>, text: &str) -> PyResult<(Vec<String>, Vec<PointTexts>)> {
+    let sweep = parse_sweep(text).map_err(|e| errors::scenario(py, &e))?;
+    let mut points = Vec::with_capacity(sweep.points.len());
+    for p in &sweep.points {
+        let texts = p.values.iter().map(value_text).collect();
+        let json = serde_json::to_string(&p.values)
+            .map_err(|e| errors::swarm_error(py, "SwarmError", e.to_string()))?;
+        let toml_text = toml::to_string(&p.scenario)
+            .map_err(|e| errors::swarm_error(py, "SwarmError", e.to_string()))?;
+        points.push((texts, json, toml_text));
+    }
+    Ok((sweep.keys, points))
+}
+
+/// TOML text of JSON text (a dict of tables), without validation (sweep specifications).
+#[pyfunction]
+pub fn toml_of_json(py: Python<'_>, text: &str) -> PyResult<String> {
+    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
+        errors::swarm_error(py, "ScenarioError", format!("not a dict of tables: {e}"))
+    })?;
+    let table: toml::Value = toml::Value::try_from(value).map_err(|e| {
+        errors::swarm_error(py, "ScenarioError", format!("not a dict of tables: {e}"))
+    })?;
+    toml::to_string(&table).map_err(|e| errors::swarm_error(py, "ScenarioError", e.to_string()))
+}

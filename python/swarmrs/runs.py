@@ -1,0 +1,177 @@
+"""Running scenarios: the swarm experiment, plain propagations and sweeps."""
+
+from __future__ import annotations
+
+import json
+import os
+from concurrent.futures import Executor
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _swarmrs
+from .errors import IntegrationError, ScenarioError
+from .scenario import Scenario
+
+__all__ = ["SWEEP_METRICS", "PropagationResult", "RunResult", "propagate", "run", "sweep"]
+
+Array = NDArray[np.float64]
+
+#: The metric columns of a sweep result after the swept keys (as in the CLI's sweep.csv).
+SWEEP_METRICS = (
+    "drift_rate_m_per_orbit",
+    "collision_fraction_final",
+    "mean_delta_v_m_s",
+    "min_pair_distance_m",
+    "wall_time_s",
+)
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """The result of :func:`run`: the summary (exactly the CLI's summary.json), per-sample
+    curves, per-deputy values and, with ``keep_trajectories``, every sample.
+
+    Units are in the names; ``states`` are LVLH ``[x, y, z, x', y', z']`` [m, m/s],
+    ``chief`` the hybrid elements ``[r, v_x, h, Omega, i, theta]``.
+    """
+
+    summary: dict[str, Any]
+    cf_t_s: Array
+    collision_fraction_sampled: Array
+    collision_fraction_continuous: Array | None
+    mean_drift_curve_m: Array
+    deployment_m: Array
+    initial_states: Array
+    delta_v_m_s: Array
+    drift_m: Array
+    first_collision_s: Array
+    t_s: Array | None = None
+    states: Array | None = None
+    chief: Array | None = None
+    label: str = field(default="", compare=False)
+
+    @property
+    def orbits(self) -> Array:
+        """Sample times in orbits of the initial chief period."""
+        period: float = self.summary["period_s"]
+        orbits: Array = self.cf_t_s / period
+        return orbits
+
+    @property
+    def collision_fraction(self) -> Array:
+        """CF(t) under the scenario's check (``summary["collision_check"]``)."""
+        if (
+            self.summary["collision_check"] == "continuous"
+            and self.collision_fraction_continuous is not None
+        ):
+            return self.collision_fraction_continuous
+        return self.collision_fraction_sampled
+
+
+def _result(d: dict[str, Any], label: str = "") -> RunResult:
+    summary = json.loads(d.pop("summary_json"))
+    return RunResult(summary=summary, label=label or summary["law"], **d)
+
+
+def run(
+    scenario: Scenario | str | os.PathLike[str], *, keep_trajectories: bool = False
+) -> RunResult:
+    """Runs the experiment of a ``run`` scenario: deploy, burn, propagate, measure.
+
+    ``scenario`` is a :class:`Scenario` or the path of a TOML file. The GIL is released while it
+    runs (other Python threads go on) and Ctrl-C interrupts it within a window (an orbit or
+    less). Raises :class:`ScenarioError` for bad input and :class:`IntegrationError` if the
+    propagation fails part-way; the latter carries the results up to the failure in
+    ``.partial``.
+    """
+    s = scenario if isinstance(scenario, Scenario) else Scenario.load(scenario)
+    if s.kind != "run":
+        raise ScenarioError(
+            "swarm: run() needs a [swarm] table; use propagate() for [[deputy]] tables"
+        )
+    try:
+        d = _swarmrs.run(s._native, keep_trajectories)
+    except IntegrationError as e:
+        if isinstance(getattr(e, "partial", None), dict):
+            e.partial = _result(e.partial)
+        raise
+    return _result(d)
+
+
+@dataclass(frozen=True)
+class PropagationResult:
+    """The result of :func:`propagate`: ``t_s`` (n_t,), ``states`` (n_t, n, 6) LVLH and
+    ``chief`` (n_t, 6) hybrid elements, the numbers of the CLI's states.csv and chief.csv."""
+
+    t_s: Array
+    states: Array
+    chief: Array
+    deputy_steps: int
+    chief_steps: int
+
+
+def propagate(scenario: Scenario | str | os.PathLike[str]) -> PropagationResult:
+    """Propagates the ``[[deputy]]`` states of a scenario (no burn, no metrics)."""
+    s = scenario if isinstance(scenario, Scenario) else Scenario.load(scenario)
+    d = _swarmrs.propagate(s._native)
+    return PropagationResult(**d)
+
+
+def _run_point(toml_text: str) -> dict[str, Any]:
+    """Runs one sweep point (module level, so that process pools can pickle it)."""
+    summary: dict[str, Any] = run(Scenario.from_toml(toml_text)).summary
+    return summary
+
+
+def sweep(
+    spec: str | os.PathLike[str] | dict[str, Any],
+    *,
+    executor: Executor | None = None,
+    as_dataframe: bool = False,
+) -> Any:
+    """Runs a sweep: a ``run`` scenario plus a ``[sweep]`` table of ``"dotted.key" = [values]``,
+    over the cartesian product (first key slowest), like ``swarm-cli sweep``.
+
+    ``spec`` is TOML text, a path, or a dict with a ``"sweep"`` entry. Points are mapped over
+    ``executor`` if given (any ``concurrent.futures.Executor``: a process pool, or a
+    ``dask.distributed`` client's ``get_executor()``), else run in turn. Process pools must
+    start their workers with ``spawn`` or ``forkserver``
+    (``ProcessPoolExecutor(mp_context=multiprocessing.get_context("spawn"))``): a worker
+    forked from a process that has already run swarmrs inherits a thread pool without
+    threads and hangs. Returns a dict of
+    columns (the swept keys, then :data:`SWEEP_METRICS`, then ``"summary"``: the list of
+    summaries), or a pandas DataFrame with ``as_dataframe=True`` (pandas needed).
+    """
+    if isinstance(spec, dict):
+        text = Scenario._toml_of_dict(spec)
+    elif isinstance(spec, os.PathLike) or (
+        isinstance(spec, str) and "\n" not in spec and os.path.exists(spec)
+    ):
+        with open(spec, encoding="utf-8") as f:
+            text = f.read()
+    else:
+        text = str(spec)
+    keys, points = _swarmrs.sweep_points(text)
+    tomls = [p[2] for p in points]
+    summaries: list[dict[str, Any]] = (
+        list(executor.map(_run_point, tomls)) if executor else [_run_point(t) for t in tomls]
+    )
+    columns: dict[str, Any] = {}
+    for i, key in enumerate(keys):
+        values = [json.loads(p[1])[i] for p in points]
+        columns[key] = np.array(
+            values, dtype=object if any(isinstance(v, str) for v in values) else np.float64
+        )
+    for m in SWEEP_METRICS:
+        columns[m] = np.array(
+            [np.nan if s[m] is None else s[m] for s in summaries], dtype=np.float64
+        )
+    columns["summary"] = summaries
+    if as_dataframe:
+        import pandas as pd
+
+        return pd.DataFrame({k: (list(v) if k == "summary" else v) for k, v in columns.items()})
+    return columns

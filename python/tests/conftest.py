@@ -1,0 +1,54 @@
+"""Shared fixtures: repository paths, the CLI binary, short scenarios."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLES = ROOT / "examples"
+
+
+@pytest.fixture(scope="session")
+def cli() -> str:
+    """The swarm-cli binary: $SWARM_CLI, or target/release/swarm-cli (built if missing)."""
+    exe = os.environ.get("SWARM_CLI")
+    if exe:
+        return exe
+    path = ROOT / "target" / "release" / "swarm-cli"
+    if not path.exists():
+        subprocess.run(["cargo", "build", "--release", "-p", "swarm-cli"], cwd=ROOT, check=True)
+    return str(path)
+
+
+def short_nominal(deputies: int = 60, orbits: float = 5.0, **replace: str) -> str:
+    """examples/nominal.toml with fewer deputies and orbits, as TOML text."""
+    text = (EXAMPLES / "nominal.toml").read_text()
+    text = text.replace("deputies = 500", f"deputies = {deputies}").replace(
+        "orbits = 500.0", f"orbits = {orbits}"
+    )
+    for old, new in replace.items():
+        text = text.replace(old, new)
+    return text
+
+
+def run_cli(cli: str, tmp: Path, text: str, *extra: str) -> Path:
+    """Runs `swarm-cli run` on scenario text; returns the output folder."""
+    scenario = tmp / "scenario.toml"
+    scenario.write_text(text)
+    out = tmp / "out"
+    subprocess.run([cli, "run", str(scenario), "--out", str(out), "--quiet", *extra], check=True)
+    return out
+
+
+def without_timing(summary: dict) -> dict:
+    """A summary without its timing keys (`*time_s`), the only non-deterministic ones."""
+    return {k: v for k, v in summary.items() if not k.endswith("time_s")}
+
+
+def load_summary(out: Path) -> dict:
+    return json.loads((out / "summary.json").read_text())

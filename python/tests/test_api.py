@@ -1,0 +1,177 @@
+"""Scenarios, arrays, errors, sweeps and executors."""
+
+from __future__ import annotations
+
+import multiprocessing
+import pickle
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import pytest
+import swarmrs
+from conftest import EXAMPLES, short_nominal
+
+
+def test_scenario_constructors_agree() -> None:
+    text = short_nominal()
+    a = swarmrs.Scenario.from_toml(text)
+    b = swarmrs.Scenario.from_dict(a.to_dict())
+    c = swarmrs.Scenario(**a.to_dict())
+    d = swarmrs.Scenario.from_toml(a.to_toml())
+    assert a == b == c == d
+    assert a.kind == "run"
+    assert swarmrs.Scenario.load(EXAMPLES / "propagate_nominal.toml").kind == "propagate"
+    r = a.replace(chief__inclination_deg=30.0, swarm__deputies=7)
+    assert r.to_dict()["chief"]["inclination_deg"] == 30.0
+    assert r.to_dict()["swarm"]["deputies"] == 7
+
+
+def test_scenarios_pickle() -> None:
+    a = swarmrs.Scenario.from_toml(short_nominal())
+    assert pickle.loads(pickle.dumps(a)) == a
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "key"),
+    [
+        ("eccentricity = 0.0", "eccentricity = 1.5", "chief.eccentricity"),
+        ("sigma_m = 500.0", "sigma_m = -1.0", "swarm.sigma_m"),
+        ('law = "j2_energy_matching"', 'law = "eq99"', "guidance.law"),
+        ("[swarm]", "[swarmz]", "swarmz"),
+    ],
+)
+def test_scenario_errors_are_value_errors_naming_the_key(old: str, new: str, key: str) -> None:
+    with pytest.raises(ValueError, match=key.replace(".", r"\.")) as e:
+        swarmrs.Scenario.from_toml(short_nominal().replace(old, new))
+    assert isinstance(e.value, swarmrs.ScenarioError)
+    assert isinstance(e.value, swarmrs.SwarmError)
+
+
+def test_array_arguments_are_checked_by_name() -> None:
+    chief = swarmrs.Scenario.from_toml(short_nominal())
+    r = swarmrs.run(chief.replace(output__orbits=0.1, swarm__deputies=5), keep_trajectories=True)
+    assert r.chief is not None
+    c0 = r.chief[0]
+    with pytest.raises(ValueError, match="positions: expected shape"):
+        swarmrs.guidance.burn("eq41", c0, np.zeros((4, 2)))
+    with pytest.raises(ValueError, match="chief: expected shape"):
+        swarmrs.guidance.burn("eq41", c0[:5], np.zeros((4, 3)))
+    with pytest.raises(ValueError, match="positions: contains NaN"):
+        swarmrs.guidance.burn("eq41", c0, np.full((2, 3), np.nan))
+    with pytest.raises(ValueError, match="positions: cannot be read"):
+        swarmrs.guidance.burn("eq41", c0, [["a", "b", "c"]])
+    with pytest.raises(ValueError, match="law"):
+        swarmrs.guidance.burn("eq99", c0, np.zeros((1, 3)))
+    with pytest.raises(ValueError, match="states: expected shape"):
+        swarmrs.frames.eci_to_hybrid(np.zeros(5))
+
+
+def test_float32_and_non_contiguous_inputs_are_converted() -> None:
+    rng = np.random.default_rng(3)
+    s = swarmrs.Scenario.from_toml(short_nominal())
+    r = swarmrs.run(s.replace(output__orbits=0.1, swarm__deputies=5), keep_trajectories=True)
+    assert r.chief is not None
+    c0 = r.chief[0]
+    big = rng.normal(0.0, 500.0, size=(40, 3))
+    strided = big[::2]
+    assert not strided.flags["C_CONTIGUOUS"]
+    ref = swarmrs.guidance.j2_energy_matching(c0, np.ascontiguousarray(strided))
+    np.testing.assert_array_equal(
+        swarmrs.guidance.j2_energy_matching(c0, strided).velocities_m_s, ref.velocities_m_s
+    )
+    p32 = strided.astype(np.float32)
+    ref32 = swarmrs.guidance.j2_energy_matching(c0, p32.astype(np.float64))
+    np.testing.assert_array_equal(
+        swarmrs.guidance.j2_energy_matching(c0, p32).velocities_m_s, ref32.velocities_m_s
+    )
+    assert ref.velocities_m_s.dtype == np.float64 and ref.velocities_m_s.flags["C_CONTIGUOUS"]
+
+
+def test_an_error_deep_in_a_run_arrives_as_a_python_exception() -> None:
+    # The femtosat chief at 200 km with drag re-enters part-way: IntegrationError (a
+    # RuntimeError) with the results up to the failure.
+    s = swarmrs.Scenario.from_toml(
+        short_nominal(deputies=20, orbits=200.0)
+        .replace('model = "j2"', 'model = "j2_drag"')
+        .replace("altitude_km = 500.0", "altitude_km = 200.0")
+    )
+    with pytest.raises(swarmrs.IntegrationError, match="below the surface") as e:
+        swarmrs.run(s)
+    assert isinstance(e.value, RuntimeError)
+    partial = e.value.partial
+    assert isinstance(partial, swarmrs.RunResult)
+    assert partial.summary["status"].startswith("failed after")
+
+
+def test_frames_round_trip() -> None:
+    rng = np.random.default_rng(1)
+    el = np.column_stack(
+        [
+            rng.uniform(6.7e6, 8e6, 20),
+            rng.uniform(0, 0.2, 20),
+            rng.uniform(0.1, 3.0, 20),
+            rng.uniform(0, 6, 20),
+            rng.uniform(0, 6, 20),
+            rng.uniform(0, 6, 20),
+        ]
+    )
+    eci = swarmrs.frames.classical_to_eci(el)
+    back = swarmrs.frames.eci_to_classical(eci)
+    np.testing.assert_allclose(back[:, :3], el[:, :3], rtol=1e-9)
+    hyb = swarmrs.frames.eci_to_hybrid(eci)
+    np.testing.assert_allclose(swarmrs.frames.hybrid_to_eci(hyb), eci, rtol=1e-9, atol=1e-6)
+    deputies = eci[1:] + rng.normal(0, 1.0, (19, 6))
+    rel = swarmrs.frames.eci_to_lvlh(eci[0], deputies)
+    np.testing.assert_allclose(
+        swarmrs.frames.lvlh_to_eci(eci[0], rel), deputies, rtol=1e-12, atol=1e-6
+    )
+
+
+def test_metrics_on_user_arrays_match_brute_force() -> None:
+    rng = np.random.default_rng(7)
+    nt, n = 6, 150
+    p = rng.uniform(-15.0, 15.0, (nt, n, 3))
+    t = np.arange(nt, dtype=float)
+    c = swarmrs.metrics.collisions(p, t, collision_distance_m=1.0)
+    hit = np.zeros(n, dtype=bool)
+    for k in range(nt):
+        d = np.linalg.norm(p[k, :, None, :] - p[k, None, :, :], axis=-1)
+        np.fill_diagonal(d, np.inf)
+        hit |= (d <= 1.0).any(axis=1)
+        assert c.collision_fraction_sampled[k] == hit.mean()
+    y = p[:, :, 1]
+    first = np.abs(y[t <= 2.0]).max(axis=0)
+    np.testing.assert_array_equal(swarmrs.metrics.drift(p, t, 2.0), np.abs(y).max(axis=0) - first)
+
+
+def _sweep_spec() -> str:
+    text = (EXAMPLES / "inclination.toml").read_text()
+    return (
+        text.replace("orbits = 500.0", "orbits = 1.0")
+        .replace("deputies = 500", "deputies = 15")
+        .replace("[0.0, 30.0, 45.0, 60.0, 90.0]", "[0.0, 90.0]")
+        .replace("[1, 2, 3, 4, 5]", "[1]")
+    )
+
+
+def test_sweep_runs_every_point_and_executors_agree(tmp_path: Path) -> None:
+    spec = _sweep_spec()
+    seq = swarmrs.sweep(spec)
+    assert list(seq)[:3] == ["chief.inclination_deg", "guidance.law", "swarm.seed"]
+    assert len(seq["drift_rate_m_per_orbit"]) == 4
+    assert list(seq["guidance.law"]) == ["energy_concentric_pro", "j2_energy_matching"] * 2
+    with ThreadPoolExecutor(2) as ex:
+        threaded = swarmrs.sweep(spec, executor=ex)
+    # Worker processes must be spawned (or forkserver), not forked from a process whose rayon
+    # pool is already running: a forked child inherits a pool without threads.
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as ex:
+        processes = swarmrs.sweep(spec, executor=ex)
+    for m in swarmrs.SWEEP_METRICS[:-1]:
+        np.testing.assert_array_equal(seq[m], threaded[m])
+        np.testing.assert_array_equal(seq[m], processes[m])
+    path = tmp_path / "s.toml"
+    path.write_text(spec)
+    np.testing.assert_array_equal(
+        swarmrs.sweep(path)["drift_rate_m_per_orbit"], seq["drift_rate_m_per_orbit"]
+    )
