@@ -6,7 +6,7 @@ Every function returns the matplotlib ``Figure``; pass ``ax`` to draw into an ex
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -52,7 +52,7 @@ def collision_fraction(
     a.set_ylabel("collision fraction")
     a.set_ylim(-0.02, 1.02)
     a.legend()
-    return a.figure
+    return cast("Figure", a.figure)
 
 
 def drift(
@@ -68,7 +68,7 @@ def drift(
     a.set_xlabel("orbits")
     a.set_ylabel("mean drift [m]")
     a.legend()
-    return a.figure
+    return cast("Figure", a.figure)
 
 
 def pro_xy(
@@ -85,7 +85,7 @@ def pro_xy(
     a.set_xlabel("y, along-track [m]")
     a.set_ylabel("x, radial [m]")
     a.set_aspect("equal", adjustable="datalim")
-    return a.figure
+    return cast("Figure", a.figure)
 
 
 def snapshot_3d(positions: Any, *, ax: Axes | None = None) -> Figure:
@@ -93,9 +93,9 @@ def snapshot_3d(positions: Any, *, ax: Axes | None = None) -> Figure:
     p = np.asarray(positions, dtype=np.float64)
     if p.ndim != 2 or p.shape[1] != 3:
         raise ValueError(f"positions: expected shape (n, 3), got {p.shape}")
-    a = _axes(ax, projection="3d")
+    a: Any = _axes(ax, projection="3d")
     a.scatter(p[:, 1], p[:, 0], p[:, 2], s=4)
     a.set_xlabel("y [m]")
     a.set_ylabel("x [m]")
     a.set_zlabel("z [m]")
-    return a.figure
+    return cast("Figure", a.figure)

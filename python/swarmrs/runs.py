@@ -95,8 +95,9 @@ def run(
     try:
         d = _swarmrs.run(s._native, keep_trajectories)
     except IntegrationError as e:
-        if isinstance(getattr(e, "partial", None), dict):
-            e.partial = _result(e.partial)
+        partial = getattr(e, "partial", None)
+        if isinstance(partial, dict):
+            e.partial = _result(partial)
         raise
     return _result(d)
 
@@ -171,7 +172,7 @@ def sweep(
         )
     columns["summary"] = summaries
     if as_dataframe:
-        import pandas as pd
+        import pandas as pd  # type: ignore[import-untyped]
 
         return pd.DataFrame({k: (list(v) if k == "summary" else v) for k, v in columns.items()})
     return columns
