@@ -78,7 +78,7 @@ def cli() -> str:
     return str(path)
 
 
-def run_sweep(name: str, quick: bool) -> list[dict[str, str]]:
+def run_sweep(name: str, quick: bool, reuse: bool = False) -> list[dict[str, str]]:
     src = (ROOT / "examples" / f"{name}.toml").read_text()
     if quick:
         src = src.replace("orbits = 500.0", "orbits = 100.0").replace("[1, 2, 3, 4, 5]", "[1, 2]")
@@ -87,8 +87,11 @@ def run_sweep(name: str, quick: bool) -> list[dict[str, str]]:
     spec = OUT / f"{name}.toml"
     spec.write_text(src)
     out = OUT / name
-    print(f"sweep {name} ...", file=sys.stderr, flush=True)
-    subprocess.run([cli(), "sweep", str(spec), "--out", str(out), "--quiet"], check=True)
+    if reuse and (out / "sweep.csv").exists():
+        print(f"sweep {name}: reusing {out}", file=sys.stderr, flush=True)
+    else:
+        print(f"sweep {name} ...", file=sys.stderr, flush=True)
+        subprocess.run([cli(), "sweep", str(spec), "--out", str(out), "--quiet"], check=True)
     with open(out / "sweep.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     for i, row in enumerate(rows):
@@ -247,12 +250,15 @@ def main() -> None:
     )
     parser.add_argument("--quick", action="store_true", help="2 seeds and 100 orbits (smoke test)")
     parser.add_argument("--output", default=str(ROOT / "docs" / "REPRODUCTION.md"))
+    parser.add_argument(
+        "--reuse", action="store_true", help="reuse sweep folders already in out/reproduction"
+    )
     args = parser.parse_args()
-    methods = run_sweep("methods", args.quick)
-    altitude = run_sweep("altitude", args.quick)
-    eccentricity = run_sweep("eccentricity", args.quick)
-    inclination = run_sweep("inclination", args.quick)
-    cf = run_sweep("cf_sampling", args.quick)
+    methods = run_sweep("methods", args.quick, args.reuse)
+    altitude = run_sweep("altitude", args.quick, args.reuse)
+    eccentricity = run_sweep("eccentricity", args.quick, args.reuse)
+    inclination = run_sweep("inclination", args.quick, args.reuse)
+    cf = run_sweep("cf_sampling", args.quick, args.reuse)
     header = (ROOT / "docs" / "REPRODUCTION.intro.md").read_text().rstrip().split("\n")
     lines = header + [""]
     lines += headline(methods) + [""]

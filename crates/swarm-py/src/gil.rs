@@ -18,10 +18,20 @@ pub fn detached<T: Send>(
     let cancel = AtomicBool::new(false);
     let outcome: Result<std::thread::Result<T>, PyErr> = py.detach(|| {
         std::thread::scope(|s| {
-            let handle = s.spawn(|| catch_unwind(AssertUnwindSafe(|| work(&cancel))));
+            let (done_tx, done_rx) = std::sync::mpsc::channel::<()>();
+            let cancel_ref = &cancel;
+            let handle = s.spawn(move || {
+                let r = catch_unwind(AssertUnwindSafe(|| work(cancel_ref)));
+                // Wake the waiting thread at once rather than at its next poll.
+                let _ = done_tx.send(());
+                r
+            });
             let mut interrupt: Option<PyErr> = None;
-            while !handle.is_finished() {
-                std::thread::sleep(Duration::from_millis(20));
+            loop {
+                match done_rx.recv_timeout(Duration::from_millis(20)) {
+                    Ok(()) | Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => break,
+                    Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {}
+                }
                 if interrupt.is_none() {
                     if let Err(e) = Python::attach(|py| py.check_signals()) {
                         cancel.store(true, Ordering::SeqCst);
