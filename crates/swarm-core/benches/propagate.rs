@@ -9,12 +9,13 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use swarm_core::constants::{MU_EARTH_M3_S2, R_EARTH_M};
 use swarm_core::dynamics::{ChiefDynamics, Gravity, GravityField, RelativeModel};
-use swarm_core::frames::{elements_to_hybrid, ClassicalElements};
+use swarm_core::frames::elements_to_hybrid;
 use swarm_core::integrate::Method;
 use swarm_core::propagation::{
     propagate_swarm, sample_times, DeputyDynamics, PropagationSettings, SampleSink, SampleWindow,
     SinkError, SwarmProblem,
 };
+use swarm_core::scenario::ChiefConfig;
 
 struct Discard;
 impl SampleSink for Discard {
@@ -27,17 +28,7 @@ fn bench(c: &mut Criterion) {
     let a = R_EARTH_M + 500e3;
     let period = std::f64::consts::TAU * (a.powi(3) / MU_EARTH_M3_S2).sqrt();
     let n = std::f64::consts::TAU / period;
-    let chief0 = elements_to_hybrid(
-        &ClassicalElements {
-            a_m: a,
-            e: 0.0,
-            inc_rad: 45f64.to_radians(),
-            raan_rad: 0.0,
-            argp_rad: 0.0,
-            nu_rad: 45f64.to_radians(),
-        },
-        MU_EARTH_M3_S2,
-    );
+    let chief0 = elements_to_hybrid(&ChiefConfig::default().elements(), MU_EARTH_M3_S2);
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let normal = rand_distr::Normal::new(0.0, 500.0).unwrap();
     let deputies0: Vec<[f64; 6]> = (0..500)

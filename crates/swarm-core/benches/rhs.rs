@@ -7,25 +7,17 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
 use swarm_core::atmosphere::Atmosphere;
-use swarm_core::constants::{MU_EARTH_M3_S2, R_EARTH_M};
+use swarm_core::constants::MU_EARTH_M3_S2;
 use swarm_core::dynamics::{
     ChiefDynamics, Drag, DragProperties, DragVelocity, Gravity, GravityField, Hcw, RelativeDrag,
     RelativeModel,
 };
-use swarm_core::frames::{elements_to_hybrid, ClassicalElements};
+use swarm_core::frames::elements_to_hybrid;
+use swarm_core::scenario::ChiefConfig;
 
+/// The paper's nominal chief (500 km, e = 0, i = 45 deg, theta0 = 45 deg).
 fn chief0() -> [f64; 6] {
-    elements_to_hybrid(
-        &ClassicalElements {
-            a_m: R_EARTH_M + 500e3,
-            e: 0.0,
-            inc_rad: 45f64.to_radians(),
-            raan_rad: 0.0,
-            argp_rad: 0.0,
-            nu_rad: 45f64.to_radians(),
-        },
-        MU_EARTH_M3_S2,
-    )
+    elements_to_hybrid(&ChiefConfig::default().elements(), MU_EARTH_M3_S2)
 }
 
 fn deputies() -> Vec<[f64; 6]> {

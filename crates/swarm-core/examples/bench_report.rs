@@ -18,12 +18,13 @@ use swarm_core::dynamics::{
     ChiefDynamics, Drag, DragProperties, DragVelocity, Gravity, GravityField, Hcw, RelativeDrag,
     RelativeModel,
 };
-use swarm_core::frames::{elements_to_hybrid, ClassicalElements};
+use swarm_core::frames::elements_to_hybrid;
 use swarm_core::integrate::Method;
 use swarm_core::propagation::{
     propagate_inertial, propagate_swarm, sample_times, DeputyDynamics, PropagationSettings,
     SampleSink, SampleWindow, SinkError, SwarmProblem, Trajectory,
 };
+use swarm_core::scenario::ChiefConfig;
 
 const A_M: f64 = R_EARTH_M + 500e3;
 
@@ -31,18 +32,9 @@ fn period() -> f64 {
     std::f64::consts::TAU * (A_M.powi(3) / MU_EARTH_M3_S2).sqrt()
 }
 
+/// The paper's nominal chief (500 km, e = 0, i = 45 deg, theta0 = 45 deg).
 fn chief0() -> [f64; 6] {
-    elements_to_hybrid(
-        &ClassicalElements {
-            a_m: A_M,
-            e: 0.0,
-            inc_rad: 45f64.to_radians(),
-            raan_rad: 0.0,
-            argp_rad: 0.0,
-            nu_rad: 45f64.to_radians(),
-        },
-        MU_EARTH_M3_S2,
-    )
+    elements_to_hybrid(&ChiefConfig::default().elements(), MU_EARTH_M3_S2)
 }
 
 fn dynamics(model: &str) -> (ChiefDynamics, DeputyDynamics) {

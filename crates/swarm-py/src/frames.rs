@@ -120,10 +120,7 @@ pub fn hybrid_to_eci<'py>(
 
 /// The chief's ECI state, LVLH-to-ECI rotation and frame angular velocity (Morgan Eqs. 51-53)
 /// under `model`.
-fn chief_frame(
-    chief: &[f64],
-    model: &str,
-) -> PyResult<(CartesianState, nalgebra::Matrix3<f64>, Vector3<f64>)> {
+fn chief_frame(chief: &[f64], model: &str) -> PyResult<Frame> {
     let c = CartesianState::from_slice(chief);
     let x = to_hybrid(&c);
     let f = ChiefDynamics {
@@ -136,6 +133,21 @@ fn chief_frame(
     Ok((c, rot, Vector3::new(f.omega_x_rad_s, 0.0, f.omega_z_rad_s)))
 }
 
+/// The deputies' rows and the chief's frame, for the LVLH conversions.
+type Frame = (CartesianState, nalgebra::Matrix3<f64>, Vector3<f64>);
+fn chief_and_deputies(
+    chief: &PyReadonlyArrayDyn<'_, f64>,
+    deputies: &PyReadonlyArrayDyn<'_, f64>,
+    model: &str,
+) -> PyResult<(Vec<Vec<f64>>, Frame)> {
+    let c = rows("chief", chief, 6, true)?;
+    if c.len() != 1 {
+        return Err(argument("chief", "expected one state of shape (6,)"));
+    }
+    let d = rows("deputies", deputies, 6, false)?;
+    Ok((d, chief_frame(&c[0], model)?))
+}
+
 /// Deputies' ECI states `(n, 6)` to their LVLH states relative to the chief's ECI state `(6,)`,
 /// with the frame rotating as the chief's force model `model` dictates.
 #[pyfunction]
@@ -146,12 +158,7 @@ pub fn eci_to_lvlh<'py>(
     deputies: PyReadonlyArrayDyn<'py, f64>,
     model: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let c = rows("chief", &chief, 6, true)?;
-    if c.len() != 1 {
-        return Err(argument("chief", "expected one state of shape (6,)"));
-    }
-    let d = rows("deputies", &deputies, 6, false)?;
-    let (cs, rot, omega) = chief_frame(&c[0], model)?;
+    let (d, (cs, rot, omega)) = chief_and_deputies(&chief, &deputies, model)?;
     let out = quick(py, || {
         flat6(
             d.iter()
@@ -170,12 +177,7 @@ pub fn lvlh_to_eci<'py>(
     deputies: PyReadonlyArrayDyn<'py, f64>,
     model: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let c = rows("chief", &chief, 6, true)?;
-    if c.len() != 1 {
-        return Err(argument("chief", "expected one state of shape (6,)"));
-    }
-    let d = rows("deputies", &deputies, 6, false)?;
-    let (cs, rot, omega) = chief_frame(&c[0], model)?;
+    let (d, (cs, rot, omega)) = chief_and_deputies(&chief, &deputies, model)?;
     let out = quick(py, || {
         flat6(d.iter().map(|s| {
             from_lvlh(&cs, &rot, &omega, &[s[0], s[1], s[2], s[3], s[4], s[5]]).to_array()

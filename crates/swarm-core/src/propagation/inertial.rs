@@ -76,13 +76,7 @@ pub fn propagate_inertial(
     times: &[f64],
     sink: &mut dyn SampleSink,
 ) -> Result<PropagationReport, PropagationError> {
-    let n = problem.deputies0.len();
-    if n == 0 || problem.deputy_half_cd_a_over_m_m2_kg.len() != n {
-        return Err(PropagationError::Problem(
-            "the swarm needs at least one deputy and one drag value per deputy".into(),
-        ));
-    }
-    super::swarm::check_times(times)?;
+    let n = super::swarm::check_problem(problem, times)?;
     let t_final = times[times.len() - 1];
     let system = inertial_system(problem)?;
     let y0 = initial_eci_states(problem)?;

@@ -302,8 +302,23 @@ fn block_options(s: &PropagationSettings) -> IntegratorOptions {
     o
 }
 
+/// Checks a problem and its sample times; returns the number of deputies.
+pub(crate) fn check_problem(
+    problem: &SwarmProblem,
+    times: &[f64],
+) -> Result<usize, PropagationError> {
+    let n = problem.deputies0.len();
+    if n == 0 || problem.deputy_half_cd_a_over_m_m2_kg.len() != n {
+        return Err(PropagationError::Problem(
+            "the swarm needs at least one deputy and one drag value per deputy".into(),
+        ));
+    }
+    check_times(times)?;
+    Ok(n)
+}
+
 /// Checks that sample times are non-empty, finite, sorted, >= 0 and end after 0.
-pub(crate) fn check_times(times: &[f64]) -> Result<(), PropagationError> {
+fn check_times(times: &[f64]) -> Result<(), PropagationError> {
     let ok = !times.is_empty()
         && times.iter().all(|t| t.is_finite() && *t >= 0.0)
         && times.windows(2).all(|w| w[0] <= w[1])
@@ -371,13 +386,7 @@ pub fn propagate_swarm(
     times: &[f64],
     sink: &mut dyn SampleSink,
 ) -> Result<PropagationReport, PropagationError> {
-    let n = problem.deputies0.len();
-    if n == 0 || problem.deputy_half_cd_a_over_m_m2_kg.len() != n {
-        return Err(PropagationError::Problem(
-            "the swarm needs at least one deputy and one drag value per deputy".into(),
-        ));
-    }
-    check_times(times)?;
+    let n = check_problem(problem, times)?;
     if settings.block_size == 0 || settings.window_samples == 0 {
         return Err(PropagationError::Problem(
             "block_size and window_samples must be >= 1".into(),

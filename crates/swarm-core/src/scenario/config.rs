@@ -317,6 +317,24 @@ fn in_range(key: &str, v: f64, ok: bool, allowed: &str) -> Result<(), ScenarioEr
 }
 
 impl ChiefConfig {
+    /// The classical elements of this table (SI units). `ChiefConfig::default().elements()` is
+    /// the paper's nominal chief.
+    pub fn elements(&self) -> crate::frames::ClassicalElements {
+        let a_m = match (self.altitude_km, self.semi_major_axis_km) {
+            (_, Some(a)) => a * 1e3,
+            (Some(h), None) => R_EARTH_M + h * 1e3,
+            (None, None) => R_EARTH_M + DEFAULT_ALTITUDE_KM * 1e3,
+        };
+        crate::frames::ClassicalElements {
+            a_m,
+            e: self.eccentricity,
+            inc_rad: self.inclination_deg.to_radians(),
+            raan_rad: self.raan_deg.to_radians(),
+            argp_rad: self.arg_perigee_deg.to_radians(),
+            nu_rad: self.true_anomaly_deg.to_radians(),
+        }
+    }
+
     pub(crate) fn validate(&self) -> Result<(), ScenarioError> {
         let a_km = match (self.altitude_km, self.semi_major_axis_km) {
             (Some(_), Some(_)) => {

@@ -41,7 +41,7 @@ pub use error::ScenarioError;
 pub use sweep::{parse_sweep, Sweep, SweepPoint};
 
 use crate::atmosphere::Atmosphere;
-use crate::constants::{MU_EARTH_M3_S2, R_EARTH_M};
+use crate::constants::MU_EARTH_M3_S2;
 use crate::dynamics::{
     ChiefDynamics, Drag, DragProperties, Gravity, GravityField, RelativeDrag, RelativeModel,
 };
@@ -80,20 +80,7 @@ pub struct PreparedPropagation {
 impl Scenario {
     /// The chief's initial classical elements.
     pub fn chief_elements(&self) -> ClassicalElements {
-        let c = &self.chief;
-        let a_m = match (c.altitude_km, c.semi_major_axis_km) {
-            (_, Some(a)) => a * 1e3,
-            (Some(h), None) => R_EARTH_M + h * 1e3,
-            (None, None) => R_EARTH_M + DEFAULT_ALTITUDE_KM * 1e3,
-        };
-        ClassicalElements {
-            a_m,
-            e: c.eccentricity,
-            inc_rad: c.inclination_deg.to_radians(),
-            raan_rad: c.raan_deg.to_radians(),
-            argp_rad: c.arg_perigee_deg.to_radians(),
-            nu_rad: c.true_anomaly_deg.to_radians(),
-        }
+        self.chief.elements()
     }
 
     /// Period of the initial osculating chief orbit [s].

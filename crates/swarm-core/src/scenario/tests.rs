@@ -1,4 +1,5 @@
 use super::*;
+use crate::constants::R_EARTH_M;
 
 const MINIMAL: &str = r#"
 [chief]
