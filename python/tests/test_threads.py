@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import signal
 import subprocess
 import sys
@@ -12,45 +11,51 @@ from pathlib import Path
 
 from conftest import short_nominal
 
-# A computation that runs on the calling thread (the guidance laws over 200,000 deputies, no
-# thread pool): two Python threads can use two cores only if the GIL is released.
-TIMING = textwrap.dedent(
+# While a Rust computation runs on one Python thread, another Python thread keeps ticking only
+# if the GIL is released. Counting ticks (not timing) keeps the test independent of how loaded
+# the machine is: a slower machine makes the computation longer and the tick count larger.
+TICKS = textwrap.dedent(
     """
-    import threading, time, numpy as np, swarmrs
+    import sys, threading, time, numpy as np, swarmrs
     s = swarmrs.Scenario.from_toml(open(0).read())
     chief = swarmrs.run(s.replace(output__orbits=0.01, swarm__deputies=2), keep_trajectories=True).chief[0]
     p = np.random.default_rng(0).normal(0.0, 500.0, (200_000, 3))
-    work = lambda: [swarmrs.guidance.j2_energy_matching(chief, p) for _ in range(5)]
-    work()
-    t0 = time.perf_counter(); work(); one = time.perf_counter() - t0
-    threads = [threading.Thread(target=work) for _ in range(2)]
-    t0 = time.perf_counter()
-    [t.start() for t in threads]; [t.join() for t in threads]
-    two = time.perf_counter() - t0
-    print(one, two)
+    jobs = {
+        "guidance": lambda: [swarmrs.guidance.j2_energy_matching(chief, p) for _ in range(5)],
+        "run": lambda: swarmrs.run(s.replace(output__orbits=100.0, swarm__deputies=200)),
+    }
+    for name, job in jobs.items():
+        started, done = threading.Event(), threading.Event()
+        def work():
+            started.set()
+            job()
+            done.set()
+        t = threading.Thread(target=work)
+        t.start()
+        started.wait()
+        ticks = 0
+        while not done.is_set():
+            time.sleep(0.001)
+            ticks += 1
+        t.join()
+        print(name, ticks)
     """
 )
 
 
-def test_two_threads_run_in_parallel() -> None:
-    if (os.cpu_count() or 1) < 2:
-        import pytest
-
-        pytest.skip("needs two cores")
-    env = dict(os.environ)
-    text = short_nominal()
+def test_gil_is_released_while_rust_computes() -> None:
     out = subprocess.run(
-        [sys.executable, "-c", TIMING],
-        input=text,
-        env=env,
+        [sys.executable, "-c", TICKS],
+        input=short_nominal(),
         capture_output=True,
         text=True,
         check=True,
     )
-    one, two = map(float, out.stdout.split())
-    # Serialised by the GIL, two runs would take 2x one; in parallel about 1x. The margin
-    # absorbs a loaded machine.
-    assert two < 1.7 * one, f"one run {one:.3f} s, two in parallel {two:.3f} s"
+    ticks = {line.split()[0]: int(line.split()[1]) for line in out.stdout.splitlines()}
+    # A held GIL would allow at most the one or two ticks before the call enters Rust; each job
+    # takes well over 50 ms even on a fast machine, so a released GIL gives dozens of ticks.
+    for name in ("guidance", "run"):
+        assert ticks[name] >= 20, f"{name}: only {ticks[name]} ticks while Rust was computing"
 
 
 def test_ctrl_c_interrupts_a_long_run_within_a_second(tmp_path: Path) -> None:
