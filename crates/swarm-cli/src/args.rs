@@ -24,6 +24,23 @@ pub enum Command {
     /// Run a base scenario over the cartesian product of the values in its [sweep] table
     /// (sweep.csv, plus one run folder per point).
     Sweep(SweepArgs),
+    /// Fly a PCO formation (Vadali et al.) on the inertial J2 truth model, free or with the
+    /// fuel-balanced LQR (summary.json; cost.csv and controls.csv with a controller; states.csv
+    /// on request).
+    Formation(FormationArgs),
+}
+
+/// Arguments of `formation`.
+#[derive(Debug, Args)]
+pub struct FormationArgs {
+    /// Formation scenario file (TOML) with [chief], [formation] and optional [control].
+    pub scenario: PathBuf,
+    /// Output directory (created if missing).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Print nothing on success.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// Arguments of `propagate`.

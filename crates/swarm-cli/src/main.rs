@@ -5,6 +5,7 @@
 
 mod args;
 mod error;
+mod formation;
 mod output;
 mod propagate;
 mod run;
@@ -19,6 +20,7 @@ fn main() {
         args::Command::Propagate(a) => propagate::run(a),
         args::Command::Run(a) => run::run(a),
         args::Command::Sweep(a) => sweep::run(a),
+        args::Command::Formation(a) => formation::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

@@ -304,7 +304,8 @@ fn finite(key: &str, v: f64) -> Result<f64, ScenarioError> {
     }
 }
 
-fn in_range(key: &str, v: f64, ok: bool, allowed: &str) -> Result<(), ScenarioError> {
+/// Checks that `v` is finite and `ok` holds; the error names `key` and the `allowed` range.
+pub(crate) fn in_range(key: &str, v: f64, ok: bool, allowed: &str) -> Result<(), ScenarioError> {
     finite(key, v)?;
     if ok {
         Ok(())

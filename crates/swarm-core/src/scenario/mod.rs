@@ -55,11 +55,17 @@ use std::f64::consts::TAU;
 /// # Errors
 /// A syntax error, an unknown key, a missing key or a value out of range, naming the key.
 pub fn parse_scenario(text: &str) -> Result<Scenario, ScenarioError> {
-    let de = toml::Deserializer::new(text);
-    let scenario: Scenario =
-        serde_path_to_error::deserialize(de).map_err(|e| ScenarioError::from_toml(e, text))?;
+    let scenario: Scenario = deserialize_toml(text)?;
     scenario.validate()?;
     Ok(scenario)
+}
+
+/// Deserializes TOML text into `T`; errors name the key path and the line.
+pub(crate) fn deserialize_toml<T: serde::de::DeserializeOwned>(
+    text: &str,
+) -> Result<T, ScenarioError> {
+    let de = toml::Deserializer::new(text);
+    serde_path_to_error::deserialize(de).map_err(|e| ScenarioError::from_toml(e, text))
 }
 
 /// A scenario made ready to propagate.

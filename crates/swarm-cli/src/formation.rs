@@ -1,0 +1,139 @@
+//! `swarm-cli formation`: a PCO formation after Vadali et al., free or controlled by the LQR
+//! with feed-forward, on the inertial J2 truth model. Writes summary.json, cost.csv and
+//! controls.csv (with a controller) and states.csv (with `[output] states = true`).
+
+use crate::args::FormationArgs;
+use crate::error::CliError;
+use crate::output::{write_whole, PendingFile};
+use crate::propagate::prepare_out_dir;
+use std::io::Write;
+use std::path::Path;
+use swarm_core::control::scenario::{parse_formation_scenario, FormationScenario};
+use swarm_core::control::simulation::{SimulationResult, YEAR_S};
+use swarm_core::control::summary::FormationSummary;
+
+/// Header of cost.csv (Figs. 5-8): the cumulative cost of each deputy and its extrapolation to a
+/// year.
+pub const COST_HEADER: &str = "orbit,t_s,deputy,cost_m2_s3,cost_per_year_m2_s3";
+/// Header of controls.csv (Figs. 9-11): total and feed-forward LVLH controls.
+pub const CONTROLS_HEADER: &str =
+    "orbit,t_s,deputy,ux_m_s2,uy_m_s2,uz_m_s2,ux_ff_m_s2,uy_ff_m_s2,uz_ff_m_s2";
+/// Header of states.csv: the true LVLH state, the filtered and the reference positions.
+pub const FORMATION_STATES_HEADER: &str =
+    "orbit,t_s,deputy,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,xf_m,yf_m,zf_m,xr_m,yr_m,zr_m";
+
+fn load(path: &Path) -> Result<FormationScenario, CliError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::Input(format!("cannot read {}: {e}", path.display())))?;
+    parse_formation_scenario(&text).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
+}
+
+/// Runs the command.
+pub fn run(args: &FormationArgs) -> Result<(), CliError> {
+    let scenario = load(&args.scenario)?;
+    let sim = scenario
+        .prepare()
+        .map_err(|e| CliError::Input(format!("{}: {e}", args.scenario.display())))?;
+    prepare_out_dir(&args.out)?;
+    let result = sim
+        .run()
+        .map_err(|e| CliError::Runtime(format!("formation run failed: {e}")))?;
+    let io_err =
+        |e: std::io::Error| CliError::Runtime(format!("writing {}: {e}", args.out.display()));
+    let period = scenario.period_s();
+    if scenario.control.is_some() {
+        write_cost(&args.out, &result, period).map_err(io_err)?;
+        write_controls(&args.out, &result, period).map_err(io_err)?;
+    }
+    if scenario.output.states {
+        write_states(&args.out, &result, period).map_err(io_err)?;
+    }
+    let summary = FormationSummary::new(&scenario, &result);
+    write_whole(
+        &args.out,
+        "summary.json",
+        (summary.to_json() + "\n").as_bytes(),
+    )
+    .map_err(io_err)?;
+    if !args.quiet && scenario.control.is_none() {
+        let worst = summary
+            .deputies
+            .iter()
+            .map(|d| d.max_yz_circle_error_m)
+            .fold(0.0, f64::max);
+        eprintln!(
+            "{} deputies, {} orbits of free flight at i = {} deg: largest |rho_yz - rho| {worst:.3} m -> {}",
+            summary.n_deputies,
+            summary.orbits,
+            summary.chief_inclination_deg,
+            args.out.join("summary.json").display()
+        );
+    } else if !args.quiet {
+        eprintln!(
+            "{} deputies, {} orbits at i = {} deg ({}): formation cost {:.4e} m^2/s^3/yr \
+             (Eq. 66: {:.4e}), {:.2} s -> {}",
+            summary.n_deputies,
+            summary.orbits,
+            summary.chief_inclination_deg,
+            summary.mode,
+            summary.formation_cost_per_year_m2_s3,
+            summary.predicted_formation_cost_per_year_m2_s3,
+            summary.wall_time_s,
+            args.out.join("summary.json").display()
+        );
+    }
+    Ok(())
+}
+
+fn write_cost(dir: &Path, r: &SimulationResult, period: f64) -> std::io::Result<()> {
+    let mut f = PendingFile::create(dir, "cost.csv")?;
+    writeln!(f.w(), "{COST_HEADER}")?;
+    for s in &r.samples {
+        for (j, c) in s.cost_m2_s3.iter().enumerate() {
+            let yearly = if s.t_s > 0.0 { c * YEAR_S / s.t_s } else { 0.0 };
+            writeln!(f.w(), "{},{},{j},{c},{yearly}", s.t_s / period, s.t_s)?;
+        }
+    }
+    f.finish().map(|_| ())
+}
+
+fn write_controls(dir: &Path, r: &SimulationResult, period: f64) -> std::io::Result<()> {
+    let mut f = PendingFile::create(dir, "controls.csv")?;
+    writeln!(f.w(), "{CONTROLS_HEADER}")?;
+    for h in &r.history {
+        let (u, ff) = (h.total_m_s2, h.feedforward_m_s2);
+        writeln!(
+            f.w(),
+            "{},{},{},{},{},{},{},{},{}",
+            h.t_s / period,
+            h.t_s,
+            h.deputy,
+            u[0],
+            u[1],
+            u[2],
+            ff[0],
+            ff[1],
+            ff[2]
+        )?;
+    }
+    f.finish().map(|_| ())
+}
+
+fn write_states(dir: &Path, r: &SimulationResult, period: f64) -> std::io::Result<()> {
+    let mut f = PendingFile::create(dir, "states.csv")?;
+    writeln!(f.w(), "{FORMATION_STATES_HEADER}")?;
+    for s in &r.samples {
+        for j in 0..s.relative.len() {
+            write!(f.w(), "{},{},{j}", s.t_s / period, s.t_s)?;
+            for v in s.relative[j]
+                .iter()
+                .chain(&s.filtered[j][..3])
+                .chain(&s.reference[j][..3])
+            {
+                write!(f.w(), ",{v}")?;
+            }
+            f.w().write_all(b"\n")?;
+        }
+    }
+    f.finish().map(|_| ())
+}

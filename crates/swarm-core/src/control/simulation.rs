@@ -1,0 +1,554 @@
+//! The closed-loop formation simulation of Vadali et al.'s simulation section: a chief and PCO
+//! deputies propagated by the inertial J2 truth model ([`InertialBodies`]), each deputy
+//! controlled by the LQR with feed-forward of Eq. 72 on its filtered relative state.
+//!
+//! Loop, at every control step `t_k = k dt` (zero-order hold):
+//! 1. the chief's and the deputies' ECI states are filtered ([`AveragingFilter`]);
+//! 2. `u = u_c - K [x - x_r; x' - x_r']` (Eq. 72) with the feed-forward `u_c` (Eqs. 55, 60, or
+//!    53-55 with radial thrust) and the reference `x_r` (Eqs. 51-52 with 61, or 50-52);
+//! 3. `u` is held constant in the chief's LVLH axes over `[t_k, t_k + dt]`, and the truth model
+//!    is integrated over that interval (DOP853, steps never cross a control update);
+//! 4. the cost `int (u_y^2 + u_z^2 [+ u_x^2]) dt` (Eq. 65 summed over time) is accumulated exactly
+//!    for the held control.
+//!
+//! With `control = None` the deputies fly free (Figs. 1-3).
+
+use super::filter::{AveragingFilter, FilterKind, ReferenceBias};
+use super::fuel::{
+    alpha_dot_formation_optimum_eq69_rad_s, alpha_dot_satellite_optimum_eq70_rad_s,
+    predicted_cost_m2_s3,
+};
+use super::lqr::{design_hcw_lqr, HcwLqr, LqrWeights};
+use super::model::ChiefRates;
+use super::reference::{ForcingPhase, ReferenceMotion};
+use crate::dynamics::{DynamicsError, InertialBodies};
+use crate::formation::pco::{gravity_field, lvlh_state, pco_formation, PcoFormation};
+use crate::formation::{ElementsError, J2Model, OrbitElements, PcoDesign, PcoError, RateMatching};
+use crate::frames::CartesianState;
+use crate::integrate::{
+    ErrorNorm, Integrator, IntegratorOptions, Method, OdeSystem, Outcome, Stats,
+};
+use std::time::Instant;
+
+/// Seconds per Julian year, for the yearly extrapolation of costs [s].
+pub const YEAR_S: f64 = 365.25 * 86400.0;
+
+/// How the control-induced phase rate alpha' is chosen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PhaseRate {
+    /// alpha' = 0 (no fuel balancing).
+    Zero,
+    /// The formation optimum of Eq. 69, the same for every deputy.
+    FormationOptimum,
+    /// Each deputy's own optimum, Eq. 70.
+    SatelliteOptimum,
+    /// A given value [rad/s].
+    Fixed(f64),
+}
+
+/// The controller's settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ControlSettings {
+    /// The phase rate.
+    pub phase_rate: PhaseRate,
+    /// Radial thrust allowed (3-axis LQR, Eqs. 50, 53-55) or not (Eqs. 55, 59-61).
+    pub radial_thrust: bool,
+    /// Whether the feed-forward is added (Eq. 72) or the LQR acts alone.
+    pub feedforward: bool,
+    /// The state the feedback sees.
+    pub filter: FilterKind,
+    /// The radial offset of the reference.
+    pub reference_bias: ReferenceBias,
+    /// Which alpha enters the node forcing (Eq. 55) and the radial bias (Eq. 64).
+    pub forcing_phase: ForcingPhase,
+    /// LQR weights relative to the paper's.
+    pub weights: LqrWeights,
+    /// Interval between recomputations of the filter's short-periodic averages [s].
+    pub bias_refresh_s: f64,
+}
+
+/// A formation simulation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FormationSimulation {
+    /// Gravity model (the truth model and the theory use the same constants).
+    pub model: J2Model,
+    /// The chief's mean elements at t = 0.
+    pub chief_mean: OrbitElements,
+    /// One PCO design per deputy.
+    pub designs: Vec<PcoDesign>,
+    /// The semi-major-axis matching of the initial conditions.
+    pub rate_matching: RateMatching,
+    /// The controller (`None`: free flight).
+    pub control: Option<ControlSettings>,
+    /// Length of the run [s].
+    pub duration_s: f64,
+    /// Control update interval (zero-order hold) [s].
+    pub control_step_s: f64,
+    /// Control steps between recorded samples (states and cumulative costs).
+    pub sample_every: usize,
+    /// Every control step up to this time is recorded in the control history [s].
+    pub history_s: f64,
+    /// Relative tolerance of the truth integration.
+    pub rtol: f64,
+    /// Absolute tolerance of the truth integration [m, m/s].
+    pub atol: f64,
+}
+
+/// A failure of the simulation.
+#[derive(Debug, thiserror::Error)]
+pub enum SimulationError {
+    /// An invalid setting.
+    #[error("{0}")]
+    Config(String),
+    /// The PCO design failed.
+    #[error("PCO design: {0}")]
+    Design(#[from] PcoError),
+    /// The LQR design failed.
+    #[error("LQR design: {0}")]
+    Lqr(#[from] super::care::CareError),
+    /// The filter failed (elements outside the Brouwer-Lyddane domain).
+    #[error("filter at t = {t_s} s: {error}")]
+    Filter {
+        /// Time [s].
+        t_s: f64,
+        /// Cause.
+        error: ElementsError,
+    },
+    /// The truth integration failed.
+    #[error("integration: {0}")]
+    Integration(String),
+}
+
+/// Recorded samples at one time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sample {
+    /// Time [s].
+    pub t_s: f64,
+    /// Cumulative cost of each deputy up to `t_s` [m^2/s^3].
+    pub cost_m2_s3: Vec<f64>,
+    /// True (osculating) LVLH state of each deputy [m, m/s].
+    pub relative: Vec<[f64; 6]>,
+    /// Filtered state of each deputy (the true state without control) [m, m/s].
+    pub filtered: Vec<[f64; 6]>,
+    /// Reference state of each deputy (zeros without control) [m, m/s].
+    pub reference: Vec<[f64; 6]>,
+}
+
+/// One control update of one deputy.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ControlRecord {
+    /// Time [s].
+    pub t_s: f64,
+    /// Deputy index.
+    pub deputy: usize,
+    /// Total control `[u_x, u_y, u_z]` [m/s^2].
+    pub total_m_s2: [f64; 3],
+    /// Its feed-forward part [m/s^2].
+    pub feedforward_m_s2: [f64; 3],
+}
+
+/// Per-deputy results.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DeputySummary {
+    /// Initial phase alpha(0) [rad].
+    pub alpha0_rad: f64,
+    /// The phase rate used [rad/s].
+    pub alpha_dot_rad_s: f64,
+    /// Total cost over the run [m^2/s^3].
+    pub cost_m2_s3: f64,
+    /// The cost extrapolated to a year [m^2/s^3 per year].
+    pub cost_per_year_m2_s3: f64,
+    /// Eq. 66 with the rotating phase, integrated over the run, per year (no radial thrust).
+    pub predicted_per_year_m2_s3: f64,
+    /// RMS of the filtered position error |x - x_r| over the run [m].
+    pub rms_tracking_m: f64,
+    /// Largest filtered position error [m].
+    pub max_tracking_m: f64,
+}
+
+/// The result of a simulation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimulationResult {
+    /// The formation at t = 0.
+    pub formation: PcoFormation,
+    /// The chief's rates.
+    pub rates: ChiefRates,
+    /// The LQR (with control).
+    pub lqr: Option<HcwLqr>,
+    /// Recorded samples.
+    pub samples: Vec<Sample>,
+    /// Control history up to `history_s`.
+    pub history: Vec<ControlRecord>,
+    /// Per-deputy results.
+    pub deputies: Vec<DeputySummary>,
+    /// Length of the run [s].
+    pub duration_s: f64,
+    /// Integrator work.
+    pub stats: Stats,
+    /// Wall time of the loop [s].
+    pub wall_time_s: f64,
+}
+
+impl SimulationResult {
+    /// The total cost of the formation per year [m^2/s^3 per year].
+    pub fn formation_cost_per_year_m2_s3(&self) -> f64 {
+        self.deputies.iter().map(|d| d.cost_per_year_m2_s3).sum()
+    }
+
+    /// Eq. 66's prediction of the same [m^2/s^3 per year].
+    pub fn predicted_formation_cost_per_year_m2_s3(&self) -> f64 {
+        self.deputies
+            .iter()
+            .map(|d| d.predicted_per_year_m2_s3)
+            .sum()
+    }
+}
+
+/// The truth model with a control acceleration per deputy, held in the chief's LVLH axes.
+/// Body 0 is the chief; `controls[j]` acts on body `j + 1`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ControlledBodies {
+    /// Gravity (and drag, unused here) of every body.
+    pub bodies: InertialBodies,
+    /// LVLH control accelerations `[u_x, u_y, u_z]` of the deputies [m/s^2].
+    pub controls: Vec<[f64; 3]>,
+}
+
+impl OdeSystem for ControlledBodies {
+    type Error = DynamicsError;
+
+    fn dim(&self) -> usize {
+        self.bodies.dim()
+    }
+
+    fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), DynamicsError> {
+        self.bodies.rhs(t, y, dydt)?;
+        // The chief's LVLH axes: x = r/|r|, z = h/|h|, y = z x x.
+        let (r, v) = (&y[..3], &y[3..6]);
+        let rn = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
+        let h = [
+            r[1] * v[2] - r[2] * v[1],
+            r[2] * v[0] - r[0] * v[2],
+            r[0] * v[1] - r[1] * v[0],
+        ];
+        let hn = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
+        if !(rn > 0.0 && hn > 0.0) {
+            return Err(DynamicsError::Degenerate {
+                r_m: rn,
+                h_m2_s: hn,
+            });
+        }
+        let xh = [r[0] / rn, r[1] / rn, r[2] / rn];
+        let zh = [h[0] / hn, h[1] / hn, h[2] / hn];
+        let yh = [
+            zh[1] * xh[2] - zh[2] * xh[1],
+            zh[2] * xh[0] - zh[0] * xh[2],
+            zh[0] * xh[1] - zh[1] * xh[0],
+        ];
+        for (j, u) in self.controls.iter().enumerate() {
+            let d = &mut dydt[6 * (j + 1) + 3..6 * (j + 2)];
+            for k in 0..3 {
+                d[k] += u[0] * xh[k] + u[1] * yh[k] + u[2] * zh[k];
+            }
+        }
+        Ok(())
+    }
+}
+
+impl FormationSimulation {
+    fn validate(&self) -> Result<(), SimulationError> {
+        let bad = |m: String| Err(SimulationError::Config(m));
+        if self.designs.is_empty() {
+            return bad("the formation needs at least one deputy".into());
+        }
+        if !(self.duration_s.is_finite() && self.duration_s > 0.0) {
+            return bad(format!("duration {} s must be > 0", self.duration_s));
+        }
+        if !(self.control_step_s.is_finite() && self.control_step_s > 0.0) {
+            return bad(format!(
+                "control step {} s must be > 0",
+                self.control_step_s
+            ));
+        }
+        if self.duration_s / self.control_step_s > 1e8 {
+            return bad("more than 1e8 control steps".into());
+        }
+        if self.sample_every == 0 {
+            return bad("sample_every must be >= 1".into());
+        }
+        if !(self.rtol > 0.0 && self.atol > 0.0) {
+            return bad("tolerances must be > 0".into());
+        }
+        if let Some(c) = &self.control {
+            if !(c.bias_refresh_s.is_finite() && c.bias_refresh_s > 0.0) {
+                return bad("bias refresh interval must be > 0".into());
+            }
+            if let PhaseRate::Fixed(v) = c.phase_rate {
+                if !v.is_finite() {
+                    return bad("phase rate must be finite".into());
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs the simulation.
+    ///
+    /// # Errors
+    /// [`SimulationError`] for invalid settings, a design outside the theory, a failing LQR
+    /// design, filter or integration.
+    pub fn run(&self) -> Result<SimulationResult, SimulationError> {
+        self.validate()?;
+        let model = self.model;
+        let formation = pco_formation(&self.chief_mean, &self.designs, &model, self.rate_matching)?;
+        let n = self.designs.len();
+        let rates = ChiefRates::from_mean(&self.chief_mean, &model);
+
+        let (lqr, references, mut filter) = match &self.control {
+            Some(c) => {
+                let lqr = design_hcw_lqr(rates.n0_rad_s, c.radial_thrust, &c.weights)?;
+                let refs: Vec<ReferenceMotion> = self
+                    .designs
+                    .iter()
+                    .zip(&formation.differences)
+                    .map(|(d, diff)| {
+                        let (off, per_cos) =
+                            c.reference_bias
+                                .offset_parts_m(&self.chief_mean, d, diff.da_m, &model);
+                        ReferenceMotion {
+                            rho_m: d.rho_m,
+                            alpha0_rad: d.alpha0_rad,
+                            alpha_dot_rad_s: match c.phase_rate {
+                                PhaseRate::Zero => 0.0,
+                                PhaseRate::FormationOptimum => {
+                                    alpha_dot_formation_optimum_eq69_rad_s(&rates)
+                                }
+                                PhaseRate::SatelliteOptimum => {
+                                    alpha_dot_satellite_optimum_eq70_rad_s(&rates, d.alpha0_rad)
+                                }
+                                PhaseRate::Fixed(v) => v,
+                            },
+                            radial_offset_m: off,
+                            radial_offset_per_cos_m: per_cos,
+                            radial_thrust: c.radial_thrust,
+                            forcing_phase: c.forcing_phase,
+                        }
+                    })
+                    .collect();
+                (
+                    Some(lqr),
+                    refs,
+                    Some(AveragingFilter::new(c.filter, model, n)),
+                )
+            }
+            None => (None, Vec::new(), None),
+        };
+
+        let mut y0 = Vec::with_capacity(6 * (n + 1));
+        y0.extend_from_slice(&formation.chief.eci.to_array());
+        for d in &formation.deputies {
+            y0.extend_from_slice(&d.eci.to_array());
+        }
+        let system = ControlledBodies {
+            bodies: InertialBodies {
+                field: gravity_field(&model),
+                drag: vec![None; n + 1],
+            },
+            controls: vec![[0.0; 3]; n],
+        };
+        let mut opts = IntegratorOptions::new(Method::Dop853, self.rtol, self.atol);
+        opts.norm = ErrorNorm::MaxGroupRms { group: 6 };
+        opts.h_max_s = self.control_step_s;
+        let mut integ = Integrator::new(system, Method::Dop853, opts)
+            .map_err(|e| SimulationError::Config(e.to_string()))?;
+        let fail = |o: Outcome<DynamicsError>| SimulationError::Integration(o.to_string());
+        integ.reset(0.0, &y0).map_err(fail)?;
+
+        let steps = (self.duration_s / self.control_step_s - 1e-9)
+            .ceil()
+            .max(1.0) as usize;
+        let refresh_every = self
+            .control
+            .map(|c| ((c.bias_refresh_s / self.control_step_s).round() as usize).max(1))
+            .unwrap_or(1);
+        let mut cost = vec![0.0; n];
+        let mut err_sq = vec![0.0; n];
+        let mut err_max = vec![0.0f64; n];
+        let mut samples = Vec::with_capacity(steps / self.sample_every + 2);
+        let mut history = Vec::new();
+        let mut controls = vec![[0.0; 3]; n];
+        let start = Instant::now();
+        for k in 0..=steps {
+            let t = integ.t();
+            let y = integ.y().to_vec();
+            let chief = CartesianState::from_slice(&y[..6]);
+            let deputies: Vec<CartesianState> = (0..n)
+                .map(|j| CartesianState::from_slice(&y[6 * (j + 1)..6 * (j + 2)]))
+                .collect();
+            let mut filtered = Vec::new();
+            let mut refs_now = Vec::new();
+            if let (Some(f), Some(l), Some(c)) = (filter.as_mut(), lqr.as_ref(), &self.control) {
+                let est = f
+                    .estimate(&chief, &deputies, k % refresh_every == 0)
+                    .map_err(|error| SimulationError::Filter { t_s: t, error })?;
+                for j in 0..n {
+                    let xr = references[j].state(&rates, t);
+                    let uff = if c.feedforward {
+                        references[j].feedforward(&rates, t)
+                    } else {
+                        [0.0; 3]
+                    };
+                    let mut e = [0.0; 6];
+                    for i in 0..6 {
+                        e[i] = est.relative[j][i] - xr[i];
+                    }
+                    let pos = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
+                    err_sq[j] += pos * pos;
+                    err_max[j] = err_max[j].max(pos);
+                    let fb = l.feedback(&e);
+                    controls[j] = [uff[0] + fb[0], uff[1] + fb[1], uff[2] + fb[2]];
+                    if t <= self.history_s && k < steps {
+                        history.push(ControlRecord {
+                            t_s: t,
+                            deputy: j,
+                            total_m_s2: controls[j],
+                            feedforward_m_s2: uff,
+                        });
+                    }
+                    refs_now.push(xr);
+                }
+                filtered = est.relative;
+            }
+            if k % self.sample_every == 0 || k == steps {
+                let relative = deputies
+                    .iter()
+                    .map(|d| lvlh_state(&chief, d, &model))
+                    .collect::<Result<Vec<_>, _>>()
+                    .map_err(|e| SimulationError::Integration(e.to_string()))?;
+                samples.push(Sample {
+                    t_s: t,
+                    cost_m2_s3: cost.clone(),
+                    filtered: if filtered.is_empty() {
+                        relative.clone()
+                    } else {
+                        filtered.clone()
+                    },
+                    reference: if refs_now.is_empty() {
+                        vec![[0.0; 6]; n]
+                    } else {
+                        refs_now.clone()
+                    },
+                    relative,
+                });
+            }
+            if k == steps {
+                break;
+            }
+            let t_next = if k + 1 == steps {
+                self.duration_s
+            } else {
+                (k + 1) as f64 * self.control_step_s
+            };
+            let dt = t_next - t;
+            for j in 0..n {
+                let u = controls[j];
+                cost[j] += (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]) * dt;
+            }
+            integ.system_mut().controls.copy_from_slice(&controls);
+            integ.reset_state(&y).map_err(fail)?;
+            let mut next = 0;
+            let outcome = integ.advance(t_next, t_next, &[], &mut next, &[], &mut |_, _, _| {});
+            if outcome != Outcome::Finished {
+                return Err(fail(outcome));
+            }
+        }
+        let wall_time_s = start.elapsed().as_secs_f64();
+        let scale = YEAR_S / self.duration_s;
+        let count = (steps + 1) as f64;
+        let deputies = (0..n)
+            .map(|j| {
+                let (alpha_dot, predicted) = match references.get(j) {
+                    Some(r) => (
+                        r.alpha_dot_rad_s,
+                        predicted_cost_m2_s3(
+                            &rates,
+                            r.rho_m,
+                            r.alpha0_rad,
+                            r.alpha_dot_rad_s,
+                            self.duration_s,
+                        ),
+                    ),
+                    None => (0.0, 0.0),
+                };
+                DeputySummary {
+                    alpha0_rad: self.designs[j].alpha0_rad,
+                    alpha_dot_rad_s: alpha_dot,
+                    cost_m2_s3: cost[j],
+                    cost_per_year_m2_s3: cost[j] * scale,
+                    predicted_per_year_m2_s3: predicted * scale,
+                    rms_tracking_m: (err_sq[j] / count).sqrt(),
+                    max_tracking_m: err_max[j],
+                }
+            })
+            .collect();
+        Ok(SimulationResult {
+            formation,
+            rates,
+            lqr,
+            samples,
+            history,
+            deputies,
+            duration_s: self.duration_s,
+            stats: integ.stats(),
+            wall_time_s,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frames::{eci_to_hybrid, lvlh_to_eci_rotation};
+
+    /// The control acceleration enters each deputy along the chief's LVLH axes, and only there.
+    #[test]
+    fn controls_act_along_the_chief_lvlh_axes() {
+        let model = J2Model::EARTH;
+        let chief = OrbitElements {
+            a_m: 7.1e6,
+            e: 0.001,
+            inc_rad: 0.9,
+            raan_rad: 0.3,
+            argp_rad: 0.2,
+            mean_anomaly_rad: 1.0,
+        };
+        let c = chief.to_eci(model.mu_m3_s2);
+        let d = OrbitElements {
+            mean_anomaly_rad: 1.0001,
+            ..chief
+        }
+        .to_eci(model.mu_m3_s2);
+        let y: Vec<f64> = [c.to_array(), d.to_array()].concat();
+        let mut sys = ControlledBodies {
+            bodies: InertialBodies {
+                field: gravity_field(&model),
+                drag: vec![None; 2],
+            },
+            controls: vec![[0.0; 3]],
+        };
+        let mut free = vec![0.0; 12];
+        sys.rhs(0.0, &y, &mut free).unwrap();
+        let u = [1e-6, -2e-6, 3e-6];
+        sys.controls[0] = u;
+        let mut forced = vec![0.0; 12];
+        sys.rhs(0.0, &y, &mut forced).unwrap();
+        let x = eci_to_hybrid(&c);
+        let rot = lvlh_to_eci_rotation(x[3], x[4], x[5]);
+        for k in 0..3 {
+            let want: f64 = (0..3).map(|j| rot[(k, j)] * u[j]).sum();
+            // Round-off of the 8 m/s^2 gravity it is added to (ulp ~ 2e-15).
+            assert!((forced[9 + k] - free[9 + k] - want).abs() < 1e-14);
+        }
+        assert_eq!(&forced[..9], &free[..9]);
+    }
+}
