@@ -28,6 +28,23 @@ pub enum Command {
     /// fuel-balanced LQR (summary.json; cost.csv and controls.csv with a controller; states.csv
     /// on request).
     Formation(FormationArgs),
+    /// Track a reference relative orbit (Morgan et al., Section V.C: the J2-invariant reference
+    /// of Eqs. 43-44 or the HCW concentric PRO) with a feedback controller under J2 and drag,
+    /// with navigation and actuator errors.
+    Track(TrackArgs),
+}
+
+/// Arguments of `track`.
+#[derive(Debug, Args)]
+pub struct TrackArgs {
+    /// Tracking scenario file (TOML).
+    pub scenario: PathBuf,
+    /// Output directory (created if missing).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Print nothing on success.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// Arguments of `formation`.

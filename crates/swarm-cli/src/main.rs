@@ -10,6 +10,7 @@ mod output;
 mod propagate;
 mod run;
 mod sweep;
+mod track;
 
 use clap::Parser;
 use error::CliError;
@@ -21,6 +22,7 @@ fn main() {
         args::Command::Run(a) => run::run(a),
         args::Command::Sweep(a) => sweep::run(a),
         args::Command::Formation(a) => formation::run(a),
+        args::Command::Track(a) => track::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

@@ -19,7 +19,8 @@
 //! - [`deploy`]: seeded deployments and the spacing condition (Eq. 42);
 //! - [`metrics`]: drift, collision fraction, closest approach (Section II);
 //! - [`propagation`]: the chief ephemeris and the parallel swarm propagator;
-//! - [`scenario`]: scenario files (TOML) and their validation.
+//! - [`scenario`]: scenario files (TOML) and their validation;
+//! - [`tracking`]: J2-invariant reference orbits and the tracking controller (Section V.C).
 
 pub mod atmosphere;
 pub mod constants;
@@ -34,3 +35,4 @@ pub mod integrate;
 pub mod metrics;
 pub mod propagation;
 pub mod scenario;
+pub mod tracking;
