@@ -2,11 +2,12 @@
 
 use crate::args::RunArgs;
 use crate::error::CliError;
-use crate::output::{write_whole, PendingFile};
+use crate::output::{write_row, write_whole, PendingFile};
 use crate::propagate::{load_scenario, prepare_out_dir, CsvSink};
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use swarm_core::experiment::{delta_v_value, prepare_run, run_experiment, RunError, RunOutput};
+use swarm_core::propagation::{SampleSink, SampleWindow, SinkError};
 use swarm_core::scenario::Scenario;
 
 /// Header of collision_fraction.csv (part of the external contract).
@@ -15,9 +16,62 @@ pub const CF_HEADER: &str = "orbit,t_s,collision_fraction";
 pub const DRIFT_HEADER: &str = "orbit,t_s,mean_drift_m";
 /// Header of deployment.csv (part of the external contract).
 pub const DEPLOYMENT_HEADER: &str = "deputy,x_m,y_m,z_m";
-/// Header of deputies.csv.
+/// Header of deputies.csv: deployment, initial burn, drift, first collision, then the re-burns
+/// (count and delta-V sum), the total delta-V and the drag parameter `1/2 C_d A/m`.
 pub const DEPUTIES_HEADER: &str =
-    "deputy,x0_m,y0_m,z0_m,dvx_m_s,dvy_m_s,dvz_m_s,delta_v_m_s,drift_m,first_collision_s";
+    "deputy,x0_m,y0_m,z0_m,dvx_m_s,dvy_m_s,dvz_m_s,delta_v_m_s,drift_m,first_collision_s,\
+reburns,reburn_delta_v_m_s,total_delta_v_m_s,half_cd_a_over_m_m2_kg";
+/// Header of burns.csv: every re-burn of a multi-burn run (`[maneuvers]`).
+pub const BURNS_HEADER: &str = "t_s,deputy,chief_theta_deg,dvx_m_s,dvy_m_s,dvz_m_s";
+
+/// The files a run streams while it integrates: trajectories (on request) and burns (with
+/// `[maneuvers]`).
+struct StreamedFiles {
+    trajectories: Option<CsvSink>,
+    burns: Option<PendingFile>,
+}
+
+impl StreamedFiles {
+    /// Leaves every file under its `.partial` name; returns the paths.
+    fn abandon(self) -> Vec<PathBuf> {
+        let mut kept = Vec::new();
+        if let Some(c) = self.trajectories {
+            kept.push(c.states.abandon());
+            kept.push(c.chief.abandon());
+        }
+        if let Some(b) = self.burns {
+            kept.push(b.abandon());
+        }
+        kept
+    }
+
+    fn finish(self) -> std::io::Result<()> {
+        if let Some(c) = self.trajectories {
+            c.states.finish()?;
+            c.chief.finish()?;
+        }
+        if let Some(b) = self.burns {
+            b.finish()?;
+        }
+        Ok(())
+    }
+}
+
+impl SampleSink for StreamedFiles {
+    fn on_window(&mut self, w: &SampleWindow<'_>) -> Result<(), SinkError> {
+        if let Some(b) = &mut self.burns {
+            for burn in w.burns() {
+                let d = burn.delta_v_m_s;
+                let row = [burn.chief_theta_rad.to_degrees(), d[0], d[1], d[2]];
+                write_row(b.w(), burn.t_s, Some(burn.deputy), &row)?;
+            }
+        }
+        if let Some(c) = &mut self.trajectories {
+            c.on_window(w)?;
+        }
+        Ok(())
+    }
+}
 
 /// Maps a run error to the CLI's exit classes: scenario and guidance problems are input errors.
 pub fn cli_error(path: &Path, e: RunError) -> CliError {
@@ -39,22 +93,27 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     prepare_out_dir(&args.out)?;
     let io_err =
         |e: std::io::Error| CliError::Runtime(format!("writing {}: {e}", args.out.display()));
-    let mut csv = if args.keep_trajectories {
-        Some(CsvSink::create(&args.out).map_err(io_err)?)
-    } else {
-        None
+    let mut files = StreamedFiles {
+        trajectories: if args.keep_trajectories {
+            Some(CsvSink::create(&args.out).map_err(io_err)?)
+        } else {
+            None
+        },
+        burns: match scenario.maneuvers {
+            Some(_) => {
+                let mut f = PendingFile::create(&args.out, "burns.csv").map_err(io_err)?;
+                writeln!(f.w(), "{BURNS_HEADER}").map_err(io_err)?;
+                Some(f)
+            }
+            None => None,
+        },
     };
-    let forward = csv
-        .as_mut()
-        .map(|c| c as &mut dyn swarm_core::propagation::SampleSink);
-    let result = run_experiment(&scenario, forward, &mut |_| true);
+    let result = run_experiment(&scenario, Some(&mut files), &mut |_| true);
     let output = match result {
         Ok(o) => o,
         Err(RunError::Incomplete { error, partial }) => {
             // Keep every finished result: the metrics so far and the samples written so far.
-            if let Some(c) = csv {
-                let _ = (c.states.abandon(), c.chief.abandon());
-            }
+            files.abandon();
             write_outputs(&args.out, &scenario, &partial).map_err(io_err)?;
             return Err(CliError::Runtime(format!(
                 "run failed after {:.3} orbits: {error}; the metrics up to then are in {}",
@@ -63,31 +122,23 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             )));
         }
         Err(e) => {
-            let kept = csv.map(|c| [c.states.abandon(), c.chief.abandon()]);
+            let kept = files.abandon();
             let mut err = cli_error(&args.scenario, e);
-            if let (CliError::Runtime(m), Some(k)) = (&mut err, kept) {
+            if let (CliError::Runtime(m), false) = (&mut err, kept.is_empty()) {
+                let names: Vec<String> = kept.iter().map(|k| k.display().to_string()).collect();
                 m.push_str(&format!(
-                    "; samples written so far are in {} and {}",
-                    k[0].display(),
-                    k[1].display()
+                    "; samples written so far are in {}",
+                    names.join(", ")
                 ));
             }
             return Err(err);
         }
     };
-    if let Some(c) = csv {
-        c.states.finish().map_err(io_err)?;
-        c.chief.finish().map_err(io_err)?;
+    if args.keep_trajectories {
         write_deployment(&args.out, &output).map_err(io_err)?;
     }
-    write_collision_fraction(&args.out, &output).map_err(io_err)?;
-    write_deputies(&args.out, &scenario, &output).map_err(io_err)?;
-    write_whole(
-        &args.out,
-        "summary.json",
-        (output.summary.to_json() + "\n").as_bytes(),
-    )
-    .map_err(io_err)?;
+    files.finish().map_err(io_err)?;
+    write_outputs(&args.out, &scenario, &output).map_err(io_err)?;
     if !args.quiet {
         let s = &output.summary;
         eprintln!(
@@ -162,17 +213,24 @@ fn write_deputies(dir: &Path, scenario: &Scenario, o: &RunOutput) -> std::io::Re
         } else {
             String::new()
         };
+        let initial = delta_v_value(&metrics, dv);
+        let reburn = match metrics.delta_v {
+            swarm_core::scenario::DeltaVName::SumAbs => o.reburns.sum_abs_m_s()[j],
+            swarm_core::scenario::DeltaVName::Euclidean => o.reburns.euclidean_m_s()[j],
+        };
         writeln!(
             f.w(),
-            "{j},{},{},{},{},{},{},{},{},{first}",
+            "{j},{},{},{},{},{},{},{initial},{},{first},{},{reburn},{},{}",
             p[0],
             p[1],
             p[2],
             dv.vector_m_s[0],
             dv.vector_m_s[1],
             dv.vector_m_s[2],
-            delta_v_value(&metrics, dv),
-            o.drift_m[j]
+            o.drift_m[j],
+            o.reburns.count()[j],
+            initial + reburn,
+            o.deputy_half_cd_a_over_m_m2_kg[j],
         )?;
     }
     f.finish().map(|_| ())

@@ -60,6 +60,49 @@ fn draw(rng: &mut ChaCha20Rng, sigma_m: f64) -> [f64; 3] {
     v
 }
 
+/// Spread of the deputies' drag properties: standard deviations of normal draws around the
+/// `[drag]` table's values.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct DragSpread {
+    /// Of C_d [-].
+    pub cd: f64,
+    /// Of the area [m^2].
+    pub area_m2: f64,
+    /// Of the mass [kg].
+    pub mass_kg: f64,
+}
+
+/// The generator stream of drag draws, apart from the deployment's (stream 0), so that adding a
+/// spread leaves the positions of a seed unchanged.
+const DRAG_STREAM: u64 = 1;
+
+/// Draws the drag properties of `n` deputies: each of C_d, A and m normal around `mean` with the
+/// standard deviation of `spread`, redrawn until positive (a truncated normal), from ChaCha20
+/// with `seed` on its own stream. A zero spread gives `mean` exactly.
+pub fn drag_properties(
+    n: usize,
+    mean: &crate::dynamics::DragProperties,
+    spread: &DragSpread,
+    seed: u64,
+) -> Vec<crate::dynamics::DragProperties> {
+    let mut rng = ChaCha20Rng::seed_from_u64(seed);
+    rng.set_stream(DRAG_STREAM);
+    let mut positive = |m: f64, s: f64| loop {
+        let z: f64 = StandardNormal.sample(&mut rng);
+        let v = m + s * z;
+        if v > 0.0 {
+            return v;
+        }
+    };
+    (0..n)
+        .map(|_| crate::dynamics::DragProperties {
+            cd: positive(mean.cd, spread.cd),
+            area_m2: positive(mean.area_m2, spread.area_m2),
+            mass_kg: positive(mean.mass_kg, spread.mass_kg),
+        })
+        .collect()
+}
+
 /// Pairs `(i, j)`, `i < j`, whose initial projected x-y distance is at most `2X`, i.e. that
 /// violate Morgan Eq. 42, `sqrt(dx0^2 + dy0^2) > 2X`. Uses a grid, not all pairs.
 pub fn spacing_violations(
@@ -182,5 +225,39 @@ mod tests {
     fn impossible_spacing_is_an_error() {
         let e = deploy(500, 1.0, 1, Spacing::Eq42, 1.0).unwrap_err();
         assert!(matches!(e, DeployError::Spacing { .. }));
+    }
+
+    #[test]
+    fn drag_draws_are_exact_without_spread_and_normal_with_it() {
+        let mean = crate::dynamics::DragProperties::MORGAN_FEMTOSAT;
+        let none = drag_properties(5, &mean, &DragSpread::default(), 3);
+        assert!(none.iter().all(|d| *d == mean));
+        let spread = DragSpread {
+            cd: 0.2,
+            area_m2: 0.001,
+            mass_kg: 0.01,
+        };
+        let n = 20_000;
+        let d = drag_properties(n, &mean, &spread, 3);
+        assert_eq!(d, drag_properties(n, &mean, &spread, 3));
+        // Sample mean within 5 standard errors, sample sd within 3 % (the truncation at zero is
+        // 10 sigma away here and does not show).
+        let check = |v: Vec<f64>, m: f64, s: f64| {
+            let mu = v.iter().sum::<f64>() / n as f64;
+            let sd = (v.iter().map(|x| (x - mu).powi(2)).sum::<f64>() / n as f64).sqrt();
+            assert!((mu - m).abs() < 5.0 * s / (n as f64).sqrt(), "{mu} {m}");
+            assert!((sd / s - 1.0).abs() < 0.03, "{sd} {s}");
+        };
+        check(d.iter().map(|p| p.cd).collect(), mean.cd, spread.cd);
+        check(
+            d.iter().map(|p| p.area_m2).collect(),
+            mean.area_m2,
+            spread.area_m2,
+        );
+        check(
+            d.iter().map(|p| p.mass_kg).collect(),
+            mean.mass_kg,
+            spread.mass_kg,
+        );
     }
 }

@@ -4,20 +4,23 @@
 //!
 //! ```text
 //! scenario -> deployment (seeded) -> burn (guidance law) -> propagation -> metrics -> Summary
+//!                                      re-burns ([maneuvers], Section V.B) ^
 //! ```
 
 mod summary;
 
-pub use summary::Summary;
+pub use summary::{ManeuverSummary, Summary};
 
 use crate::deploy::{deploy, DeployError, Spacing};
 use crate::guidance::{burn_velocity, DeltaV, GuidanceLaw};
 use crate::metrics::{
-    CfPoint, CollisionAccumulator, CollisionCheck, DriftAccumulator, DriftConvention,
+    BurnAccumulator, CfPoint, CollisionAccumulator, CollisionCheck, DriftAccumulator,
+    DriftConvention,
 };
+use crate::propagation::swarm::propagate_swarm_with_burns;
 use crate::propagation::{
-    propagate_inertial, propagate_swarm, PropagationError, PropagationReport, SampleSink,
-    SampleWindow, SinkError, SwarmProblem,
+    propagate_inertial, PropagationError, PropagationReport, SampleSink, SampleWindow, SinkError,
+    SwarmProblem,
 };
 use crate::scenario::{
     CollisionCheckName, Common, DeltaVName, DriftName, Formulation, GuidanceConfig, MetricsConfig,
@@ -91,6 +94,10 @@ pub struct RunOutput {
     pub mean_drift_curve_m: Vec<f64>,
     /// First-collision time of each deputy [s] (infinity: never), under the scenario's check.
     pub first_collision_s: Vec<f64>,
+    /// Per-deputy totals of the re-burns (all zero without `[maneuvers]`).
+    pub reburns: BurnAccumulator,
+    /// `1/2 C_d A/m` of each deputy [m^2/kg] (used only with drag).
+    pub deputy_half_cd_a_over_m_m2_kg: Vec<f64>,
     /// Integrator work.
     pub report: PropagationReport,
 }
@@ -147,7 +154,7 @@ pub fn swarm_problem(scenario: &Scenario, common: &Common, initial: &InitialSwar
         chief_dynamics: common.chief_dynamics,
         deputy_dynamics: common.deputy_dynamics,
         deputies0: initial.states.clone(),
-        deputy_half_cd_a_over_m_m2_kg: vec![scenario.swarm_deputy_half_b(); initial.states.len()],
+        deputy_half_cd_a_over_m_m2_kg: scenario.swarm_deputy_half_b(),
     }
 }
 
@@ -165,6 +172,7 @@ struct MetricsSink<'f, 'p> {
     /// Mean drift after each sample [m].
     drift_curve: Vec<f64>,
     drift_convention: DriftConvention,
+    reburns: BurnAccumulator,
 }
 
 impl SampleSink for MetricsSink<'_, '_> {
@@ -179,6 +187,7 @@ impl SampleSink for MetricsSink<'_, '_> {
                 .push(self.drift.mean_drift_m(self.drift_convention));
         }
         self.collisions.on_window(w);
+        self.reburns.add(w.burns());
         self.metrics_s += start.elapsed().as_secs_f64();
         if let Some(f) = self.forward.as_deref_mut() {
             f.on_window(w)?;
@@ -234,11 +243,17 @@ pub fn run_experiment(
         last_t_s: 0.0,
         drift_curve: Vec::with_capacity(common.times.len()),
         drift_convention: drift_convention(&metrics_cfg),
+        reburns: BurnAccumulator::new(n),
     };
+    let plan = scenario.maneuver_plan(&common);
     let result = match common.formulation {
-        Formulation::Relative => {
-            propagate_swarm(&problem, &common.settings, &common.times, &mut sink)
-        }
+        Formulation::Relative => propagate_swarm_with_burns(
+            &problem,
+            plan.as_ref(),
+            &common.settings,
+            &common.times,
+            &mut sink,
+        ),
         Formulation::Inertial => {
             propagate_inertial(&problem, &common.settings, &common.times, &mut sink)
         }
@@ -263,6 +278,7 @@ pub fn run_experiment(
         &sink.drift,
         &sink.collisions,
         &metrics_cfg,
+        &sink.reburns,
         (status, completed_orbits),
         wall_time_s,
         sink.metrics_s,
@@ -277,6 +293,8 @@ pub fn run_experiment(
         mean_drift_curve_m: sink.drift_curve,
         initial,
         report,
+        reburns: sink.reburns,
+        deputy_half_cd_a_over_m_m2_kg: problem.deputy_half_cd_a_over_m_m2_kg,
     };
     match failure {
         None => Ok(output),

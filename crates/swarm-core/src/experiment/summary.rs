@@ -8,8 +8,10 @@
 //! end in `time_s`; every other value is a deterministic function of the scenario.
 
 use super::{delta_v_value, drift_convention, InitialSwarm};
-use crate::metrics::{CollisionAccumulator, CollisionCheck, DriftAccumulator, DriftConvention};
-use crate::scenario::{CollisionCheckName, Common, MetricsConfig, Scenario};
+use crate::metrics::{
+    BurnAccumulator, CollisionAccumulator, CollisionCheck, DriftAccumulator, DriftConvention,
+};
+use crate::scenario::{CollisionCheckName, Common, MetricsConfig, Scenario, ScheduleName};
 use serde::Serialize;
 
 /// The summary of a run.
@@ -93,6 +95,11 @@ pub struct Summary {
     pub mean_delta_v_euclidean_m_s: f64,
     /// Largest delta-V of a deputy [m/s], in the delta-V convention.
     pub max_delta_v_m_s: f64,
+    /// Chief `1/2 C_d A/m` [m^2/kg] (null without drag).
+    pub chief_half_cd_a_over_m_m2_kg: Option<f64>,
+    /// Re-burns of `[maneuvers]` (absent without the table).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub maneuvers: Option<ManeuverSummary>,
     /// `completed`, or `failed after N orbits: why` (the metrics then cover the samples before
     /// the failure).
     pub status: String,
@@ -102,6 +109,104 @@ pub struct Summary {
     pub wall_time_s: f64,
     /// Part of it spent in the metrics [s].
     pub metrics_time_s: f64,
+}
+
+/// The re-burns of a multi-burn run. Delta-V values are in the `[metrics] delta_v` convention
+/// unless the key names one; "total" adds the initial burn.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ManeuverSummary {
+    /// Law of the re-burns.
+    pub law: String,
+    /// `argument_of_latitude` or `interval`.
+    pub schedule: String,
+    /// Arguments of latitude of the burns [deg] (`argument_of_latitude`).
+    pub theta_deg: Option<Vec<f64>>,
+    /// Every m-th crossing (`argument_of_latitude`).
+    pub every_orbits: Option<u32>,
+    /// Time between burns [orbits] (`interval`).
+    pub interval_orbits: Option<f64>,
+    /// Distinct burn times.
+    pub burn_epochs: usize,
+    /// Re-burns of all deputies together.
+    pub burns: u64,
+    /// Mean re-burns per deputy.
+    pub burns_per_deputy_mean: f64,
+    /// Mean delta-V of one re-burn [m/s].
+    pub delta_v_per_burn_mean_m_s: f64,
+    /// Mean over deputies of the sum of their re-burns [m/s].
+    pub reburn_delta_v_per_deputy_mean_m_s: f64,
+    /// Largest sum of re-burns of a deputy [m/s].
+    pub reburn_delta_v_per_deputy_max_m_s: f64,
+    /// Mean over deputies of initial burn + re-burns [m/s].
+    pub total_delta_v_per_deputy_mean_m_s: f64,
+    /// Largest initial burn + re-burns of a deputy [m/s].
+    pub total_delta_v_per_deputy_max_m_s: f64,
+    /// `total_delta_v_per_deputy_mean_m_s` with `|dx'| + |dy'| + |dz'|`.
+    pub total_delta_v_per_deputy_mean_sum_abs_m_s: f64,
+    /// `total_delta_v_per_deputy_mean_m_s` with `|dv|`.
+    pub total_delta_v_per_deputy_mean_euclidean_m_s: f64,
+    /// Initial burns and re-burns of the whole swarm [m/s].
+    pub total_delta_v_swarm_m_s: f64,
+}
+
+impl ManeuverSummary {
+    fn new(
+        scenario: &Scenario,
+        initial: &InitialSwarm,
+        reburns: &BurnAccumulator,
+        metrics: &MetricsConfig,
+    ) -> Option<Self> {
+        let m = scenario.maneuvers.as_ref()?;
+        let n = initial.states.len();
+        let per_deputy = match metrics.delta_v {
+            crate::scenario::DeltaVName::SumAbs => reburns.sum_abs_m_s(),
+            crate::scenario::DeltaVName::Euclidean => reburns.euclidean_m_s(),
+        };
+        let total: Vec<f64> = initial
+            .delta_v
+            .iter()
+            .zip(per_deputy)
+            .map(|(d, r)| delta_v_value(metrics, d) + r)
+            .collect();
+        let burns = reburns.total_burns();
+        let (theta_deg, every_orbits, interval_orbits) = match m.schedule {
+            ScheduleName::ArgumentOfLatitude => (Some(m.theta_deg()), Some(m.every_orbits()), None),
+            ScheduleName::Interval => (None, None, m.interval_orbits),
+        };
+        Some(ManeuverSummary {
+            law: m.law.name().to_string(),
+            schedule: match m.schedule {
+                ScheduleName::ArgumentOfLatitude => "argument_of_latitude".into(),
+                ScheduleName::Interval => "interval".into(),
+            },
+            theta_deg,
+            every_orbits,
+            interval_orbits,
+            burn_epochs: reburns.epochs(),
+            burns,
+            burns_per_deputy_mean: burns as f64 / n.max(1) as f64,
+            delta_v_per_burn_mean_m_s: per_deputy.iter().sum::<f64>() / (burns.max(1) as f64),
+            reburn_delta_v_per_deputy_mean_m_s: mean(per_deputy.iter().copied()),
+            reburn_delta_v_per_deputy_max_m_s: per_deputy.iter().copied().fold(0.0, f64::max),
+            total_delta_v_per_deputy_mean_m_s: mean(total.iter().copied()),
+            total_delta_v_per_deputy_max_m_s: total.iter().copied().fold(0.0, f64::max),
+            total_delta_v_per_deputy_mean_sum_abs_m_s: mean(
+                initial
+                    .delta_v
+                    .iter()
+                    .zip(reburns.sum_abs_m_s())
+                    .map(|(d, r)| d.sum_abs_m_s + r),
+            ),
+            total_delta_v_per_deputy_mean_euclidean_m_s: mean(
+                initial
+                    .delta_v
+                    .iter()
+                    .zip(reburns.euclidean_m_s())
+                    .map(|(d, r)| d.euclidean_m_s + r),
+            ),
+            total_delta_v_swarm_m_s: total.iter().sum(),
+        })
+    }
 }
 
 fn mean(v: impl Iterator<Item = f64>) -> f64 {
@@ -119,6 +224,7 @@ impl Summary {
         drift: &DriftAccumulator,
         collisions: &CollisionAccumulator,
         metrics: &MetricsConfig,
+        reburns: &BurnAccumulator,
         (status, completed_orbits): (String, f64),
         wall_time_s: f64,
         metrics_time_s: f64,
@@ -203,6 +309,11 @@ impl Summary {
                 .iter()
                 .map(|d| delta_v_value(metrics, d))
                 .fold(0.0, f64::max),
+            chief_half_cd_a_over_m_m2_kg: common
+                .chief_dynamics
+                .drag
+                .map(|d| d.half_cd_a_over_m_m2_kg),
+            maneuvers: ManeuverSummary::new(scenario, initial, reburns, metrics),
             status,
             completed_orbits,
             wall_time_s,

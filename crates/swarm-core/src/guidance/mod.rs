@@ -22,13 +22,19 @@
 //!   Eqs. 13 and 17 use `omega_x_rad_s = 0` as printed ([`KeplerianEnergyFrame::Paper`], the default)
 //!   or the actual `omega_x_rad_s` ([`KeplerianEnergyFrame::Actual`]); see that type.
 //! - `theta_0` is the chief's argument of latitude at the burn.
+//!
+//! [`schedule`] re-applies a law at scheduled burns (the multi-burn guidance of Section V.B).
 
+pub mod energy;
 mod laws;
+pub mod schedule;
 
+pub use energy::{chief_energy_m2_s2, deputy_energy_m2_s2};
 pub use laws::{
     burn_velocity, gradient_frame, linear_velocity, DeltaV, GradientFrame, GuidanceOptions,
     KeplerianEnergyFrame,
 };
+pub use schedule::{Burn, BurnClock, BurnSchedule, ManeuverPlan, BURN_TIME_TOL_S};
 
 use serde::{Deserialize, Serialize};
 use std::fmt;

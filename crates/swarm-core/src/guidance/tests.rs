@@ -27,26 +27,7 @@ const POSITIONS: [[f64; 3]; 4] = [
     [-1.0, -2.0, 3.0],
 ];
 
-/// Energy per unit mass of a deputy at `p` with relative velocity `v`, Eq. 35's right side.
-fn deputy_energy(field: &GravityField, f: &ChiefFrame, p: &[f64; 3], v: &[f64; 3]) -> f64 {
-    let [r, vx, h, ..] = f.x;
-    let (wx, wz) = (f.omega_x_rad_s, f.omega_z_rad_s);
-    // Eq. 7 / Eq. 67.
-    let vj = [
-        vx + v[0] - p[1] * wz,
-        h / r + v[1] + p[0] * wz - p[2] * wx,
-        v[2] + p[1] * wx,
-    ];
-    let rx = r + p[0];
-    let rj = (rx * rx + p[1] * p[1] + p[2] * p[2]).sqrt();
-    let zj = rx * f.z_hat[0] + p[1] * f.z_hat[1] + p[2] * f.z_hat[2];
-    0.5 * (vj[0] * vj[0] + vj[1] * vj[1] + vj[2] * vj[2]) + field.potential(rj, zj)
-}
-
-fn chief_energy(field: &GravityField, f: &ChiefFrame) -> f64 {
-    let [r, vx, h, ..] = f.x;
-    0.5 * (vx * vx + (h / r) * (h / r)) + field.potential(r, r * f.z_hat[0])
-}
+use super::energy::{chief_energy_m2_s2 as chief_energy, deputy_energy_m2_s2 as deputy_energy};
 
 #[test]
 fn names_and_aliases_round_trip() {

@@ -23,7 +23,7 @@ pub mod solver;
 pub mod tableau;
 
 pub use controller::Controller;
-pub use event::{Direction, Event};
+pub use event::{brent_root, Direction, Event};
 pub use options::{ErrorNorm, IntegratorOptions, Method, OptionsError, Tolerance};
 pub use outcome::{Outcome, Stats};
 pub use solver::Integrator;

@@ -87,6 +87,12 @@ impl ChiefEphemeris {
         self.dynamics.frame(&self.state_at(t)?)
     }
 
+    /// The `(start, end)` times [s] of the covered steps that end after `t` [s], in order.
+    pub fn steps_after(&self, t: f64) -> impl Iterator<Item = (f64, f64)> + '_ {
+        let first = self.segments.partition_point(|s| s.t1 <= t);
+        self.segments.range(first..).map(|s| (s.t0, s.t1))
+    }
+
     /// Drops segments that end before `t` [s].
     pub fn drop_before(&mut self, t: f64) {
         while self.segments.len() > 1 && self.segments[0].t1 < t {

@@ -13,10 +13,14 @@
 //!   thread count; samples come out of dense output, so the step sequence does not depend on the
 //!   sample times or on how the run is cut into windows;
 //! - samples stream out window by window to a [`SampleSink`]: memory is O(n) whatever the length
-//!   of the run.
+//!   of the run;
+//! - re-burns (multi-burn guidance, [`propagate_swarm_with_burns`]) happen at times located on
+//!   the chief's trajectory ([`BurnClock`]); every block stops exactly at each burn time, applies
+//!   the law to its deputies and continues from the new state.
 
 use super::ephemeris::{ChiefEphemeris, ChiefPropagator};
 use crate::dynamics::{ChiefDynamics, DynamicsError, Hcw, RelativeModel};
+use crate::guidance::{burn_velocity, Burn, BurnClock, ManeuverPlan};
 use crate::integrate::{
     ErrorNorm, Integrator, IntegratorOptions, Method, OdeSystem, OptionsError, Outcome, Stats,
     Tolerance,
@@ -84,6 +88,7 @@ pub struct SampleWindow<'a> {
     states: &'a [f64],
     block_size: usize,
     n_deputies: usize,
+    burns: &'a [Burn],
 }
 
 impl<'a> SampleWindow<'a> {
@@ -105,7 +110,20 @@ impl<'a> SampleWindow<'a> {
             states,
             block_size,
             n_deputies,
+            burns: &[],
         }
+    }
+
+    /// The same window with the burns that happened during it (after the previous window's last
+    /// sample, up to and including this window's last sample time).
+    pub fn with_burns(self, burns: &'a [Burn]) -> Self {
+        SampleWindow { burns, ..self }
+    }
+
+    /// The burns of this window, by time then deputy. A sample at the time of a burn holds the
+    /// state before the burn.
+    pub fn burns(&self) -> &'a [Burn] {
+        self.burns
     }
 
     /// Number of samples.
@@ -275,6 +293,12 @@ struct BlockRun {
     n: usize,
     next_sample: usize,
     failure: Option<String>,
+    /// Index of the next burn time.
+    next_burn: usize,
+    /// The burns of the current window.
+    burns: Vec<Burn>,
+    /// The block's state at a burn.
+    scratch: Vec<f64>,
 }
 
 /// Sample times `k dt` for `k = 0..` up to and including `t_end`, with `t_end` itself last:
@@ -332,19 +356,57 @@ fn check_times(times: &[f64]) -> Result<(), PropagationError> {
     }
 }
 
-/// Integrates one block over the window of samples `s0..s1` (ending at `t_w`), writing its
-/// samples into `out` (`[sample][deputy][6]`).
-#[allow(clippy::too_many_arguments)]
-fn integrate_block(
-    run: &mut BlockRun,
-    out: &mut [f64],
-    eph: &ChiefEphemeris,
-    times: &[f64],
+/// The window being integrated: its samples `s0..s1` ending at `t_w`, the end of the run, and
+/// the burns known so far.
+struct WindowSpan<'a> {
+    times: &'a [f64],
     s0: usize,
     s1: usize,
     t_w: f64,
     t_final: f64,
-) {
+    burn_times: &'a [f64],
+    plan: Option<&'a ManeuverPlan>,
+}
+
+/// Applies the re-burn of `plan` at `t_s` to every deputy of a block whose states are `y`,
+/// recording the burns.
+fn apply_burn(
+    plan: &ManeuverPlan,
+    eph: &ChiefEphemeris,
+    t_s: f64,
+    first: usize,
+    y: &mut [f64],
+    burns: &mut Vec<Burn>,
+) -> Result<(), String> {
+    let f = eph.frame_at(t_s).map_err(|e| e.to_string())?;
+    for (i, s) in y.chunks_exact_mut(6).enumerate() {
+        let p = [s[0], s[1], s[2]];
+        let before = [s[3], s[4], s[5]];
+        let v = burn_velocity(plan.law, &plan.field, &f, &p, &before, &plan.options).ok_or_else(
+            || {
+                format!(
+                    "maneuvers.law: {} gives no finite burn for deputy {} at t = {t_s} s, \
+                     position {p:?} m",
+                    plan.law,
+                    first + i
+                )
+            },
+        )?;
+        s[3..].copy_from_slice(&v);
+        burns.push(Burn {
+            t_s,
+            deputy: first + i,
+            chief_theta_rad: f.x[5].rem_euclid(std::f64::consts::TAU),
+            delta_v_m_s: [v[0] - before[0], v[1] - before[1], v[2] - before[2]],
+        });
+    }
+    Ok(())
+}
+
+/// Integrates one block over a window, writing its samples into `out` (`[sample][deputy][6]`)
+/// and stopping at each burn of the window to apply it.
+fn integrate_block(run: &mut BlockRun, out: &mut [f64], eph: &ChiefEphemeris, w: &WindowSpan<'_>) {
+    let (times, s0, s1, t_w, t_final) = (w.times, w.s0, w.s1, w.t_w, w.t_final);
     if run.failure.is_some() {
         return;
     }
@@ -360,16 +422,54 @@ fn integrate_block(
         let k = idx - s0;
         out[k * nb * 6..(k + 1) * nb * 6].copy_from_slice(y);
     };
-    let outcome = att.advance(
-        t_w,
-        t_final,
-        &times[..s1],
-        &mut run.next_sample,
-        &[],
-        &mut on_sample,
-    );
-    if !outcome.is_ok() {
-        run.failure = Some(outcome.to_string());
+    loop {
+        let next_burn = w.burn_times.get(run.next_burn).copied();
+        match (next_burn, w.plan) {
+            (Some(tb), Some(plan)) if tb <= t_w => {
+                // Land exactly on the burn time, then change the velocities.
+                let outcome = att.advance(
+                    tb,
+                    tb,
+                    &times[..s1],
+                    &mut run.next_sample,
+                    &[],
+                    &mut on_sample,
+                );
+                if !outcome.is_ok() {
+                    run.failure = Some(outcome.to_string());
+                    break;
+                }
+                run.scratch.clear();
+                run.scratch.extend_from_slice(att.y());
+                if let Err(e) =
+                    apply_burn(plan, eph, tb, run.first, &mut run.scratch, &mut run.burns)
+                {
+                    run.failure = Some(e);
+                    break;
+                }
+                if let Err(o) = att.reset_state(&run.scratch) {
+                    run.failure = Some(o.to_string());
+                    break;
+                }
+                run.next_burn += 1;
+            }
+            _ => {
+                // No step may pass the next burn.
+                let bound = next_burn.map_or(t_final, |tb| tb.min(t_final));
+                let outcome = att.advance(
+                    t_w,
+                    bound,
+                    &times[..s1],
+                    &mut run.next_sample,
+                    &[],
+                    &mut on_sample,
+                );
+                if !outcome.is_ok() {
+                    run.failure = Some(outcome.to_string());
+                }
+                break;
+            }
+        }
     }
     run.integrator = Some(att.map_system(|a| a.data));
 }
@@ -382,6 +482,23 @@ fn integrate_block(
 /// sink's error. Windows completed before the failure have been delivered.
 pub fn propagate_swarm(
     problem: &SwarmProblem,
+    settings: &PropagationSettings,
+    times: &[f64],
+    sink: &mut dyn SampleSink,
+) -> Result<PropagationReport, PropagationError> {
+    propagate_swarm_with_burns(problem, None, settings, times, sink)
+}
+
+/// [`propagate_swarm`] with the re-burns of `plan` (multi-burn guidance, Morgan et al.,
+/// Section V.B): burns at the times of its schedule after t = 0 and before the end of the run,
+/// located on the chief's dense output as it is integrated, delivered with the windows
+/// ([`SampleWindow::burns`]).
+///
+/// # Errors
+/// As [`propagate_swarm`]; a law without a finite burn for a deputy fails its block.
+pub fn propagate_swarm_with_burns(
+    problem: &SwarmProblem,
+    plan: Option<&ManeuverPlan>,
     settings: &PropagationSettings,
     times: &[f64],
     sink: &mut dyn SampleSink,
@@ -427,6 +544,24 @@ pub fn propagate_swarm(
     chief
         .extend(&mut eph, (t0 + margin).min(t_final), t_final)
         .map_err(chief_err)?;
+    // Burn times, found on the chief as far as it is integrated (a block never steps beyond the
+    // chief, so it always knows the next burn before it could pass it).
+    let mut clock = plan.map(|p| BurnClock::new(&p.schedule, problem.chief0[5]));
+    let mut burn_times: Vec<f64> = Vec::new();
+    let mut scan_burns = |eph: &ChiefEphemeris, burn_times: &mut Vec<f64>| {
+        if let Some(c) = clock.as_mut() {
+            for (t0, t1) in eph.steps_after(c.scanned_s()) {
+                c.scan_step(t0, t1, |t| eph.state_at(t).map(|x| x[5]), burn_times)
+                    .map_err(|e| PropagationError::Chief(e.to_string()))?;
+            }
+            // A burn at the very end of the run would change nothing that is output.
+            while burn_times.last().is_some_and(|&t| t >= t_final) {
+                burn_times.pop();
+            }
+        }
+        Ok::<(), PropagationError>(())
+    };
+    scan_burns(&eph, &mut burn_times)?;
 
     // Blocks.
     let opts = block_options(settings);
@@ -448,6 +583,9 @@ pub fn propagate_swarm(
             n: nb,
             next_sample: 0,
             failure: None,
+            next_burn: 0,
+            burns: Vec::new(),
+            scratch: Vec::with_capacity(6 * nb),
         };
         let integ = Integrator::new(data, settings.method, opts.clone())?;
         let mut i = integ.map_system(|d| AttachedBlock {
@@ -477,6 +615,7 @@ pub fn propagate_swarm(
         Vec::with_capacity(window_len),
         Vec::with_capacity(window_len),
     ];
+    let mut window_burns: [Vec<Burn>; 2] = [Vec::new(), Vec::new()];
     // The window waiting for the sink: (first sample, end sample, buffer index).
     let mut pending: Option<(usize, usize, usize)> = None;
     let mut s0 = 0;
@@ -493,6 +632,9 @@ pub fn propagate_swarm(
         } else {
             None
         };
+        if chief_failure.is_none() && integrate {
+            scan_burns(&eph, &mut burn_times)?;
+        }
         if let Some(o) = chief_failure {
             // Deliver the finished window before reporting.
             if let Some((p0, p1, b)) = pending {
@@ -504,7 +646,8 @@ pub fn propagate_swarm(
                     &buffers[b][..len * n * 6],
                     block_size,
                     n,
-                );
+                )
+                .with_burns(&window_burns[b]);
                 sink.on_window(&window).map_err(PropagationError::Sink)?;
             }
             return Err(chief_err(o));
@@ -525,6 +668,23 @@ pub fn propagate_swarm(
                 (b, a)
             }
         };
+        let (burns_now, burns_prev) = {
+            let [a, b] = &mut window_burns;
+            if current == 0 {
+                (a, b)
+            } else {
+                (b, a)
+            }
+        };
+        let span = WindowSpan {
+            times,
+            s0,
+            s1,
+            t_w,
+            t_final,
+            burn_times: &burn_times,
+            plan,
+        };
         let eph_ref = &eph;
         let blocks_ref = &mut blocks;
         let sink_ref = &mut *sink;
@@ -537,9 +697,7 @@ pub fn propagate_swarm(
                 blocks_ref
                     .par_iter_mut()
                     .zip(buf.par_chunks_mut(w * 6 * block_size))
-                    .for_each(|(run, out)| {
-                        integrate_block(run, out, eph_ref, times, s0, s1, t_w, t_final)
-                    });
+                    .for_each(|(run, out)| integrate_block(run, out, eph_ref, &span));
             },
             || match pending {
                 Some((p0, p1, _)) => {
@@ -551,7 +709,8 @@ pub fn propagate_swarm(
                         &buf_prev[..len * n * 6],
                         block_size,
                         n,
-                    );
+                    )
+                    .with_burns(burns_prev);
                     sink_ref.on_window(&window)
                 }
                 None => Ok(()),
@@ -568,6 +727,11 @@ pub fn propagate_swarm(
                 outcome: r.failure.clone().unwrap_or_default(),
             });
         }
+        burns_now.clear();
+        for r in &mut blocks {
+            burns_now.append(&mut r.burns);
+        }
+        burns_now.sort_by(|a, b| a.t_s.total_cmp(&b.t_s).then(a.deputy.cmp(&b.deputy)));
         chief_now.clear();
         for &t in &times[s0..s1] {
             chief_now.push(

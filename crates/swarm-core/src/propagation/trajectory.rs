@@ -1,8 +1,10 @@
 //! A [`SampleSink`] that keeps every sample in memory (for tests, notebooks and small runs).
 
 use super::swarm::{SampleSink, SampleWindow, SinkError};
+use crate::guidance::Burn;
 
-/// All samples of a run: times, chief hybrid elements and deputy LVLH states.
+/// All samples of a run: times, chief hybrid elements and deputy LVLH states, and the re-burns
+/// of a multi-burn run.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Trajectory {
     /// Sample times [s].
@@ -13,6 +15,8 @@ pub struct Trajectory {
     pub deputies: Vec<f64>,
     /// Number of deputies.
     pub n_deputies: usize,
+    /// The re-burns, by time then deputy (a sample at a burn time holds the state before it).
+    pub burns: Vec<Burn>,
 }
 
 impl Trajectory {
@@ -28,6 +32,7 @@ impl SampleSink for Trajectory {
         self.n_deputies = w.n_deputies();
         self.t_s.extend_from_slice(w.t_s);
         self.chief.extend_from_slice(w.chief);
+        self.burns.extend_from_slice(w.burns());
         for k in 0..w.len() {
             for j in 0..w.n_deputies() {
                 self.deputies.extend_from_slice(w.deputy(k, j));

@@ -42,6 +42,134 @@ pub struct Scenario {
     /// `[metrics]`: collision distance and conventions (`run`).
     #[serde(default)]
     pub metrics: Option<MetricsConfig>,
+    /// `[maneuvers]`: re-burns after the initial one (`run`; multi-burn guidance).
+    #[serde(default)]
+    pub maneuvers: Option<ManeuversConfig>,
+}
+
+/// Burn schedule names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ScheduleName {
+    /// At the chief's crossings of given arguments of latitude (the paper: theta = k pi).
+    #[default]
+    ArgumentOfLatitude,
+    /// At a fixed interval of time.
+    Interval,
+}
+
+/// `[maneuvers]`: the multi-burn guidance of Morgan et al., Section V.B: after the initial burn
+/// of `[guidance]` at t = 0, `law` is re-applied to every deputy at each burn of the schedule.
+/// Default: Eq. 41 once per orbit where the chief crosses the equator northwards (theta = 0),
+/// as in the paper's Fig. 11. The law's options (`tan_theta0_limit`, Keplerian frame) are the
+/// `[guidance]` table's.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ManeuversConfig {
+    /// The law of the re-burns (default `j2_energy_matching`, Eq. 41).
+    #[serde(default = "default_law")]
+    pub law: crate::guidance::GuidanceLaw,
+    /// `argument_of_latitude` (default) or `interval`.
+    #[serde(default)]
+    pub schedule: ScheduleName,
+    /// Arguments of latitude of the burns [deg], each in [0, 360) (`argument_of_latitude`;
+    /// default `[0.0]`; `[0.0, 180.0]` burns at both equator crossings).
+    pub theta_deg: Option<Vec<f64>>,
+    /// Burn on every m-th crossing of each argument of latitude (`argument_of_latitude`;
+    /// default 1: every orbit).
+    pub every_orbits: Option<i64>,
+    /// Time between burns in periods of the initial chief orbit (`interval`).
+    pub interval_orbits: Option<f64>,
+}
+
+impl ManeuversConfig {
+    /// The arguments of latitude of the schedule [deg] (with the default filled in).
+    pub fn theta_deg(&self) -> Vec<f64> {
+        self.theta_deg.clone().unwrap_or_else(|| vec![0.0])
+    }
+
+    /// The every-m-th-crossing factor (with the default filled in).
+    pub fn every_orbits(&self) -> u32 {
+        self.every_orbits
+            .and_then(|m| u32::try_from(m).ok())
+            .unwrap_or(1)
+    }
+
+    pub(crate) fn validate(&self) -> Result<(), ScenarioError> {
+        if self.law == crate::guidance::GuidanceLaw::None {
+            return Err(ScenarioError::new(
+                "maneuvers.law",
+                "= \"none\" makes no burn (allowed: any other guidance law; remove [maneuvers] \
+                 for a single initial burn)",
+            ));
+        }
+        let (own, other): (&[&str], &[&str]) = match self.schedule {
+            ScheduleName::ArgumentOfLatitude => {
+                (&["theta_deg", "every_orbits"], &["interval_orbits"])
+            }
+            ScheduleName::Interval => (&["interval_orbits"], &["theta_deg", "every_orbits"]),
+        };
+        let given = |k: &str| match k {
+            "theta_deg" => self.theta_deg.is_some(),
+            "every_orbits" => self.every_orbits.is_some(),
+            _ => self.interval_orbits.is_some(),
+        };
+        let schedule = match self.schedule {
+            ScheduleName::ArgumentOfLatitude => "argument_of_latitude",
+            ScheduleName::Interval => "interval",
+        };
+        if let Some(k) = other.iter().find(|k| given(k)) {
+            return Err(ScenarioError::new(
+                &format!("maneuvers.{k}"),
+                format!(
+                    "does not apply to maneuvers.schedule = \"{schedule}\" (its keys: {})",
+                    own.join(", ")
+                ),
+            ));
+        }
+        match self.schedule {
+            ScheduleName::ArgumentOfLatitude => {
+                let th = self.theta_deg();
+                if th.is_empty() || th.len() > 360 {
+                    return Err(ScenarioError::new(
+                        "maneuvers.theta_deg",
+                        "needs 1 to 360 arguments of latitude",
+                    ));
+                }
+                for (k, t) in th.iter().enumerate() {
+                    in_range(
+                        &format!("maneuvers.theta_deg[{k}]"),
+                        *t,
+                        (0.0..360.0).contains(t),
+                        "0 <= theta < 360",
+                    )?;
+                }
+                if let Some(m) = self.every_orbits {
+                    if !(1..=1_000_000).contains(&m) {
+                        return Err(ScenarioError::new(
+                            "maneuvers.every_orbits",
+                            format!("= {m} is out of range (allowed: 1 to 1000000)"),
+                        ));
+                    }
+                }
+            }
+            ScheduleName::Interval => {
+                let Some(p) = self.interval_orbits else {
+                    return Err(ScenarioError::new(
+                        "maneuvers.interval_orbits",
+                        "is required with maneuvers.schedule = \"interval\" (time between burns in orbits, > 0)",
+                    ));
+                };
+                in_range(
+                    "maneuvers.interval_orbits",
+                    p,
+                    (1e-3..=1e6).contains(&p),
+                    ">= 0.001 and <= 1e6",
+                )?;
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Deployment spacing names.
@@ -607,6 +735,15 @@ pub struct DragConfig {
     /// Deputy velocity relative to the atmosphere: `exact` (default) or `paper_eq70`.
     #[serde(default)]
     pub deputy_velocity: DragVelocity,
+    /// Standard deviation of the deputies' C_d [-] (a heterogeneous swarm; default: none).
+    pub cd_sigma: Option<f64>,
+    /// Standard deviation of the deputies' area [m^2].
+    pub area_sigma_m2: Option<f64>,
+    /// Standard deviation of the deputies' mass [kg].
+    pub mass_sigma_kg: Option<f64>,
+    /// Seed of the drag draws (default: `swarm.seed`; its own generator stream, so the
+    /// positions of a seed do not change).
+    pub seed: Option<u64>,
 }
 
 fn default_cd() -> f64 {
@@ -628,6 +765,10 @@ impl Default for DragConfig {
             chief: None,
             atmosphere: Atmosphere::default(),
             deputy_velocity: DragVelocity::default(),
+            cd_sigma: None,
+            area_sigma_m2: None,
+            mass_sigma_kg: None,
+            seed: None,
         }
     }
 }
@@ -644,8 +785,47 @@ fn check_drag(prefix: &str, cd: f64, area: f64, mass: f64) -> Result<(), Scenari
 }
 
 impl DragConfig {
+    /// True if any spread key is given: the deputies' properties are drawn.
+    pub fn is_heterogeneous(&self) -> bool {
+        self.cd_sigma.is_some() || self.area_sigma_m2.is_some() || self.mass_sigma_kg.is_some()
+    }
+
+    /// The deputies' mean properties (the table's `cd`, `area_m2`, `mass_kg`).
+    pub fn deputy_properties(&self) -> crate::dynamics::DragProperties {
+        crate::dynamics::DragProperties {
+            cd: self.cd,
+            area_m2: self.area_m2,
+            mass_kg: self.mass_kg,
+        }
+    }
+
+    /// The spread of the draws (zero where not given).
+    pub fn spread(&self) -> crate::deploy::DragSpread {
+        crate::deploy::DragSpread {
+            cd: self.cd_sigma.unwrap_or(0.0),
+            area_m2: self.area_sigma_m2.unwrap_or(0.0),
+            mass_kg: self.mass_sigma_kg.unwrap_or(0.0),
+        }
+    }
+
     pub(crate) fn validate(&self) -> Result<(), ScenarioError> {
         check_drag("drag.", self.cd, self.area_m2, self.mass_kg)?;
+        // At most half the mean: the truncation at zero stays 2 sigma away (redraws < 2.3 %),
+        // so the draws keep the stated mean and spread.
+        for (key, sigma, mean) in [
+            ("drag.cd_sigma", self.cd_sigma, self.cd),
+            ("drag.area_sigma_m2", self.area_sigma_m2, self.area_m2),
+            ("drag.mass_sigma_kg", self.mass_sigma_kg, self.mass_kg),
+        ] {
+            if let Some(s) = sigma {
+                in_range(
+                    key,
+                    s,
+                    s >= 0.0 && s <= 0.5 * mean,
+                    &format!(">= 0 and <= half the mean, {}", show(0.5 * mean)),
+                )?;
+            }
+        }
         if let Some(c) = &self.chief {
             check_drag("drag.chief.", c.cd, c.area_m2, c.mass_kg)?;
         }

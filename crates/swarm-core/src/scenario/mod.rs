@@ -118,6 +118,42 @@ impl Scenario {
         if let Some(g) = &self.guidance {
             g.validate()?;
         }
+        if let Some(m) = &self.maneuvers {
+            m.validate()?;
+            if self.dynamics.formulation == Formulation::Inertial {
+                return Err(ScenarioError::new(
+                    "maneuvers",
+                    "multi-burn runs need dynamics.formulation = \"relative\" (the inertial \
+                     formulation has no re-burns yet)",
+                ));
+            }
+        }
+        if let Some(d) = self.drag.as_ref().filter(|d| d.is_heterogeneous()) {
+            let key = if d.cd_sigma.is_some() {
+                "drag.cd_sigma"
+            } else if d.area_sigma_m2.is_some() {
+                "drag.area_sigma_m2"
+            } else {
+                "drag.mass_sigma_kg"
+            };
+            if self.dynamics.model != ModelName::J2Drag {
+                return Err(ScenarioError::new(
+                    key,
+                    format!(
+                        "draws drag properties, but dynamics.model = \"{}\" has no drag (allowed: \
+                         model = \"j2_drag\")",
+                        self.dynamics.model.name()
+                    ),
+                ));
+            }
+            if !self.deputies.is_empty() {
+                return Err(ScenarioError::new(
+                    key,
+                    "applies to a deployed [swarm] (`run`); give each [[deputy]] its own cd, \
+                     area_m2, mass_kg instead",
+                ));
+            }
+        }
         if let Some(m) = &self.metrics {
             // The continuous check interpolates between samples; below 20 per orbit the cubic
             // Hermite error, (2 pi / spo)^4 / 384 |l|, reaches 1 % of a kilometre orbit.
@@ -165,8 +201,11 @@ impl Scenario {
                 mass_kg: c.mass_kg,
             }
             .half_cd_area_over_mass_m2_kg(),
-            // A deployed swarm (`run`): every deputy has the [drag] table's properties.
-            None if self.deputies.is_empty() => self.swarm_deputy_half_b(),
+            // A deployed swarm (`run`): the mean of its deputies.
+            None if self.deputies.is_empty() => {
+                let b = self.swarm_deputy_half_b();
+                b.iter().sum::<f64>() / (b.len().max(1) as f64)
+            }
             None => {
                 let n = self.deputies.len() as f64;
                 (0..self.deputies.len())
@@ -252,16 +291,59 @@ impl Scenario {
         })
     }
 
-    /// `1/2 C_d A/m` [m^2/kg] of every deputy of a deployed swarm (`run`): the `[drag]` table's
-    /// properties (the paper's femtosat by default).
-    pub fn swarm_deputy_half_b(&self) -> f64 {
+    /// The drag properties of every deputy of a deployed swarm (`run`): the `[drag]` table's
+    /// (the paper's femtosat by default), or, with a spread (`cd_sigma`, ...), drawn around them
+    /// with `drag.seed` (default `swarm.seed`).
+    pub fn swarm_deputy_drag(&self) -> Vec<DragProperties> {
         let d = self.drag.clone().unwrap_or_default();
-        DragProperties {
-            cd: d.cd,
-            area_m2: d.area_m2,
-            mass_kg: d.mass_kg,
+        let swarm = self.swarm.clone().unwrap_or_default();
+        let mean = d.deputy_properties();
+        if d.is_heterogeneous() {
+            crate::deploy::drag_properties(
+                swarm.deputies,
+                &mean,
+                &d.spread(),
+                d.seed.unwrap_or(swarm.seed),
+            )
+        } else {
+            vec![mean; swarm.deputies]
         }
-        .half_cd_area_over_mass_m2_kg()
+    }
+
+    /// The multi-burn plan of `[maneuvers]` (none without the table), with the `[guidance]`
+    /// table's law options and the model's gravity field `common.field`.
+    pub fn maneuver_plan(&self, common: &Common) -> Option<crate::guidance::ManeuverPlan> {
+        use crate::guidance::{BurnSchedule, ManeuverPlan};
+        let m = self.maneuvers.as_ref()?;
+        let schedule = match m.schedule {
+            ScheduleName::ArgumentOfLatitude => {
+                let mut theta_rad: Vec<f64> =
+                    m.theta_deg().iter().map(|d| d.to_radians()).collect();
+                theta_rad.sort_by(f64::total_cmp);
+                theta_rad.dedup();
+                BurnSchedule::ArgumentOfLatitude {
+                    theta_rad,
+                    every: m.every_orbits(),
+                }
+            }
+            ScheduleName::Interval => BurnSchedule::Interval {
+                interval_s: m.interval_orbits.unwrap_or(1.0) * common.period_s,
+            },
+        };
+        Some(ManeuverPlan {
+            law: m.law,
+            options: self.guidance.clone().unwrap_or_default().options(),
+            field: common.field,
+            schedule,
+        })
+    }
+
+    /// `1/2 C_d A/m` [m^2/kg] of every deputy of a deployed swarm ([`Scenario::swarm_deputy_drag`]).
+    pub fn swarm_deputy_half_b(&self) -> Vec<f64> {
+        self.swarm_deputy_drag()
+            .iter()
+            .map(DragProperties::half_cd_area_over_mass_m2_kg)
+            .collect()
     }
 
     /// Builds the propagation problem of `swarm-cli propagate`: the `[[deputy]]` states as
@@ -270,13 +352,19 @@ impl Scenario {
     /// # Errors
     /// No deputy, a `[swarm]` table (which is for `run`), or a value out of range.
     pub fn prepare(&self) -> Result<PreparedPropagation, ScenarioError> {
-        if self.swarm.is_some() || self.guidance.is_some() || self.metrics.is_some() {
+        if self.swarm.is_some()
+            || self.guidance.is_some()
+            || self.metrics.is_some()
+            || self.maneuvers.is_some()
+        {
             let key = if self.swarm.is_some() {
                 "swarm"
             } else if self.guidance.is_some() {
                 "guidance"
-            } else {
+            } else if self.metrics.is_some() {
                 "metrics"
+            } else {
+                "maneuvers"
             };
             return Err(ScenarioError::new(
                 key,

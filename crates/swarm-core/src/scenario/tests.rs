@@ -152,3 +152,106 @@ fn window_size_bounds_memory() {
     assert_eq!(window_samples(60, 100_000), 6);
     assert_eq!(window_samples(60, 10_000_000), 1);
 }
+
+/// A deployed-swarm scenario (`run`) for the `[maneuvers]` and drag-spread checks.
+fn swarm_run(model: &str, extra: &str) -> String {
+    format!(
+        "[dynamics]\nmodel = \"{model}\"\n[swarm]\ndeputies = 10\n[guidance]\nlaw = \"eq41\"\n{extra}"
+    )
+}
+
+#[test]
+fn bad_maneuver_tables_name_the_key() {
+    let cases = [
+        (
+            swarm_run("j2", "[maneuvers]\nlaw = \"eq99\"\n"),
+            "maneuvers.law",
+            "unknown guidance law",
+        ),
+        (
+            swarm_run("j2", "[maneuvers]\nlaw = \"none\"\n"),
+            "maneuvers.law",
+            "no burn",
+        ),
+        (
+            swarm_run(
+                "j2",
+                "[maneuvers]\nschedule = \"interval\"\ninterval_orbits = -1.0\n",
+            ),
+            "maneuvers.interval_orbits",
+            ">= 0.001",
+        ),
+        (
+            swarm_run("j2", "[maneuvers]\nschedule = \"interval\"\n"),
+            "maneuvers.interval_orbits",
+            "is required",
+        ),
+        (
+            swarm_run("j2", "[maneuvers]\nevery_orbits = 0\n"),
+            "maneuvers.every_orbits",
+            "1 to 1000000",
+        ),
+        (
+            swarm_run("j2", "[maneuvers]\nevery_orbits = -2\n"),
+            "maneuvers.every_orbits",
+            "1 to 1000000",
+        ),
+        (
+            swarm_run("j2", "[maneuvers]\ntheta_deg = [0.0, 400.0]\n"),
+            "maneuvers.theta_deg[1]",
+            "0 <= theta < 360",
+        ),
+        (
+            swarm_run("j2", "[maneuvers]\ntheta_deg = []\n"),
+            "maneuvers.theta_deg",
+            "1 to 360",
+        ),
+        (
+            swarm_run("j2", "[maneuvers]\ninterval_orbits = 2.0\n"),
+            "maneuvers.interval_orbits",
+            "does not apply",
+        ),
+        (
+            swarm_run("j2", "[maneuvers]\nschedule = \"sometimes\"\n"),
+            "maneuvers.schedule",
+            "unknown variant",
+        ),
+        (
+            swarm_run("j2", "[maneuvers]\nperiod = 3.0\n"),
+            "maneuvers.period",
+            "unknown field",
+        ),
+        (
+            swarm_run("j2", "[maneuvers]\n").replace(
+                "model = \"j2\"",
+                "model = \"j2\"\nformulation = \"inertial\"",
+            ),
+            "maneuvers",
+            "relative",
+        ),
+        // A drag spread needs a model with drag.
+        (
+            swarm_run("j2", "[drag]\ncd_sigma = 0.1\n"),
+            "drag.cd_sigma",
+            "j2_drag",
+        ),
+        (
+            swarm_run("j2_drag", "[drag]\nmass_sigma_kg = 0.2\n"),
+            "drag.mass_sigma_kg",
+            "half the mean",
+        ),
+        (
+            swarm_run("j2_drag", "[drag]\narea_sigma_m2 = -0.001\n"),
+            "drag.area_sigma_m2",
+            ">= 0",
+        ),
+    ];
+    for (text, key, words) in cases {
+        let e = err(&text);
+        assert_eq!(e.key, key, "{text}: {e}");
+        assert!(e.to_string().contains(words), "{key}: {e}");
+    }
+    // [maneuvers] belongs to `run`.
+    let p = parse_scenario(&format!("{MINIMAL}\n[maneuvers]\n")).unwrap();
+    assert_eq!(p.prepare().unwrap_err().key, "maneuvers");
+}
