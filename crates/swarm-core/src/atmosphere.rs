@@ -54,15 +54,17 @@ impl Atmosphere {
     #[inline]
     pub fn density(self, alt_m: f64) -> (f64, f64) {
         let alt_km = alt_m * 1e-3;
-        let k = band(alt_km);
         match self {
             Atmosphere::Exponential => {
+                let k = band(alt_km);
                 let h = SCALE_HEIGHT_KM[k];
                 let rho = NOMINAL_DENSITY_KG_M3[k] * (-(alt_km - BASE_ALTITUDE_KM[k]) / h).exp();
                 (rho, -rho / (h * 1e3))
             }
             Atmosphere::ExponentialSmooth => {
-                let (ln_rho, slope_per_km) = smooth_log_density(alt_km, k);
+                let (ln_rho, slope_per_km) = SMOOTH_TABLE
+                    .eval(alt_km)
+                    .unwrap_or_else(|| smooth_log_density(alt_km, band(alt_km)));
                 let rho = ln_rho.exp();
                 (rho, rho * slope_per_km * 1e-3)
             }
@@ -128,6 +130,70 @@ fn smooth_log_density(alt_km: f64, k: usize) -> (f64, f64) {
     (value, slope)
 }
 
+/// Node spacing of [`SMOOTH_TABLE`] [km].
+const SMOOTH_TABLE_STEP_KM: f64 = 0.1;
+/// Top of [`SMOOTH_TABLE`] [km]: above it (and below 0) the smooth model is evaluated directly.
+const SMOOTH_TABLE_TOP_KM: f64 = 1100.0;
+
+/// ln(rho) of the smooth model and its slope at nodes every 0.1 km, interpolated by cubic
+/// Hermite polynomials: the direct sum costs an `erfc` and two `exp` per edge within 40 km,
+/// several times the J2 relative acceleration it adds to (docs/BENCHMARKS.md). The
+/// interpolation error is `h^4 max|f''''| / 384` with `|f''''|` up to
+/// `|dm| |phi''(0)| / s^3 ~ 1e-4 km^-4` for the largest slope change `dm = 0.033 / km`
+/// (110 km) and `2e-5` above 200 km: a density error below 3e-11 relative everywhere (5e-12
+/// above 200 km; tested), far inside the model's own uncertainty. The interpolant is C1: its
+/// curvature jumps at the nodes by a few parts in 1e4 of itself, which moves a drag
+/// acceleration of ~1e-6 m/s^2 by nothing an integrator can see.
+struct SmoothTable {
+    ln_rho: Vec<f64>,
+    slope_per_km: Vec<f64>,
+}
+
+impl SmoothTable {
+    fn build() -> Self {
+        let n = (SMOOTH_TABLE_TOP_KM / SMOOTH_TABLE_STEP_KM).round() as usize + 1;
+        let (ln_rho, slope_per_km) = (0..n)
+            .map(|i| {
+                let h = i as f64 * SMOOTH_TABLE_STEP_KM;
+                smooth_log_density(h, band(h))
+            })
+            .unzip();
+        SmoothTable {
+            ln_rho,
+            slope_per_km,
+        }
+    }
+
+    /// ln(rho) and slope [1/km] at `alt_km`, or `None` outside the table.
+    #[inline]
+    fn eval(&self, alt_km: f64) -> Option<(f64, f64)> {
+        let u = alt_km / SMOOTH_TABLE_STEP_KM;
+        if !(0.0..SMOOTH_TABLE_TOP_KM / SMOOTH_TABLE_STEP_KM).contains(&u) {
+            return None;
+        }
+        let i = u as usize;
+        let s = u - i as f64;
+        let (v0, v1) = (self.ln_rho[i], *self.ln_rho.get(i + 1)?);
+        let h = SMOOTH_TABLE_STEP_KM;
+        let (m0, m1) = (self.slope_per_km[i] * h, self.slope_per_km[i + 1] * h);
+        // Cubic Hermite basis on [0, 1].
+        let s2 = s * s;
+        let s3 = s2 * s;
+        let value = (2.0 * s3 - 3.0 * s2 + 1.0) * v0
+            + (s3 - 2.0 * s2 + s) * m0
+            + (-2.0 * s3 + 3.0 * s2) * v1
+            + (s3 - s2) * m1;
+        let d = (6.0 * s2 - 6.0 * s) * v0
+            + (3.0 * s2 - 4.0 * s + 1.0) * m0
+            + (-6.0 * s2 + 6.0 * s) * v1
+            + (3.0 * s2 - 2.0 * s) * m1;
+        Some((value, d / h))
+    }
+}
+
+static SMOOTH_TABLE: std::sync::LazyLock<SmoothTable> =
+    std::sync::LazyLock::new(SmoothTable::build);
+
 /// ln of the table's nominal densities, computed once.
 static LN_DENSITY: std::sync::LazyLock<[f64; 28]> =
     std::sync::LazyLock::new(|| NOMINAL_DENSITY_KG_M3.map(f64::ln));
@@ -142,6 +208,26 @@ fn band_law(k: usize, alt_km: f64) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The interpolated table follows the smooth model to within its error bound,
+    /// `h^4 |f''''| / 384 = 2.6e-7 km^4 x 1e-4 km^-4 ~ 3e-11` in ln(rho) at the sharpest edges
+    /// (110-120 km), and its slope within `h^3 |f''''| / 72 ~ 1.4e-9 / km`, i.e. 1e-6 of the
+    /// smallest slope (1 / 268 km), at 200,000 altitudes between and on the nodes.
+    #[test]
+    fn smooth_table_reproduces_the_smooth_model() {
+        let mut worst = (0.0f64, 0.0f64);
+        for k in 0..200_000 {
+            let h = k as f64 * (SMOOTH_TABLE_TOP_KM / 200_000.0) * 0.999_999_7;
+            let (v, m) = SMOOTH_TABLE.eval(h).unwrap();
+            let (v0, m0) = smooth_log_density(h, band(h));
+            worst.0 = worst.0.max((v - v0).abs());
+            worst.1 = worst.1.max((m - m0).abs() / m0.abs());
+        }
+        assert!(worst.0 < 5e-11, "ln rho off by {}", worst.0);
+        assert!(worst.1 < 1e-6, "slope off by {} relative", worst.1);
+        assert!(SMOOTH_TABLE.eval(-1.0).is_none());
+        assert!(SMOOTH_TABLE.eval(SMOOTH_TABLE_TOP_KM).is_none());
+    }
 
     #[test]
     fn table_values_at_nodes() {
