@@ -10,7 +10,8 @@ use swarm_core::experiment::{delta_v_value, prepare_run, run_experiment, RunErro
 use swarm_core::propagation::{SampleSink, SampleWindow, SinkError};
 use swarm_core::scenario::Scenario;
 
-/// Header of collision_fraction.csv (part of the external contract).
+/// Header of collision_fraction.csv (part of the external contract): CF under the scenario's
+/// check; with the continuous check a last column adds the sampled CF (the paper's definition).
 pub const CF_HEADER: &str = "orbit,t_s,collision_fraction";
 /// Header of drift.csv: the mean drift after each sample.
 pub const DRIFT_HEADER: &str = "orbit,t_s,mean_drift_m";
@@ -168,16 +169,21 @@ pub fn write_outputs(dir: &Path, scenario: &Scenario, o: &RunOutput) -> std::io:
 
 fn write_collision_fraction(dir: &Path, o: &RunOutput) -> std::io::Result<()> {
     let mut f = PendingFile::create(dir, "collision_fraction.csv")?;
-    writeln!(f.w(), "{CF_HEADER}")?;
     let period = o.summary.period_s;
     let continuous = o.summary.collision_check == "continuous";
+    if continuous {
+        writeln!(f.w(), "{CF_HEADER},collision_fraction_sampled")?;
+    } else {
+        writeln!(f.w(), "{CF_HEADER}")?;
+    }
     for p in &o.collision_fraction {
-        let cf = if continuous {
-            p.continuous.unwrap_or(p.sampled)
+        let orbit = p.t_s / period;
+        if continuous {
+            let cf = p.continuous.unwrap_or(p.sampled);
+            writeln!(f.w(), "{orbit},{},{cf},{}", p.t_s, p.sampled)?;
         } else {
-            p.sampled
-        };
-        writeln!(f.w(), "{},{},{}", p.t_s / period, p.t_s, cf)?;
+            writeln!(f.w(), "{orbit},{},{}", p.t_s, p.sampled)?;
+        }
     }
     f.finish().map(|_| ())
 }

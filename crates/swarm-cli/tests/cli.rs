@@ -514,3 +514,95 @@ fn a_run_that_fails_part_way_keeps_its_results() {
     let (_, cf) = read_csv(&out.join("collision_fraction.csv"));
     assert!(!cf.is_empty(), "the completed windows' CF curve is kept");
 }
+
+#[test]
+fn multiburn_run_writes_every_burn_and_rejects_bad_maneuver_tables() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example("multiburn.toml"))
+        .unwrap()
+        .replace("orbits = 500.0", "orbits = 3.0")
+        .replace("deputies = 500", "deputies = 30");
+    let path = dir.path().join("multiburn_short.toml");
+    std::fs::write(&path, &text).unwrap();
+    let out = dir.path().join("out");
+    let o = bin()
+        .args([
+            "run",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (h, burns) = read_csv(&out.join("burns.csv"));
+    assert_eq!(h, "t_s,deputy,chief_theta_deg,dvx_m_s,dvy_m_s,dvz_m_s");
+    // theta0 = 45 deg, 3 orbits: three crossings of theta = 0, every deputy burns at each.
+    assert_eq!(burns.len(), 3 * 30);
+    for b in &burns {
+        let off = b[2].rem_euclid(360.0);
+        assert!(off.min(360.0 - off) < 1e-7, "burn at theta = {} deg", b[2]);
+    }
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(summary.contains("\"burns\": 90"), "{summary}");
+    let (hd, deputies) = read_csv(&out.join("deputies.csv"));
+    assert!(hd.ends_with("reburns,reburn_delta_v_m_s,total_delta_v_m_s,half_cd_a_over_m_m2_kg"));
+    assert!(deputies.iter().all(|d| d[10] == 3.0));
+    // A run without [maneuvers] writes no burns.csv.
+    let nominal = short_nominal(dir.path());
+    let out2 = dir.path().join("out2");
+    let o = bin()
+        .args([
+            "run",
+            nominal.to_str().unwrap(),
+            "--out",
+            out2.to_str().unwrap(),
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    assert!(!out2.join("burns.csv").exists());
+
+    expect_input_error(
+        &["run"],
+        &text.replace("every_orbits = 1 ", "every_orbits = -1 "),
+        "maneuvers.every_orbits",
+    );
+    expect_input_error(
+        &["run"],
+        &text.replace(
+            "law = \"j2_energy_matching\"   # Eq. 41, re-applied",
+            "law = \"eq77\"   # Eq. 41, re-applied",
+        ),
+        "maneuvers.law",
+    );
+    expect_input_error(
+        &["run"],
+        &text.replace(
+            "schedule = \"argument_of_latitude\"",
+            "schedule = \"interval\"\ninterval_orbits = -2.0",
+        ),
+        "maneuvers.theta_deg",
+    );
+    // A negative period.
+    expect_input_error(
+        &["run"],
+        &text
+            .replace(
+                "schedule = \"argument_of_latitude\"",
+                "schedule = \"interval\"\ninterval_orbits = -2.0",
+            )
+            .replace("theta_deg = [0.0] ", "# ")
+            .replace("every_orbits = 1 ", "# "),
+        "maneuvers.interval_orbits",
+    );
+    expect_input_error(
+        &["run"],
+        &text
+            .replace("model = \"j2_drag\"", "model = \"j2\"")
+            .replace("mass_kg = 0.1\n", "mass_kg = 0.1\ncd_sigma = 0.1\n"),
+        "drag.cd_sigma",
+    );
+}
