@@ -681,6 +681,32 @@ fn closed_loop_costs_what_eq66_predicts() {
     }
 }
 
+/// The deputies are filtered and controlled in parallel; every number of the run is the same,
+/// to the bit, on one thread and on several (the determinism the CLI and Python rely on).
+#[test]
+fn formation_run_is_the_same_on_any_thread_count() {
+    // Three orbits cross two refreshes of the filter's short-periodic averages; the control
+    // history covers the whole run.
+    let mut sim = paper_simulation(70.0, PhaseRate::FormationOptimum, 3.0);
+    sim.history_s = sim.duration_s;
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| sim.run().unwrap())
+    };
+    let one = on(1);
+    assert_eq!(one.history.len(), 7 * 300);
+    for threads in [2, 3] {
+        let many = on(threads);
+        assert_eq!(one.samples, many.samples, "{threads} threads");
+        assert_eq!(one.history, many.history, "{threads} threads");
+        assert_eq!(one.deputies, many.deputies, "{threads} threads");
+        assert_eq!(one.stats, many.stats, "{threads} threads");
+    }
+}
+
 /// The averaging filter is what makes the loop cheap, the consistent radial bias avoids a
 /// start-up transient, and radial thrust costs more (Sections "Radial bias component" and
 /// "Formation maintenance without radial thrust").

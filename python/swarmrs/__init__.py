@@ -8,6 +8,12 @@ Spacecraft under J2 and Atmospheric Drag Perturbations"), from Python and numpy:
     result = swarmrs.run(scenario)          # the CLI's summary.json in result.summary
     swarmrs.plot.collision_fraction(result)
 
+Vadali et al.'s formation design and control (``swarm-cli formation``)::
+
+    f = swarmrs.run_formation(swarmrs.FormationScenario.load("examples/vadali_i49_balanced.toml"))
+    f.summary["formation_cost_per_year_m2_s3"]
+    swarmrs.plot.formation_cost(f)          # the paper's Figs. 5-8
+
 Submodules: :mod:`swarmrs.frames` (conversions), :mod:`swarmrs.guidance` (the burn laws),
 :mod:`swarmrs.metrics` (drift and collisions of any trajectory), :mod:`swarmrs.plot`
 (matplotlib, imported lazily). Units are SI and are part of every name.
@@ -20,11 +26,14 @@ from typing import Any
 from . import frames, guidance, metrics
 from ._swarmrs import __version__
 from .errors import IntegrationError, ScenarioError, SwarmError
+from .formation import FormationResult, run_formation
 from .runs import SWEEP_METRICS, PropagationResult, RunResult, propagate, run, sweep
-from .scenario import Scenario
+from .scenario import FormationScenario, Scenario
 
 __all__ = [
     "SWEEP_METRICS",
+    "FormationResult",
+    "FormationScenario",
     "IntegrationError",
     "PropagationResult",
     "RunResult",
@@ -38,6 +47,7 @@ __all__ = [
     "plot",
     "propagate",
     "run",
+    "run_formation",
     "sweep",
 ]
 

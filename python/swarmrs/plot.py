@@ -10,13 +10,26 @@ from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
+from .formation import FormationResult
 from .runs import RunResult
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-__all__ = ["collision_fraction", "drift", "pro_xy", "snapshot_3d"]
+__all__ = [
+    "collision_fraction",
+    "drift",
+    "formation_control_difference",
+    "formation_controls",
+    "formation_cost",
+    "pco_yz",
+    "pro_xy",
+    "snapshot_3d",
+]
+
+_AXES = {"x": 0, "y": 1, "z": 2}
+_AXIS_NAMES = {"x": "radial", "y": "along-track", "z": "cross-track"}
 
 
 def _axes(ax: Axes | None, projection: str | None = None) -> Axes:
@@ -98,4 +111,116 @@ def snapshot_3d(positions: Any, *, ax: Axes | None = None) -> Figure:
     a.set_xlabel("y [m]")
     a.set_ylabel("x [m]")
     a.set_zlabel("z [m]")
+    return cast("Figure", a.figure)
+
+
+def _formations(results: FormationResult | Sequence[FormationResult]) -> Sequence[FormationResult]:
+    return [results] if isinstance(results, FormationResult) else list(results)
+
+
+def formation_cost(
+    results: FormationResult | Sequence[FormationResult],
+    *,
+    labels: Sequence[str] | None = None,
+    scaled_to_year: bool = True,
+    ax: Axes | None = None,
+) -> Figure:
+    """Each deputy's cumulative cost ``int |u|^2 dt`` against orbits, one colour per run and
+    one line per deputy (Vadali et al. Figs. 5-8). With ``scaled_to_year`` the cost is scaled
+    by a year over the run's length (the paper's extrapolation to a year), so each curve ends
+    at the deputy's yearly cost."""
+    a = _axes(ax)
+    for k, r in enumerate(_formations(results)):
+        y = r.cost_scaled_to_year_m2_s3 if scaled_to_year else r.cost_m2_s3
+        label = labels[k] if labels else r.label
+        for j in range(y.shape[1]):
+            a.plot(r.orbits, y[:, j], color=f"C{k}", lw=0.9, label=label if j == 0 else None)
+    a.set_xlabel("orbits")
+    a.set_ylabel("cost, extrapolated to a year [m²/s³]" if scaled_to_year else "cost [m²/s³]")
+    a.legend()
+    return cast("Figure", a.figure)
+
+
+def _history_window(result: FormationResult, orbits: float | None) -> Any:
+    o = result.control_orbits
+    return o <= orbits + 1e-9 if orbits is not None else np.ones(o.shape, dtype=bool)
+
+
+def formation_controls(
+    result: FormationResult,
+    *,
+    deputy: int = 0,
+    axis: str = "y",
+    orbits: float | None = None,
+    ax: Axes | None = None,
+) -> Figure:
+    """Total and feed-forward control of one deputy along one LVLH axis (``"x"``, ``"y"`` or
+    ``"z"``) against orbits, over the recorded history or its first ``orbits`` (Vadali et al.
+    Fig. 9: ``axis="y"``, Fig. 10: ``axis="z"``, for the deputy with alpha(0) = 0 at
+    i0 = 70 deg)."""
+    if axis not in _AXES:
+        raise ValueError(f"axis: {axis!r} is not one of 'x', 'y', 'z'")
+    if not 0 <= deputy < result.control_m_s2.shape[1]:
+        raise ValueError(
+            f"deputy: {deputy} is out of range (0 to {result.control_m_s2.shape[1] - 1})"
+        )
+    a = _axes(ax)
+    k, i = _history_window(result, orbits), _AXES[axis]
+    t = result.control_orbits[k]
+    a.plot(t, result.control_m_s2[k, deputy, i], lw=0.9, label="total")
+    a.plot(t, result.feedforward_m_s2[k, deputy, i], lw=0.9, ls="--", label="feed-forward")
+    a.set_xlabel("orbits")
+    a.set_ylabel(f"u_{axis}, {_AXIS_NAMES[axis]} [m/s²]")
+    a.legend()
+    return cast("Figure", a.figure)
+
+
+def formation_control_difference(
+    result: FormationResult,
+    *,
+    deputy: int = 0,
+    orbits: float | None = None,
+    ax: Axes | None = None,
+) -> Figure:
+    """Total minus feed-forward control of one deputy, each LVLH axis, against orbits
+    (Vadali et al. Fig. 11)."""
+    if not 0 <= deputy < result.control_m_s2.shape[1]:
+        raise ValueError(
+            f"deputy: {deputy} is out of range (0 to {result.control_m_s2.shape[1] - 1})"
+        )
+    a = _axes(ax)
+    k = _history_window(result, orbits)
+    t = result.control_orbits[k]
+    for axis, i in _AXES.items():
+        a.plot(t, result.feedback_m_s2[k, deputy, i], lw=0.9, label=f"u_{axis}")
+    a.set_xlabel("orbits")
+    a.set_ylabel("total - feed-forward [m/s²]")
+    a.legend()
+    return cast("Figure", a.figure)
+
+
+def pco_yz(
+    result: FormationResult,
+    *,
+    deputies: Sequence[int] | None = None,
+    orbits: float | None = None,
+    ax: Axes | None = None,
+) -> Figure:
+    """The y-z projection (along-track, cross-track) of the deputies' true relative orbits,
+    over the run or its first ``orbits`` (Vadali et al. Figs. 1-3: a PCO is a circle of radius
+    rho); needs ``run_formation(..., states=True)``."""
+    if result.states is None:
+        raise ValueError("result: run with run_formation(..., states=True) to plot relative orbits")
+    a = _axes(ax)
+    k = result.orbits <= orbits + 1e-9 if orbits is not None else slice(None)
+    for j in deputies if deputies is not None else range(result.states.shape[1]):
+        a.plot(
+            result.states[k, j, 1],
+            result.states[k, j, 2],
+            lw=0.8,
+            label=f"alpha(0) = {result.alpha0_deg[j]:g} deg",
+        )
+    a.set_xlabel("y, along-track [m]")
+    a.set_ylabel("z, cross-track [m]")
+    a.set_aspect("equal", adjustable="datalim")
     return cast("Figure", a.figure)

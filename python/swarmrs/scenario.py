@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import json
 import os
-from typing import Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 from . import _swarmrs
 
-__all__ = ["Scenario"]
+if TYPE_CHECKING:
+    from typing_extensions import Self
+
+__all__ = ["FormationScenario", "Scenario"]
 
 
 def _drop_none(value: Any) -> Any:
@@ -26,7 +29,86 @@ def _set_dotted(table: dict[str, Any], key: str, value: Any) -> None:
     table[parts[-1]] = value
 
 
-class Scenario:
+class _NativeTables(Protocol):
+    """What the native scenario classes have in common."""
+
+    def to_toml(self) -> str: ...
+    def to_json(self) -> str: ...
+
+
+class _Tables:
+    """A validated set of TOML tables held by a native scenario; the constructors, conversions,
+    ``replace``, equality and pickling shared by :class:`Scenario` and
+    :class:`FormationScenario`. Subclasses name their native parsers."""
+
+    __slots__ = ("_native",)
+    _native: _NativeTables
+
+    @staticmethod
+    def _parse_toml(text: str) -> _NativeTables:
+        raise NotImplementedError
+
+    @staticmethod
+    def _parse_json(text: str) -> _NativeTables:
+        raise NotImplementedError
+
+    def __init__(self, **tables: Any) -> None:
+        self._native = self._parse_json(json.dumps(_drop_none(tables)))
+
+    @classmethod
+    def _wrap(cls, native: _NativeTables) -> Self:
+        s = cls.__new__(cls)
+        s._native = native
+        return s
+
+    @classmethod
+    def from_toml(cls, text: str) -> Self:
+        """Parses and validates TOML text."""
+        return cls._wrap(cls._parse_toml(text))
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> Self:
+        """Reads and validates a TOML file."""
+        with open(path, encoding="utf-8") as f:
+            return cls.from_toml(f.read())
+
+    @classmethod
+    def from_dict(cls, tables: dict[str, Any]) -> Self:
+        """From a dict of tables (``None`` values are left out)."""
+        return cls._wrap(cls._parse_json(json.dumps(_drop_none(tables))))
+
+    def to_dict(self) -> dict[str, Any]:
+        """Every table and key, defaults included (JSON-compatible)."""
+        result: dict[str, Any] = json.loads(self._native.to_json())
+        return result
+
+    def to_toml(self) -> str:
+        """Every table and key as TOML text; ``from_toml(s.to_toml()) == s``."""
+        return self._native.to_toml()
+
+    def replace(self, **dotted: Any) -> Self:
+        """A copy with keys replaced, given with dots as double underscores:
+        ``s.replace(chief__inclination_deg=30.0)``; validated like a new scenario."""
+        tables = self.to_dict()
+        for key, value in dotted.items():
+            _set_dotted(tables, key.replace("__", "."), value)
+        return type(self).from_dict(tables)
+
+    def __reduce__(self) -> Any:
+        return (type(self).from_toml, (self.to_toml(),))
+
+    def __eq__(self, other: object) -> bool:
+        return (
+            isinstance(other, _Tables)
+            and type(other) is type(self)
+            and self.to_toml() == other.to_toml()
+        )
+
+    def __hash__(self) -> int:
+        return hash(self.to_toml())
+
+
+class Scenario(_Tables):
     """A validated scenario, the same schema as the CLI's TOML files (README, "The scenario
     file"): ``[chief]``, ``[dynamics]``, ``[integrator]``, ``[output]``, ``[drag]`` and either
     ``[swarm]``/``[guidance]``/``[metrics]`` (for :func:`swarmrs.run`) or ``[[deputy]]``
@@ -41,77 +123,31 @@ class Scenario:
     Scenarios are immutable and picklable, so they can be sent to Dask, Ray or process pools.
     """
 
-    __slots__ = ("_native",)
+    __slots__ = ()
+    _native: _swarmrs.NativeScenario
 
-    def __init__(self, **tables: Any) -> None:
-        self._native = _swarmrs.NativeScenario.from_json(json.dumps(_drop_none(tables)))
+    @staticmethod
+    def _parse_toml(text: str) -> _swarmrs.NativeScenario:
+        return _swarmrs.NativeScenario.from_toml(text)
 
-    @classmethod
-    def _wrap(cls, native: _swarmrs.NativeScenario) -> Scenario:
-        s = cls.__new__(cls)
-        s._native = native
-        return s
-
-    @classmethod
-    def from_toml(cls, text: str) -> Scenario:
-        """Parses and validates TOML text."""
-        return cls._wrap(_swarmrs.NativeScenario.from_toml(text))
-
-    @classmethod
-    def load(cls, path: str | os.PathLike[str]) -> Scenario:
-        """Reads and validates a TOML file."""
-        with open(path, encoding="utf-8") as f:
-            return cls.from_toml(f.read())
-
-    @classmethod
-    def from_dict(cls, tables: dict[str, Any]) -> Scenario:
-        """From a dict of tables (``None`` values are left out)."""
-        return cls._wrap(_swarmrs.NativeScenario.from_json(json.dumps(_drop_none(tables))))
+    @staticmethod
+    def _parse_json(text: str) -> _swarmrs.NativeScenario:
+        return _swarmrs.NativeScenario.from_json(text)
 
     @staticmethod
     def _toml_of_dict(tables: dict[str, Any]) -> str:
         """TOML text of a dict of tables (no validation; used for sweep specs)."""
-        text: str = _swarmrs.toml_of_json(json.dumps(_drop_none(tables)))
-        return text
-
-    def to_dict(self) -> dict[str, Any]:
-        """Every table and key, defaults included (JSON-compatible)."""
-        result: dict[str, Any] = json.loads(self._native.to_json())
-        return result
-
-    def to_toml(self) -> str:
-        """Every table and key as TOML text; ``Scenario.from_toml(s.to_toml()) == s``."""
-        text: str = self._native.to_toml()
-        return text
-
-    def replace(self, **dotted: Any) -> Scenario:
-        """A copy with keys replaced, given with dots as double underscores or in a dict:
-        ``s.replace(chief__inclination_deg=30.0)``."""
-        tables = self.to_dict()
-        for key, value in dotted.items():
-            _set_dotted(tables, key.replace("__", "."), value)
-        return Scenario.from_dict(tables)
+        return _swarmrs.toml_of_json(json.dumps(_drop_none(tables)))
 
     @property
     def kind(self) -> str:
         """``"run"`` (a deployed swarm) or ``"propagate"`` (given ``[[deputy]]`` states)."""
-        kind: str = self._native.kind()
-        return kind
+        return self._native.kind()
 
     @property
     def period_s(self) -> float:
         """Period of the initial osculating chief orbit [s]."""
-        period: float = self._native.period_s()
-        return period
-
-    def __reduce__(self) -> Any:
-        return (Scenario.from_toml, (self.to_toml(),))
-
-    def __eq__(self, other: object) -> bool:
-        return isinstance(other, Scenario) and self.to_toml() == other.to_toml()
-
-    def __hash__(self) -> int:
-        return hash(self.to_toml())
+        return self._native.period_s()
 
     def __repr__(self) -> str:
         d = self.to_dict()
@@ -122,3 +158,49 @@ class Scenario:
             else f"{len(d.get('deputy', []))} given deputies"
         )
         return f"<Scenario {what}, {d['dynamics']['model']}, {d['output']['orbits']} orbits>"
+
+
+class FormationScenario(_Tables):
+    """A validated formation scenario after Vadali et al., the schema of
+    ``swarm-cli formation`` (docs/FORMATION.md, "Scenario file and outputs"): ``[chief]``
+    (mean elements), ``[formation]`` (the PCO: ``radius_m``, ``phases_deg``), ``[control]``
+    (the fuel-balanced LQR; leave it out for free flight), ``[integrator]`` and ``[output]``.
+
+    Built like :class:`Scenario`: :meth:`load`, :meth:`from_toml`, :meth:`from_dict`,
+    keyword arguments per table, and :meth:`replace`::
+
+        s = FormationScenario.load("examples/vadali_i49_balanced.toml")
+        s.replace(chief__inclination_deg=70.0, control__phase_rate="zero")
+
+    Invalid input raises :class:`swarmrs.ScenarioError` naming the key and the allowed range.
+    Run it with :func:`swarmrs.run_formation`.
+    """
+
+    __slots__ = ()
+    _native: _swarmrs.NativeFormationScenario
+
+    @staticmethod
+    def _parse_toml(text: str) -> _swarmrs.NativeFormationScenario:
+        return _swarmrs.NativeFormationScenario.from_toml(text)
+
+    @staticmethod
+    def _parse_json(text: str) -> _swarmrs.NativeFormationScenario:
+        return _swarmrs.NativeFormationScenario.from_json(text)
+
+    @property
+    def mode(self) -> str:
+        """``"controlled"`` (with ``[control]``) or ``"free"``."""
+        return self._native.mode()
+
+    @property
+    def period_s(self) -> float:
+        """The chief's mean period ``2 pi / n0`` [s], the unit of ``output.orbits``."""
+        return self._native.period_s()
+
+    def __repr__(self) -> str:
+        d = self.to_dict()
+        return (
+            f"<FormationScenario {len(d['formation']['phases_deg'])} deputies, "
+            f"i0 = {d['chief']['inclination_deg']} deg, {self.mode}, "
+            f"{d['output']['orbits']} orbits>"
+        )

@@ -7,6 +7,7 @@ use pyo3::prelude::*;
 
 mod arrays;
 mod errors;
+mod formation;
 mod frames;
 mod gil;
 mod guidance;
@@ -23,6 +24,8 @@ fn _swarmrs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenario::toml_of_json, m)?)?;
     m.add_function(wrap_pyfunction!(runs::run, m)?)?;
     m.add_function(wrap_pyfunction!(runs::propagate, m)?)?;
+    m.add_class::<formation::NativeFormationScenario>()?;
+    m.add_function(wrap_pyfunction!(formation::run_formation, m)?)?;
     m.add_function(wrap_pyfunction!(frames::classical_to_eci, m)?)?;
     m.add_function(wrap_pyfunction!(frames::eci_to_classical, m)?)?;
     m.add_function(wrap_pyfunction!(frames::eci_to_hybrid, m)?)?;

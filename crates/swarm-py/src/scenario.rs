@@ -2,6 +2,7 @@
 
 use crate::errors;
 use pyo3::prelude::*;
+use serde::Serialize;
 use swarm_core::scenario::{parse_scenario, parse_sweep, sweep::value_text, Scenario};
 
 /// A validated scenario (the `swarmrs.Scenario` Python class wraps one).
@@ -24,30 +25,17 @@ impl NativeScenario {
     /// Parses and validates JSON text (the form of a Python dict).
     #[staticmethod]
     fn from_json(py: Python<'_>, text: &str) -> PyResult<Self> {
-        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
-            errors::swarm_error(py, "ScenarioError", format!("not a scenario dict: {e}"))
-        })?;
-        let table: toml::Value = toml::Value::try_from(value).map_err(|e| {
-            errors::swarm_error(py, "ScenarioError", format!("not a scenario dict: {e}"))
-        })?;
-        let text = toml::to_string(&table)
-            .map_err(|e| errors::swarm_error(py, "ScenarioError", e.to_string()))?;
-        Self::from_toml(py, &text)
+        Self::from_toml(py, &toml_text_of_json(py, text, "not a scenario dict")?)
     }
 
     /// The scenario as TOML text (every key, defaults included).
     fn to_toml(&self, py: Python<'_>) -> PyResult<String> {
-        toml::to_string(&self.inner)
-            .map_err(|e| errors::swarm_error(py, "SwarmError", e.to_string()))
+        toml_text_of(py, &self.inner)
     }
 
     /// The scenario as JSON text (every key, defaults included).
     fn to_json(&self, py: Python<'_>) -> PyResult<String> {
-        let text = self.to_toml(py)?;
-        let table: toml::Value = toml::from_str(&text)
-            .map_err(|e| errors::swarm_error(py, "SwarmError", e.to_string()))?;
-        serde_json::to_string(&table)
-            .map_err(|e| errors::swarm_error(py, "SwarmError", e.to_string()))
+        json_text_of(py, &self.inner)
     }
 
     /// `"run"` for a deployed swarm (`[swarm]`), `"propagate"` for given `[[deputy]]` tables.
@@ -78,8 +66,7 @@ pub fn sweep_points(py: Python<'_>, text: &str) -> PyResult<(Vec<String>, Vec<Po
         let texts = p.values.iter().map(value_text).collect();
         let json = serde_json::to_string(&p.values)
             .map_err(|e| errors::swarm_error(py, "SwarmError", e.to_string()))?;
-        let toml_text = toml::to_string(&p.scenario)
-            .map_err(|e| errors::swarm_error(py, "SwarmError", e.to_string()))?;
+        let toml_text = toml_text_of(py, &p.scenario)?;
         points.push((texts, json, toml_text));
     }
     Ok((sweep.keys, points))
@@ -88,11 +75,28 @@ pub fn sweep_points(py: Python<'_>, text: &str) -> PyResult<(Vec<String>, Vec<Po
 /// TOML text of JSON text (a dict of tables), without validation (sweep specifications).
 #[pyfunction]
 pub fn toml_of_json(py: Python<'_>, text: &str) -> PyResult<String> {
-    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
-        errors::swarm_error(py, "ScenarioError", format!("not a dict of tables: {e}"))
-    })?;
-    let table: toml::Value = toml::Value::try_from(value).map_err(|e| {
-        errors::swarm_error(py, "ScenarioError", format!("not a dict of tables: {e}"))
-    })?;
+    toml_text_of_json(py, text, "not a dict of tables")
+}
+
+/// TOML text of JSON text (a dict of tables), without validation; a `ScenarioError` starting
+/// with `what` if it is not one.
+pub fn toml_text_of_json(py: Python<'_>, text: &str, what: &str) -> PyResult<String> {
+    let value: serde_json::Value = serde_json::from_str(text)
+        .map_err(|e| errors::swarm_error(py, "ScenarioError", format!("{what}: {e}")))?;
+    let table: toml::Value = toml::Value::try_from(value)
+        .map_err(|e| errors::swarm_error(py, "ScenarioError", format!("{what}: {e}")))?;
     toml::to_string(&table).map_err(|e| errors::swarm_error(py, "ScenarioError", e.to_string()))
+}
+
+/// A scenario (any serialisable table set) as TOML text.
+pub fn toml_text_of<T: Serialize>(py: Python<'_>, value: &T) -> PyResult<String> {
+    toml::to_string(value).map_err(|e| errors::swarm_error(py, "SwarmError", e.to_string()))
+}
+
+/// A scenario as JSON text, through its TOML form (so that the keys and values are the
+/// file's).
+pub fn json_text_of<T: Serialize>(py: Python<'_>, value: &T) -> PyResult<String> {
+    let table: toml::Value = toml::from_str(&toml_text_of(py, value)?)
+        .map_err(|e| errors::swarm_error(py, "SwarmError", e.to_string()))?;
+    serde_json::to_string(&table).map_err(|e| errors::swarm_error(py, "SwarmError", e.to_string()))
 }

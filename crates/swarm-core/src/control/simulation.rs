@@ -13,7 +13,7 @@
 //!
 //! With `control = None` the deputies fly free (Figs. 1-3).
 
-use super::filter::{AveragingFilter, FilterKind, ReferenceBias};
+use super::filter::{AveragingFilter, FilterKind, MeanHistory, MeanState, ReferenceBias};
 use super::fuel::{
     alpha_dot_formation_optimum_eq69_rad_s, alpha_dot_satellite_optimum_eq70_rad_s,
     predicted_cost_m2_s3,
@@ -22,12 +22,13 @@ use super::lqr::{design_hcw_lqr, HcwLqr, LqrWeights};
 use super::model::ChiefRates;
 use super::reference::{ForcingPhase, ReferenceMotion};
 use crate::dynamics::{DynamicsError, InertialBodies};
-use crate::formation::pco::{gravity_field, lvlh_state, pco_formation, PcoFormation};
+use crate::formation::pco::{gravity_field, pco_formation, LvlhFrame, PcoFormation};
 use crate::formation::{ElementsError, J2Model, OrbitElements, PcoDesign, PcoError, RateMatching};
 use crate::frames::CartesianState;
 use crate::integrate::{
     ErrorNorm, Integrator, IntegratorOptions, Method, OdeSystem, Outcome, Stats,
 };
+use rayon::prelude::*;
 use std::time::Instant;
 
 /// Seconds per Julian year, for the yearly extrapolation of costs [s].
@@ -117,6 +118,12 @@ pub enum SimulationError {
     /// The truth integration failed.
     #[error("integration: {0}")]
     Integration(String),
+    /// The progress callback asked to stop.
+    #[error("cancelled at t = {t_s} s")]
+    Cancelled {
+        /// Time reached [s].
+        t_s: f64,
+    },
 }
 
 /// Recorded samples at one time.
@@ -298,56 +305,87 @@ impl FormationSimulation {
     /// [`SimulationError`] for invalid settings, a design outside the theory, a failing LQR
     /// design, filter or integration.
     pub fn run(&self) -> Result<SimulationResult, SimulationError> {
+        self.run_with_progress(&mut |_| true)
+    }
+
+    /// Runs the simulation, calling `progress(fraction done)` at every recorded sample; the run
+    /// stops with [`SimulationError::Cancelled`] when it returns false.
+    ///
+    /// The deputies are filtered and controlled in parallel on the current rayon pool (the
+    /// global one, or the pool of an enclosing `ThreadPool::install`); each deputy's numbers
+    /// depend only on its own state and the chief's, so the result is the same on any number
+    /// of threads. The truth model is integrated as one system (serial).
+    ///
+    /// # Errors
+    /// As [`FormationSimulation::run`], or [`SimulationError::Cancelled`].
+    pub fn run_with_progress(
+        &self,
+        progress: &mut (dyn FnMut(f64) -> bool + Send),
+    ) -> Result<SimulationResult, SimulationError> {
         self.validate()?;
+        // The loop runs on a worker of the pool, so that its parallel sections start without
+        // crossing into the pool from outside at every control update.
+        rayon::scope(|_| self.run_loop(progress))
+    }
+
+    fn references(
+        &self,
+        c: &ControlSettings,
+        formation: &PcoFormation,
+        rates: &ChiefRates,
+    ) -> Vec<ReferenceMotion> {
+        self.designs
+            .iter()
+            .zip(&formation.differences)
+            .map(|(d, diff)| {
+                let (off, per_cos) =
+                    c.reference_bias
+                        .offset_parts_m(&self.chief_mean, d, diff.da_m, &self.model);
+                ReferenceMotion {
+                    rho_m: d.rho_m,
+                    alpha0_rad: d.alpha0_rad,
+                    alpha_dot_rad_s: match c.phase_rate {
+                        PhaseRate::Zero => 0.0,
+                        PhaseRate::FormationOptimum => {
+                            alpha_dot_formation_optimum_eq69_rad_s(rates)
+                        }
+                        PhaseRate::SatelliteOptimum => {
+                            alpha_dot_satellite_optimum_eq70_rad_s(rates, d.alpha0_rad)
+                        }
+                        PhaseRate::Fixed(v) => v,
+                    },
+                    radial_offset_m: off,
+                    radial_offset_per_cos_m: per_cos,
+                    radial_thrust: c.radial_thrust,
+                    forcing_phase: c.forcing_phase,
+                }
+            })
+            .collect()
+    }
+
+    fn run_loop(
+        &self,
+        progress: &mut (dyn FnMut(f64) -> bool + Send),
+    ) -> Result<SimulationResult, SimulationError> {
         let model = self.model;
         let formation = pco_formation(&self.chief_mean, &self.designs, &model, self.rate_matching)?;
         let n = self.designs.len();
         let rates = ChiefRates::from_mean(&self.chief_mean, &model);
 
-        let (lqr, references, mut filter) = match &self.control {
-            Some(c) => {
-                let lqr = design_hcw_lqr(rates.n0_rad_s, c.radial_thrust, &c.weights)?;
-                let refs: Vec<ReferenceMotion> = self
-                    .designs
-                    .iter()
-                    .zip(&formation.differences)
-                    .map(|(d, diff)| {
-                        let (off, per_cos) =
-                            c.reference_bias
-                                .offset_parts_m(&self.chief_mean, d, diff.da_m, &model);
-                        ReferenceMotion {
-                            rho_m: d.rho_m,
-                            alpha0_rad: d.alpha0_rad,
-                            alpha_dot_rad_s: match c.phase_rate {
-                                PhaseRate::Zero => 0.0,
-                                PhaseRate::FormationOptimum => {
-                                    alpha_dot_formation_optimum_eq69_rad_s(&rates)
-                                }
-                                PhaseRate::SatelliteOptimum => {
-                                    alpha_dot_satellite_optimum_eq70_rad_s(&rates, d.alpha0_rad)
-                                }
-                                PhaseRate::Fixed(v) => v,
-                            },
-                            radial_offset_m: off,
-                            radial_offset_per_cos_m: per_cos,
-                            radial_thrust: c.radial_thrust,
-                            forcing_phase: c.forcing_phase,
-                        }
-                    })
-                    .collect();
-                (
-                    Some(lqr),
-                    refs,
-                    Some(AveragingFilter::new(c.filter, model, n)),
-                )
-            }
-            None => (None, Vec::new(), None),
+        let mut controller = match &self.control {
+            Some(c) => Some(Controller {
+                lqr: design_hcw_lqr(rates.n0_rad_s, c.radial_thrust, &c.weights)?,
+                references: self.references(c, &formation, &rates),
+                filter: AveragingFilter::new(c.filter, model),
+                feedforward: c.feedforward,
+            }),
+            None => None,
         };
 
-        let mut y0 = Vec::with_capacity(6 * (n + 1));
-        y0.extend_from_slice(&formation.chief.eci.to_array());
+        let mut y = Vec::with_capacity(6 * (n + 1));
+        y.extend_from_slice(&formation.chief.eci.to_array());
         for d in &formation.deputies {
-            y0.extend_from_slice(&d.eci.to_array());
+            y.extend_from_slice(&d.eci.to_array());
         }
         let system = ControlledBodies {
             bodies: InertialBodies {
@@ -362,7 +400,7 @@ impl FormationSimulation {
         let mut integ = Integrator::new(system, Method::Dop853, opts)
             .map_err(|e| SimulationError::Config(e.to_string()))?;
         let fail = |o: Outcome<DynamicsError>| SimulationError::Integration(o.to_string());
-        integ.reset(0.0, &y0).map_err(fail)?;
+        integ.reset(0.0, &y).map_err(fail)?;
 
         let steps = (self.duration_s / self.control_step_s - 1e-9)
             .ceil()
@@ -371,73 +409,89 @@ impl FormationSimulation {
             .control
             .map(|c| ((c.bias_refresh_s / self.control_step_s).round() as usize).max(1))
             .unwrap_or(1);
-        let mut cost = vec![0.0; n];
-        let mut err_sq = vec![0.0; n];
-        let mut err_max = vec![0.0f64; n];
+        let mut deputies = vec![DeputyLoop::default(); n];
+        let mut chief_history = MeanHistory::default();
         let mut samples = Vec::with_capacity(steps / self.sample_every + 2);
-        let mut history = Vec::new();
-        let mut controls = vec![[0.0; 3]; n];
+        let history_steps =
+            ((self.history_s / self.control_step_s).floor() as usize + 1).min(steps);
+        let mut history = Vec::with_capacity(if controller.is_some() {
+            history_steps * n
+        } else {
+            0
+        });
         let start = Instant::now();
         for k in 0..=steps {
             let t = integ.t();
-            let y = integ.y().to_vec();
-            let chief = CartesianState::from_slice(&y[..6]);
-            let deputies: Vec<CartesianState> = (0..n)
-                .map(|j| CartesianState::from_slice(&y[6 * (j + 1)..6 * (j + 2)]))
-                .collect();
-            let mut filtered = Vec::new();
-            let mut refs_now = Vec::new();
-            if let (Some(f), Some(l), Some(c)) = (filter.as_mut(), lqr.as_ref(), &self.control) {
-                let est = f
-                    .estimate(&chief, &deputies, k % refresh_every == 0)
-                    .map_err(|error| SimulationError::Filter { t_s: t, error })?;
-                for j in 0..n {
-                    let xr = references[j].state(&rates, t);
-                    let uff = if c.feedforward {
-                        references[j].feedforward(&rates, t)
-                    } else {
-                        [0.0; 3]
-                    };
-                    let mut e = [0.0; 6];
-                    for i in 0..6 {
-                        e[i] = est.relative[j][i] - xr[i];
-                    }
-                    let pos = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
-                    err_sq[j] += pos * pos;
-                    err_max[j] = err_max[j].max(pos);
-                    let fb = l.feedback(&e);
-                    controls[j] = [uff[0] + fb[0], uff[1] + fb[1], uff[2] + fb[2]];
-                    if t <= self.history_s && k < steps {
-                        history.push(ControlRecord {
-                            t_s: t,
-                            deputy: j,
-                            total_m_s2: controls[j],
-                            feedforward_m_s2: uff,
-                        });
-                    }
-                    refs_now.push(xr);
-                }
-                filtered = est.relative;
+            y.copy_from_slice(integ.y());
+            let record = k % self.sample_every == 0 || k == steps;
+            if record && !progress(t / self.duration_s) {
+                return Err(SimulationError::Cancelled { t_s: t });
             }
-            if k % self.sample_every == 0 || k == steps {
-                let relative = deputies
-                    .iter()
-                    .map(|d| lvlh_state(&chief, d, &model))
-                    .collect::<Result<Vec<_>, _>>()
+            let chief = CartesianState::from_slice(&y[..6]);
+            if let Some(ctl) = controller.as_mut() {
+                let refresh = k % refresh_every == 0;
+                let states = &y[6..];
+                let filter_error = |error| SimulationError::Filter { t_s: t, error };
+                // 1. Every spacecraft's mean state, the deputies' references and feed-forwards:
+                //    independent of each other, in parallel.
+                let chief_mean = {
+                    let ctl: &Controller = ctl;
+                    rayon::join(
+                        || ctl.filter.mean_state(&chief, t, &mut chief_history),
+                        || {
+                            deputies.par_iter_mut().enumerate().for_each(|(j, d)| {
+                                d.prepare(ctl, j, &rates, &deputy_state(states, j), t);
+                            });
+                        },
+                    )
+                    .0
+                    .map_err(filter_error)?
+                };
+                if let Some(error) = deputies.iter().find_map(|d| d.failure) {
+                    return Err(filter_error(error));
+                }
+                // 2. The chief's frames (and quadrature nodes on refresh).
+                ctl.filter
+                    .update_chief(&chief, chief_mean, refresh)
+                    .map_err(filter_error)?;
+                let ctl: &Controller = ctl;
+                // 3. On refresh, the deputies' short-periodic averages, in parallel.
+                if refresh {
+                    deputies.par_iter_mut().for_each(|d| d.refresh(ctl));
+                    if let Some(error) = deputies.iter().find_map(|d| d.failure) {
+                        return Err(filter_error(error));
+                    }
+                }
+                // 4. The filtered states and the controls (a few dozen flops each).
+                for (j, d) in deputies.iter_mut().enumerate() {
+                    d.control(ctl, &deputy_state(states, j))
+                        .map_err(filter_error)?;
+                }
+                if t <= self.history_s && k < steps {
+                    history.extend(deputies.iter().enumerate().map(|(j, d)| ControlRecord {
+                        t_s: t,
+                        deputy: j,
+                        total_m_s2: d.control,
+                        feedforward_m_s2: d.feedforward,
+                    }));
+                }
+            }
+            if record {
+                let frame = LvlhFrame::j2(&chief, &model)
                     .map_err(|e| SimulationError::Integration(e.to_string()))?;
+                let relative: Vec<[f64; 6]> = (0..n)
+                    .map(|j| frame.relative(&deputy_state(&y[6..], j)))
+                    .collect();
+                let controlled = controller.is_some();
                 samples.push(Sample {
                     t_s: t,
-                    cost_m2_s3: cost.clone(),
-                    filtered: if filtered.is_empty() {
+                    cost_m2_s3: deputies.iter().map(|d| d.cost_m2_s3).collect(),
+                    filtered: if controlled {
+                        deputies.iter().map(|d| d.filtered).collect()
+                    } else {
                         relative.clone()
-                    } else {
-                        filtered.clone()
                     },
-                    reference: if refs_now.is_empty() {
-                        vec![[0.0; 6]; n]
-                    } else {
-                        refs_now.clone()
-                    },
+                    reference: deputies.iter().map(|d| d.reference).collect(),
                     relative,
                 });
             }
@@ -450,11 +504,14 @@ impl FormationSimulation {
                 (k + 1) as f64 * self.control_step_s
             };
             let dt = t_next - t;
-            for j in 0..n {
-                let u = controls[j];
-                cost[j] += (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]) * dt;
+            for (d, u) in deputies
+                .iter_mut()
+                .zip(integ.system_mut().controls.iter_mut())
+            {
+                let c = d.control;
+                d.cost_m2_s3 += (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]) * dt;
+                *u = c;
             }
-            integ.system_mut().controls.copy_from_slice(&controls);
             integ.reset_state(&y).map_err(fail)?;
             let mut next = 0;
             let outcome = integ.advance(t_next, t_next, &[], &mut next, &[], &mut |_, _, _| {});
@@ -465,8 +522,11 @@ impl FormationSimulation {
         let wall_time_s = start.elapsed().as_secs_f64();
         let scale = YEAR_S / self.duration_s;
         let count = (steps + 1) as f64;
-        let deputies = (0..n)
-            .map(|j| {
+        let references = controller.as_ref().map_or(&[][..], |c| &c.references[..]);
+        let summaries = deputies
+            .iter()
+            .enumerate()
+            .map(|(j, d)| {
                 let (alpha_dot, predicted) = match references.get(j) {
                     Some(r) => (
                         r.alpha_dot_rad_s,
@@ -483,25 +543,120 @@ impl FormationSimulation {
                 DeputySummary {
                     alpha0_rad: self.designs[j].alpha0_rad,
                     alpha_dot_rad_s: alpha_dot,
-                    cost_m2_s3: cost[j],
-                    cost_per_year_m2_s3: cost[j] * scale,
+                    cost_m2_s3: d.cost_m2_s3,
+                    cost_per_year_m2_s3: d.cost_m2_s3 * scale,
                     predicted_per_year_m2_s3: predicted * scale,
-                    rms_tracking_m: (err_sq[j] / count).sqrt(),
-                    max_tracking_m: err_max[j],
+                    rms_tracking_m: (d.err_sq_m2 / count).sqrt(),
+                    max_tracking_m: d.err_max_m,
                 }
             })
             .collect();
         Ok(SimulationResult {
             formation,
             rates,
-            lqr,
+            lqr: controller.map(|c| c.lqr),
             samples,
             history,
-            deputies,
+            deputies: summaries,
             duration_s: self.duration_s,
             stats: integ.stats(),
             wall_time_s,
         })
+    }
+}
+
+/// The controller's fixed parts, shared read-only by the deputies' updates.
+struct Controller {
+    lqr: HcwLqr,
+    references: Vec<ReferenceMotion>,
+    filter: AveragingFilter,
+    feedforward: bool,
+}
+
+/// Deputy `j`'s ECI state in the deputies' part of the truth state vector.
+fn deputy_state(states: &[f64], j: usize) -> CartesianState {
+    CartesianState::from_slice(&states[6 * j..6 * j + 6])
+}
+
+/// One deputy's part of the loop: its filter state, the control it holds until the next
+/// update, and its running totals.
+#[derive(Clone, Copy, Debug, Default)]
+struct DeputyLoop {
+    /// Mean state of the current update (averaged filter).
+    mean: Option<MeanState>,
+    /// Its previous mean states, the start of the next inversion.
+    history: MeanHistory,
+    /// The short-periodic average of the filter (Eq. 62), refreshed periodically.
+    average: [f64; 6],
+    /// Filtered relative state [m, m/s].
+    filtered: [f64; 6],
+    /// Reference state [m, m/s].
+    reference: [f64; 6],
+    /// Total control held until the next update [m/s^2].
+    control: [f64; 3],
+    /// Its feed-forward part [m/s^2].
+    feedforward: [f64; 3],
+    /// Cumulative cost `int |u|^2 dt` [m^2/s^3].
+    cost_m2_s3: f64,
+    /// Sum of the squared filtered position errors [m^2].
+    err_sq_m2: f64,
+    /// Largest filtered position error [m].
+    err_max_m: f64,
+    /// A failure of a parallel step (reported by the loop).
+    failure: Option<ElementsError>,
+}
+
+impl DeputyLoop {
+    /// Step 1 for deputy `j` at `t_s`: its mean state, reference (Eqs. 51-52 or 50-52) and
+    /// feed-forward (Eqs. 55, 60 or 53-55); nothing here depends on the chief's state.
+    fn prepare(
+        &mut self,
+        ctl: &Controller,
+        j: usize,
+        rates: &ChiefRates,
+        state: &CartesianState,
+        t_s: f64,
+    ) {
+        match ctl.filter.mean_state(state, t_s, &mut self.history) {
+            Ok(m) => self.mean = m,
+            Err(e) => self.failure = Some(e),
+        }
+        let r = &ctl.references[j];
+        self.reference = r.state(rates, t_s);
+        self.feedforward = if ctl.feedforward {
+            r.feedforward(rates, t_s)
+        } else {
+            [0.0; 3]
+        };
+    }
+
+    /// Step 3: the short-periodic average at the current mean state.
+    fn refresh(&mut self, ctl: &Controller) {
+        match ctl.filter.deputy_average(self.mean.as_ref()) {
+            Ok(a) => self.average = a,
+            Err(e) => self.failure = Some(e),
+        }
+    }
+
+    /// Step 4: the filtered state, its error from the reference and the control
+    /// `u = u_c - K e` (Eq. 72).
+    fn control(&mut self, ctl: &Controller, state: &CartesianState) -> Result<(), ElementsError> {
+        let est = ctl
+            .filter
+            .deputy_relative(state, self.mean.as_ref(), &self.average)?;
+        let xr = self.reference;
+        let mut e = [0.0; 6];
+        for i in 0..6 {
+            e[i] = est[i] - xr[i];
+        }
+        let pos = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
+        self.err_sq_m2 += pos * pos;
+        self.err_max_m = self.err_max_m.max(pos);
+        let fb = ctl.lqr.feedback(&e);
+        let uff = self.feedforward;
+        self.control = [uff[0] + fb[0], uff[1] + fb[1], uff[2] + fb[2]];
+        self.filtered = est;
+        Ok(())
     }
 }
 

@@ -17,17 +17,13 @@
 
 use super::brouwer::{mean_to_osculating, J2Model};
 use super::elements::{ElementsError, OrbitElements};
-use super::pco::lvlh_state;
-use crate::frames::{eci_to_hybrid, eci_to_lvlh, lvlh_to_eci_rotation, CartesianState};
-use nalgebra::Vector3;
+use super::pco::LvlhFrame;
+use crate::frames::CartesianState;
 
 /// The LVLH state of `deputy` relative to `chief` (ECI) in the chief's Keplerian frame
 /// (angular velocity `h / r^2` about z).
 pub fn keplerian_lvlh_state(chief: &CartesianState, deputy: &CartesianState) -> [f64; 6] {
-    let x = eci_to_hybrid(chief);
-    let c = lvlh_to_eci_rotation(x[3], x[4], x[5]);
-    let omega = Vector3::new(0.0, 0.0, x[2] / (x[0] * x[0]));
-    eci_to_lvlh(chief, &c, &omega, deputy)
+    LvlhFrame::keplerian(chief).relative(deputy)
 }
 
 /// The relative state from mean elements taken as Keplerian elements [m, m/s].
@@ -52,7 +48,9 @@ pub fn osculating_relative_state(
     let mu = model.mu_m3_s2;
     let c = mean_to_osculating(chief_mean, model)?.to_eci(mu);
     let d = mean_to_osculating(deputy_mean, model)?.to_eci(mu);
-    lvlh_state(&c, &d, model).map_err(|_| ElementsError::DegenerateState)
+    Ok(LvlhFrame::j2(&c, model)
+        .map_err(|_| ElementsError::DegenerateState)?
+        .relative(&d))
 }
 
 /// Default number of quadrature nodes of [`short_period_average`]: the integrand holds
@@ -62,7 +60,8 @@ pub const AVERAGE_NODES: usize = 24;
 
 /// The average over one orbit of the short-periodic part of the relative state,
 /// `1/(2 pi) int (f(osc) - f(mean)) dM` (Eq. 62), by the trapezoidal rule on `nodes` equally
-/// spaced mean anomalies (chief and deputy advanced together) [m, m/s].
+/// spaced mean anomalies (chief and deputy advanced together) [m, m/s]. For several deputies
+/// of one chief, build [`ChiefAverageNodes`] once instead.
 ///
 /// # Errors
 /// Elements outside the domain of the mean-to-osculating map.
@@ -72,25 +71,103 @@ pub fn short_period_average(
     model: &J2Model,
     nodes: usize,
 ) -> Result<[f64; 6], ElementsError> {
-    let nodes = nodes.max(1);
-    let mut sum = [0.0; 6];
-    for k in 0..nodes {
-        let dm = std::f64::consts::TAU * k as f64 / nodes as f64;
-        let c = OrbitElements {
-            mean_anomaly_rad: chief_mean.mean_anomaly_rad + dm,
-            ..*chief_mean
-        };
-        let d = OrbitElements {
-            mean_anomaly_rad: deputy_mean.mean_anomaly_rad + dm,
-            ..*deputy_mean
-        };
-        let osc = osculating_relative_state(&c, &d, model)?;
-        let mean = mean_relative_state(&c, &d, model);
-        for j in 0..6 {
-            sum[j] += osc[j] - mean[j];
-        }
+    ChiefAverageNodes::new(chief_mean, model, nodes)?.deputy_average(deputy_mean, model)
+}
+
+/// The chief's half of [`short_period_average`]: at each quadrature node `M0 + 2 pi k / nodes`,
+/// the LVLH frame of the chief's osculating state (J2 frame) and of its mean elements taken as
+/// Keplerian elements. Computed once per refresh and shared by every deputy.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ChiefAverageNodes {
+    /// Mean-anomaly offsets of the nodes [rad].
+    offsets_rad: Vec<f64>,
+    /// The chief's osculating J2 frame at each node.
+    osculating: Vec<LvlhFrame>,
+    /// The chief's mean Keplerian frame at each node.
+    mean: Vec<LvlhFrame>,
+}
+
+impl ChiefAverageNodes {
+    /// The nodes of a chief with mean elements `chief_mean` (at least one node).
+    ///
+    /// # Errors
+    /// Elements outside the domain of the mean-to-osculating map.
+    pub fn new(
+        chief_mean: &OrbitElements,
+        model: &J2Model,
+        nodes: usize,
+    ) -> Result<Self, ElementsError> {
+        let mut s = ChiefAverageNodes::default();
+        s.refresh(chief_mean, model, nodes)?;
+        Ok(s)
     }
-    Ok(sum.map(|s| s / nodes as f64))
+
+    /// Whether the nodes have been computed.
+    pub fn is_empty(&self) -> bool {
+        self.offsets_rad.is_empty()
+    }
+
+    /// Recomputes the nodes for new mean elements, reusing the storage.
+    ///
+    /// # Errors
+    /// Elements outside the domain of the mean-to-osculating map.
+    pub fn refresh(
+        &mut self,
+        chief_mean: &OrbitElements,
+        model: &J2Model,
+        nodes: usize,
+    ) -> Result<(), ElementsError> {
+        let nodes = nodes.max(1);
+        let mu = model.mu_m3_s2;
+        self.offsets_rad.clear();
+        self.osculating.clear();
+        self.mean.clear();
+        for k in 0..nodes {
+            let dm = std::f64::consts::TAU * k as f64 / nodes as f64;
+            let c = OrbitElements {
+                mean_anomaly_rad: chief_mean.mean_anomaly_rad + dm,
+                ..*chief_mean
+            };
+            let osc = mean_to_osculating(&c, model)?.to_eci(mu);
+            self.osculating
+                .push(LvlhFrame::j2(&osc, model).map_err(|_| ElementsError::DegenerateState)?);
+            self.mean.push(LvlhFrame::keplerian(&c.to_eci(mu)));
+            self.offsets_rad.push(dm);
+        }
+        Ok(())
+    }
+
+    /// The orbit average of the short-periodic part of a deputy's relative state (Eq. 62),
+    /// the deputy's mean anomaly advancing with the chief's [m, m/s].
+    ///
+    /// # Errors
+    /// Elements outside the domain of the mean-to-osculating map.
+    pub fn deputy_average(
+        &self,
+        deputy_mean: &OrbitElements,
+        model: &J2Model,
+    ) -> Result<[f64; 6], ElementsError> {
+        let mu = model.mu_m3_s2;
+        let mut sum = [0.0; 6];
+        for ((dm, osc_frame), mean_frame) in self
+            .offsets_rad
+            .iter()
+            .zip(&self.osculating)
+            .zip(&self.mean)
+        {
+            let d = OrbitElements {
+                mean_anomaly_rad: deputy_mean.mean_anomaly_rad + dm,
+                ..*deputy_mean
+            };
+            let osc = osc_frame.relative(&mean_to_osculating(&d, model)?.to_eci(mu));
+            let mean = mean_frame.relative(&d.to_eci(mu));
+            for j in 0..6 {
+                sum[j] += osc[j] - mean[j];
+            }
+        }
+        let n = self.offsets_rad.len().max(1) as f64;
+        Ok(sum.map(|s| s / n))
+    }
 }
 
 /// The radial bias of the averaged relative motion of circular orbits (Eq. 63) [m]:

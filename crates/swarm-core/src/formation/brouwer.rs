@@ -18,7 +18,7 @@
 //! Alfriend's near-circular nonsingular form (Vadali et al. ref. [39]) to O(J2^2) for
 //! e <= 0.05; the end-to-end test in `tests/formation.rs` checks them against the truth model.
 
-use super::elements::{wrap_pi, ElementsError, OrbitElements};
+use super::elements::{wrap_pi, ElementsError, OrbitElements, TrueAnomaly};
 use crate::constants::{J2_EARTH, MU_EARTH_M3_S2, R_EARTH_M};
 
 /// The gravity model of the J2 theory: mu [m^3/s^2], equatorial radius [m] and J2 [-].
@@ -79,31 +79,33 @@ pub fn check_brouwer_domain(el: &OrbitElements) -> Result<(), ElementsError> {
 /// Schaub and Junkins' App. F map with `gamma_2 = sign J2/2 (R_e/a)^2`: `sign = +1` maps mean
 /// to osculating, `sign = -1` (applied to osculating elements) is the first-order inverse.
 fn brouwer_map(el: &OrbitElements, model: &J2Model, sign: f64) -> OrbitElements {
+    brouwer_terms(el, model, sign).classical(el)
+}
+
+/// The terms of [`brouwer_map`] in Lyddane's form.
+fn brouwer_terms(el: &OrbitElements, model: &J2Model, sign: f64) -> Lyddane {
     let (a, e, inc) = (el.a_m, el.e, el.inc_rad);
     let (raan, w, m) = (el.raan_rad, el.argp_rad, el.mean_anomaly_rad);
     let g2 = sign * 0.5 * model.j2 * (model.radius_m / a).powi(2);
     let eta2 = 1.0 - e * e;
     let eta = eta2.sqrt();
     let g2p = g2 / (eta2 * eta2);
-    let f = super::elements::true_anomaly_from_mean_rad(m, e);
-    let cf = f.cos();
+    let anomaly = TrueAnomaly::of_mean(m, e);
+    let (f, sf, cf) = (anomaly.f_rad, anomaly.sin_f, anomaly.cos_f);
     let ar = (1.0 + e * cf) / eta2; // a / r
-    let c = inc.cos();
+    let (sh, ch) = (0.5 * inc).sin_cos();
+    let (si, c) = (2.0 * sh * ch, (ch - sh) * (ch + sh));
     let c2 = c * c;
     let s2 = 1.0 - c2;
     let t = 1.0 / (1.0 - 5.0 * c2);
     let eta6 = eta2 * eta2 * eta2;
-    let (s2w, c2w) = (2.0 * w).sin_cos();
-    let (c2wf, c2w2f, c2w3f) = (
-        (2.0 * w + f).cos(),
-        (2.0 * w + 2.0 * f).cos(),
-        (2.0 * w + 3.0 * f).cos(),
-    );
-    let (s2wf, s2w2f, s2w3f) = (
-        (2.0 * w + f).sin(),
-        (2.0 * w + 2.0 * f).sin(),
-        (2.0 * w + 3.0 * f).sin(),
-    );
+    // 2w, 2w + f, 2w + 2f and 2w + 3f by the angle-addition formulas (one sin_cos of w).
+    let (sw, cw) = w.sin_cos();
+    let (s2w, c2w) = (2.0 * sw * cw, (cw - sw) * (cw + sw));
+    let add_f = |(s, c): (f64, f64)| (s * cf + c * sf, c * cf - s * sf);
+    let (s2wf, c2wf) = add_f((s2w, c2w));
+    let (s2w2f, c2w2f) = add_f((s2wf, c2wf));
+    let (s2w3f, c2w3f) = add_f((s2w2f, c2w2f));
 
     // Semi-major axis.
     let ar3 = ar * ar * ar;
@@ -123,11 +125,11 @@ fn brouwer_map(el: &OrbitElements, model: &J2Model, sign: f64) -> OrbitElements 
                 - g2p * s2 * (3.0 * c2wf + c2w3f));
 
     // Inclination.
-    let di = -e * de1 / (eta2 * inc.tan())
-        + 0.5 * g2p * c * s2.sqrt() * (3.0 * c2w2f + 3.0 * e * c2wf + e * c2w3f);
+    let di = -e * de1 * c / (eta2 * si)
+        + 0.5 * g2p * c * si.abs() * (3.0 * c2w2f + 3.0 * e * c2wf + e * c2w3f);
 
     // M + omega + Omega, e dM and dOmega.
-    let fm = f - m + e * f.sin();
+    let fm = f - m + e * sf;
     let sp = 3.0 * s2w2f + 3.0 * e * s2wf + e * s2w3f;
     let node_lp = 11.0 + 80.0 * c2 * t + 200.0 * c2 * c2 * t * t;
     let d_raan = -g2p / 8.0 * e * e * c * node_lp * s2w - 0.5 * g2p * c * (6.0 * fm - sp);
@@ -146,32 +148,73 @@ fn brouwer_map(el: &OrbitElements, model: &J2Model, sign: f64) -> OrbitElements 
             * g2p
             * eta2
             * eta
-            * (2.0 * (3.0 * c2 - 1.0) * (ar2e2 + ar + 1.0) * f.sin()
+            * (2.0 * (3.0 * c2 - 1.0) * (ar2e2 + ar + 1.0) * sf
                 + 3.0 * s2 * ((-ar2e2 - ar + 1.0) * s2wf + (ar2e2 + ar + 1.0 / 3.0) * s2w3f));
 
     // Lyddane's recombination.
-    let (sm, cm) = m.sin_cos();
-    let d1 = (e + de) * sm + e_dm * cm;
-    let d2 = (e + de) * cm - e_dm * sm;
-    let m_osc = d1.atan2(d2);
-    let e_osc = d1.hypot(d2);
-    let (sh, ch) = (0.5 * inc).sin_cos();
+    let (sm, cm) = (anomaly.sin_m, anomaly.cos_m);
     let (so, co) = raan.sin_cos();
-    let d3 = (sh + 0.5 * ch * di) * so + sh * d_raan * co;
-    let d4 = (sh + 0.5 * ch * di) * co - sh * d_raan * so;
-    let raan_osc = d3.atan2(d4);
-    let inc_osc = 2.0 * d3.hypot(d4).min(1.0).asin();
-    // Keep the angles on the branches of the inputs (continuous along a trajectory).
-    let m_osc = m + wrap_pi(m_osc - m);
-    let raan_osc = raan + wrap_pi(raan_osc - raan);
-    let argp_osc = total - m_osc - raan_osc;
-    OrbitElements {
+    Lyddane {
         a_m: a_osc,
-        e: e_osc,
-        inc_rad: inc_osc,
-        raan_rad: raan_osc,
-        argp_rad: argp_osc,
-        mean_anomaly_rad: m_osc,
+        e_sin_m: (e + de) * sm + e_dm * cm,
+        e_cos_m: (e + de) * cm - e_dm * sm,
+        node_sin: (sh + 0.5 * ch * di) * so + sh * d_raan * co,
+        node_cos: (sh + 0.5 * ch * di) * co - sh * d_raan * so,
+        total_rad: total,
+    }
+}
+
+/// The image of Schaub and Junkins' map before angles are taken (Lyddane's form):
+/// `e' (sin M', cos M')`, `sin(i'/2) (sin Omega', cos Omega')` and `M' + omega' + Omega'`.
+struct Lyddane {
+    a_m: f64,
+    e_sin_m: f64,
+    e_cos_m: f64,
+    node_sin: f64,
+    node_cos: f64,
+    total_rad: f64,
+}
+
+impl Lyddane {
+    /// The inclination and the node, on the branch of `raan_rad`.
+    fn inclination_and_node(&self, raan_rad: f64) -> (f64, f64) {
+        let inc = 2.0 * self.node_sin.hypot(self.node_cos).min(1.0).asin();
+        let raan = raan_rad + wrap_pi(self.node_sin.atan2(self.node_cos) - raan_rad);
+        (inc, raan)
+    }
+
+    /// Classical elements, the angles on the branches of `input`'s (continuous along a
+    /// trajectory).
+    fn classical(&self, input: &OrbitElements) -> OrbitElements {
+        let m = input.mean_anomaly_rad;
+        let m_osc = m + wrap_pi(self.e_sin_m.atan2(self.e_cos_m) - m);
+        let (inc, raan) = self.inclination_and_node(input.raan_rad);
+        OrbitElements {
+            a_m: self.a_m,
+            e: self.e_sin_m.hypot(self.e_cos_m),
+            inc_rad: inc,
+            raan_rad: raan,
+            argp_rad: self.total_rad - m_osc - raan,
+            mean_anomaly_rad: m_osc,
+        }
+    }
+
+    /// The nonsingular set `[a, i, Omega, e cos omega, e sin omega, lambda]` of
+    /// [`OrbitElements::to_nonsingular`], without the mean anomaly's angle:
+    /// `e cos omega = e cos M cos lambda + e sin M sin lambda`, and so on, with
+    /// `lambda = M + omega = total - Omega`.
+    fn nonsingular(&self, input: &OrbitElements) -> [f64; 6] {
+        let (inc, raan) = self.inclination_and_node(input.raan_rad);
+        let lam = self.total_rad - raan;
+        let (sl, cl) = lam.sin_cos();
+        [
+            self.a_m,
+            inc,
+            raan,
+            self.e_cos_m * cl + self.e_sin_m * sl,
+            self.e_cos_m * sl - self.e_sin_m * cl,
+            lam,
+        ]
     }
 }
 
@@ -188,6 +231,34 @@ pub fn mean_to_osculating(
     let osc = brouwer_map(mean, model, 1.0);
     osc.validate()?;
     Ok(osc)
+}
+
+/// [`mean_to_osculating`] as the nonsingular set of [`OrbitElements::to_nonsingular`]
+/// (one arctangent fewer).
+///
+/// # Errors
+/// As [`mean_to_osculating`].
+fn mean_to_osculating_nonsingular(
+    mean: &OrbitElements,
+    model: &J2Model,
+) -> Result<[f64; 6], ElementsError> {
+    check_brouwer_domain(mean)?;
+    let x = brouwer_terms(mean, model, 1.0).nonsingular(mean);
+    if let Some(v) = x.iter().find(|v| !v.is_finite()) {
+        return Err(ElementsError::NonFinite {
+            name: "osculating",
+            value: *v,
+        });
+    }
+    let e2 = x[3] * x[3] + x[4] * x[4];
+    if !(x[0] > 0.0 && e2 < 1.0) {
+        return Err(if x[0] > 0.0 {
+            ElementsError::Eccentricity { e: e2.sqrt() }
+        } else {
+            ElementsError::SemiMajorAxis { a_m: x[0] }
+        });
+    }
+    Ok(x)
 }
 
 /// Osculating to mean elements by Schaub and Junkins' first-order inverse (the map with
@@ -214,7 +285,10 @@ pub const MEAN_TOLERANCE: f64 = 1e-14;
 pub const MEAN_MAX_ITERATIONS: usize = 12;
 
 /// Osculating to mean elements: the mean elements whose [`mean_to_osculating`] image is `osc`,
-/// found by fixed-point iteration on the nonsingular set from the first-order inverse.
+/// found by fixed-point iteration on the nonsingular set from the first-order inverse. Each
+/// iteration gains a factor of about `J2 (R_e/a)^2 ~ 1e-3`; it stops when the last correction,
+/// or the next one estimated from the contraction (`c_k^2 / c_(k-1)`), is below the tolerance
+/// (3-4 forward maps for the paper's orbits).
 ///
 /// # Errors
 /// As [`mean_to_osculating`], or [`ElementsError::NotConverged`].
@@ -235,12 +309,31 @@ pub fn osculating_to_mean_with(
     tolerance: f64,
     max_iterations: usize,
 ) -> Result<OrbitElements, ElementsError> {
+    let guess = osculating_to_mean_first_order(osc, model)?;
+    osculating_to_mean_from(osc, &guess, model, tolerance, max_iterations)
+}
+
+/// [`osculating_to_mean_with`] iterating from `guess` instead of the first-order inverse: for
+/// a trajectory sampled densely, mean elements extrapolated from the previous samples are
+/// closer to the answer than the first-order inverse (O(J2^2)), which saves iterations. The
+/// result is the same fixed point, to the tolerance.
+///
+/// # Errors
+/// As [`osculating_to_mean`] (also for a guess outside the Brouwer-Lyddane domain).
+pub fn osculating_to_mean_from(
+    osc: &OrbitElements,
+    guess: &OrbitElements,
+    model: &J2Model,
+    tolerance: f64,
+    max_iterations: usize,
+) -> Result<OrbitElements, ElementsError> {
     let target = osc.to_nonsingular();
-    let mut mean = osculating_to_mean_first_order(osc, model)?;
+    let mut mean = *guess;
     let mut x = mean.to_nonsingular();
     let mut correction = f64::INFINITY;
+    let mut previous = f64::INFINITY;
     for _ in 0..max_iterations {
-        let image = mean_to_osculating(&mean, model)?.to_nonsingular();
+        let image = mean_to_osculating_nonsingular(&mean, model)?;
         let mut d = [0.0; 6];
         for k in 0..6 {
             d[k] = target[k] - image[k];
@@ -256,7 +349,14 @@ pub fn osculating_to_mean_with(
             x[k] += d[k];
         }
         mean = OrbitElements::from_nonsingular(&x);
-        if correction <= tolerance {
+        // The iteration contracts by a factor ~J2 (Re/a)^2 per step, so the error left after
+        // this correction is about correction^2 / previous.
+        let converged = correction <= tolerance
+            || (previous.is_finite()
+                && correction < 0.5 * previous
+                && correction * correction <= tolerance * previous);
+        previous = correction;
+        if converged {
             // Keep the mean angles on the branches of the osculating ones.
             mean.raan_rad = osc.raan_rad + wrap_pi(mean.raan_rad - osc.raan_rad);
             let lam = osc.mean_argument_of_latitude_rad()

@@ -195,36 +195,113 @@ impl OrbitElements {
     }
 }
 
-/// `angle` wrapped to [-pi, pi).
+/// `angle` wrapped to [-pi, pi) (returned unchanged when it is already there; one addition of
+/// 2 pi when it is within a turn of it, the usual case along a trajectory).
 pub fn wrap_pi(angle: f64) -> f64 {
-    (angle + PI).rem_euclid(TAU) - PI
+    if (-PI..PI).contains(&angle) {
+        return angle;
+    }
+    let once = angle - TAU.copysign(angle);
+    if (-PI..PI).contains(&once) {
+        once
+    } else {
+        (angle + PI).rem_euclid(TAU) - PI
+    }
 }
 
-/// The eccentric anomaly E [rad] solving Kepler's equation `E - e sin E = M` for `0 <= e < 1`
-/// (Newton's method from `E = M + e sin M`, or `pi` for e > 0.8), on the branch of `M`.
-pub fn eccentric_anomaly_rad(mean_anomaly_rad: f64, e: f64) -> f64 {
-    let m = wrap_pi(mean_anomaly_rad);
+/// Newton's method for Kepler's equation `E - e sin E = m` with `m` in [-pi, pi), given
+/// `sin m`, `cos m`; returns `(E, sin E, cos E)`.
+///
+/// Starts from `E = m + e sin m` (or `pi` for e > 0.8). Newton's error after a correction `d`
+/// is at most `e d^2 / (2 (1 - e))`; the iteration stops when that is below half an ulp of
+/// `1 + |E|` (one iteration for the near-circular orbits of the formation theory, e ~ 1e-3),
+/// or when the correction itself is. After a small correction (|d| < 1e-4) the sine and cosine
+/// are updated by the angle-difference formulas with the series of `sin d`, `cos d` (exact to
+/// round-off there) instead of being recomputed.
+fn kepler_newton(m: f64, e: f64, sin_m: f64) -> (f64, f64, f64) {
     let mut ea = if e > 0.8 {
         PI.copysign(m)
     } else {
-        m + e * m.sin()
+        m + e * sin_m
     };
+    let (mut s, mut c) = ea.sin_cos();
     for _ in 0..60 {
-        let d = (ea - e * ea.sin() - m) / (1.0 - e * ea.cos());
+        let d = (ea - e * s - m) / (1.0 - e * c);
         ea -= d;
-        if d.abs() <= 4.0 * f64::EPSILON * (1.0 + ea.abs()) {
+        if d.abs() < 1e-4 {
+            let d2 = d * d;
+            let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0));
+            let cd = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0);
+            (s, c) = (s * cd - c * sd, c * cd + s * sd);
+        } else {
+            (s, c) = ea.sin_cos();
+        }
+        let ulp = f64::EPSILON * (1.0 + ea.abs());
+        if d.abs() <= 4.0 * ulp || (e <= 0.8 && e * d * d <= (1.0 - e) * ulp) {
             break;
         }
     }
-    ea + (mean_anomaly_rad - m)
+    (ea, s, c)
+}
+
+/// The eccentric anomaly E [rad] solving Kepler's equation `E - e sin E = M` for `0 <= e < 1`
+/// by Newton's method ([`TrueAnomaly::of_mean`] has the details), on the branch of `M`.
+pub fn eccentric_anomaly_rad(mean_anomaly_rad: f64, e: f64) -> f64 {
+    let m = wrap_pi(mean_anomaly_rad);
+    kepler_newton(m, e, m.sin()).0 + (mean_anomaly_rad - m)
+}
+
+/// The true anomaly `f` of a mean anomaly with its sine and cosine, from one solution of
+/// Kepler's equation: `cos f = (cos E - e) / (1 - e cos E)`,
+/// `sin f = sqrt(1 - e^2) sin E / (1 - e cos E)`; also the sine and cosine of `M`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrueAnomaly {
+    /// f [rad], on the branch of the mean anomaly.
+    pub f_rad: f64,
+    /// sin f.
+    pub sin_f: f64,
+    /// cos f.
+    pub cos_f: f64,
+    /// sin M.
+    pub sin_m: f64,
+    /// cos M.
+    pub cos_m: f64,
+}
+
+impl TrueAnomaly {
+    /// The true anomaly of mean anomaly `M` [rad] and eccentricity `0 <= e < 1`.
+    ///
+    /// Kepler's equation is solved by Newton's method from `E = M + e sin M` (or `pi` for
+    /// e > 0.8); Newton's error after a correction `d` is at most `e d^2 / (2 (1 - e))`, and
+    /// the iteration stops when that, or the correction, is below round-off (one iteration for
+    /// e ~ 1e-3).
+    pub fn of_mean(mean_anomaly_rad: f64, e: f64) -> Self {
+        let m = wrap_pi(mean_anomaly_rad);
+        let (sin_m, cos_m) = m.sin_cos();
+        let (_, s, c) = kepler_newton(m, e, sin_m);
+        let den = 1.0 - e * c;
+        let cos_f = (c - e) / den;
+        let sin_f = (1.0 - e * e).sqrt() * s / den;
+        // f and M lie in the same half-turn, so |f - M| < pi picks atan2's branch.
+        let mut f = sin_f.atan2(cos_f);
+        if f - m > PI {
+            f -= TAU;
+        } else if f - m < -PI {
+            f += TAU;
+        }
+        TrueAnomaly {
+            f_rad: f + (mean_anomaly_rad - m),
+            sin_f,
+            cos_f,
+            sin_m,
+            cos_m,
+        }
+    }
 }
 
 /// The true anomaly [rad] of mean anomaly `M` [rad], on the branch of `M`.
 pub fn true_anomaly_from_mean_rad(mean_anomaly_rad: f64, e: f64) -> f64 {
-    let ea = eccentric_anomaly_rad(mean_anomaly_rad, e);
-    let m = wrap_pi(ea);
-    let (s, c) = (0.5 * m).sin_cos();
-    2.0 * ((1.0 + e).sqrt() * s).atan2((1.0 - e).sqrt() * c) + (ea - m)
+    TrueAnomaly::of_mean(mean_anomaly_rad, e).f_rad
 }
 
 /// The mean anomaly [rad] of true anomaly `nu` [rad], on the branch of `nu`.
@@ -267,6 +344,32 @@ mod tests {
                 let m = 0.61 * f64::from(k);
                 let nu = true_anomaly_from_mean_rad(m, e);
                 assert!((mean_anomaly_from_true_rad(nu, e) - m).abs() < ROUND_TRIP_RAD);
+            }
+        }
+    }
+
+    /// At the apsides (M = k pi) the true anomaly is M itself, on M's branch, including
+    /// M = +-pi where the floating-point sine of the wrapped angle decides the half-turn.
+    #[test]
+    fn true_anomaly_keeps_the_branch_at_the_apsides() {
+        // A few ulps of angles up to 3 pi.
+        const BRANCH_RAD: f64 = 1e-14;
+        for e in [0.0, 7e-5, 0.3] {
+            for k in -3..=3 {
+                let m = PI * f64::from(k);
+                let t = TrueAnomaly::of_mean(m, e);
+                assert!(
+                    (t.f_rad - m).abs() < BRANCH_RAD,
+                    "e {e} M {m}: f {}",
+                    t.f_rad
+                );
+                assert!((t.sin_f - t.f_rad.sin()).abs() < BRANCH_RAD);
+                assert!((t.cos_f - t.f_rad.cos()).abs() < BRANCH_RAD);
+            }
+            for k in -20..=20 {
+                let t = TrueAnomaly::of_mean(0.37 * f64::from(k), e);
+                assert!((t.sin_f - t.f_rad.sin()).abs() < BRANCH_RAD);
+                assert!((t.cos_f - t.f_rad.cos()).abs() < BRANCH_RAD);
             }
         }
     }

@@ -23,7 +23,8 @@ pub mod pco;
 pub mod secular;
 
 pub use brouwer::{
-    mean_to_osculating, osculating_to_mean, osculating_to_mean_first_order, J2Model,
+    mean_to_osculating, osculating_to_mean, osculating_to_mean_first_order,
+    osculating_to_mean_from, J2Model,
 };
 pub use elements::{ElementsError, OrbitElements};
 pub use pco::{pco_formation, PcoDesign, PcoError, PcoFormation, RateMatching};

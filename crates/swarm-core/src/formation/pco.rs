@@ -17,7 +17,7 @@ use super::elements::{ElementsError, OrbitElements};
 use super::secular::secular_rates;
 use crate::dynamics::{ChiefDynamics, GravityField};
 use crate::frames::{eci_to_hybrid, eci_to_lvlh, lvlh_to_eci_rotation, CartesianState};
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 /// A PCO design: radius and initial phase.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -265,8 +265,59 @@ pub fn gravity_field(model: &J2Model) -> GravityField {
     }
 }
 
+/// A chief's LVLH frame at one instant: its ECI state, the LVLH-to-ECI rotation and the
+/// frame's angular velocity in LVLH axes, computed once and applied to any number of deputies.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LvlhFrame {
+    /// The chief's ECI state [m, m/s].
+    pub chief: CartesianState,
+    /// LVLH-to-ECI rotation (columns: the LVLH axes in ECI).
+    pub rotation: Matrix3<f64>,
+    /// Angular velocity of the frame in LVLH axes [rad/s].
+    pub omega_rad_s: Vector3<f64>,
+}
+
+impl LvlhFrame {
+    /// The frame of a chief flying under J2: angular velocity `(omega_x, 0, omega_z)` of the J2
+    /// chief dynamics (Morgan Eqs. 51-53, 61), the convention of the truth propagators.
+    ///
+    /// # Errors
+    /// A degenerate chief state (r <= 0 or h <= 0).
+    pub fn j2(
+        chief: &CartesianState,
+        model: &J2Model,
+    ) -> Result<Self, crate::dynamics::DynamicsError> {
+        let x = eci_to_hybrid(chief);
+        let f = ChiefDynamics {
+            field: gravity_field(model),
+            drag: None,
+        }
+        .frame(&x)?;
+        Ok(LvlhFrame {
+            chief: *chief,
+            rotation: lvlh_to_eci_rotation(x[3], x[4], x[5]),
+            omega_rad_s: Vector3::new(f.omega_x_rad_s, 0.0, f.omega_z_rad_s),
+        })
+    }
+
+    /// The frame of a Keplerian chief: angular velocity `h / r^2` about z.
+    pub fn keplerian(chief: &CartesianState) -> Self {
+        let x = eci_to_hybrid(chief);
+        LvlhFrame {
+            chief: *chief,
+            rotation: lvlh_to_eci_rotation(x[3], x[4], x[5]),
+            omega_rad_s: Vector3::new(0.0, 0.0, x[2] / (x[0] * x[0])),
+        }
+    }
+
+    /// The LVLH state `[x, y, z, x', y', z']` of a deputy's ECI state in this frame [m, m/s].
+    pub fn relative(&self, deputy: &CartesianState) -> [f64; 6] {
+        eci_to_lvlh(&self.chief, &self.rotation, &self.omega_rad_s, deputy)
+    }
+}
+
 /// The LVLH state of `deputy` in the frame of `chief` (ECI states), with the frame's angular
-/// velocity from the J2 chief dynamics.
+/// velocity from the J2 chief dynamics ([`LvlhFrame::j2`]).
 ///
 /// # Errors
 /// A degenerate chief state.
@@ -275,15 +326,7 @@ pub fn lvlh_state(
     deputy: &CartesianState,
     model: &J2Model,
 ) -> Result<[f64; 6], crate::dynamics::DynamicsError> {
-    let x = eci_to_hybrid(chief);
-    let f = ChiefDynamics {
-        field: gravity_field(model),
-        drag: None,
-    }
-    .frame(&x)?;
-    let c = lvlh_to_eci_rotation(x[3], x[4], x[5]);
-    let omega = Vector3::new(f.omega_x_rad_s, 0.0, f.omega_z_rad_s);
-    Ok(eci_to_lvlh(chief, &c, &omega, deputy))
+    Ok(LvlhFrame::j2(chief, model)?.relative(deputy))
 }
 
 /// Sets up a PCO formation from the chief's mean elements and one design per deputy.
