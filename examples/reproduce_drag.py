@@ -89,11 +89,16 @@ def at(orbit: list[float], values: list[float], target: float) -> float:
     return last
 
 
-def first_positive(orbit: list[float], values: list[float]) -> float | None:
+def first_positive(orbit: list[float], values: list[float], level: float = 0.0) -> float | None:
+    """The first sample orbit at which `values` exceeds `level`."""
     for o, v in zip(orbit, values):
-        if v > 0.0:
+        if v > level:
             return o
     return None
+
+
+# The bulk onset: the orbit at which the continuous CF first exceeds this fraction.
+BULK = 0.05
 
 
 def burns_after_first(out: Path) -> tuple[float, int]:
@@ -131,9 +136,10 @@ def seed_table(title: str, runs: dict[int, Path], paper: str) -> list[str]:
         f"Paper: {paper}",
         "",
         "| seed | first collision, sampled [orbit] | first collision, continuous [orbit] | "
+        f"continuous CF > {BULK:.0%} [orbit] | "
         + " | ".join(f"CF sampled / continuous at {c:.0f}" for c in CHECKPOINTS)
         + " | drift rate [m/orbit] | closest approach [m] |",
-        "|---" * (5 + len(CHECKPOINTS)) + "|",
+        "|---" * (6 + len(CHECKPOINTS)) + "|",
     ]
     for seed, out in runs.items():
         s = summary(out)
@@ -147,6 +153,7 @@ def seed_table(title: str, runs: dict[int, Path], paper: str) -> list[str]:
         lines.append(
             f"| {seed} | {orbit_text(first_positive(orbit, sampled))} | "
             f"{orbit_text(first_positive(orbit, cont))} | "
+            f"{orbit_text(first_positive(orbit, cont, BULK))} | "
             + " | ".join(cells)
             + f" | {s['drift_rate_m_per_orbit']:.4g} | {s['min_pair_distance_m']:.3f} |"
         )

@@ -6,7 +6,9 @@ our numbers beside the paper's, over several seeds (mean and standard deviation)
     python3 examples/reproduce_tables.py --quick    # 2 seeds, 100 orbits: a smoke test
 
 Runs `swarm-cli sweep` on examples/{methods,altitude,eccentricity,inclination,cf_sampling}.toml
-into out/reproduction/ and writes docs/REPRODUCTION.md. Only the Python standard library is used.
+into out/reproduction/ and writes docs/REPRODUCTION.md, followed by the sections the other
+reproduction scripts wrote (docs/REPRODUCTION.{drag,tracking,vadali}.md; `--reuse` reassembles
+the file in seconds when every sweep folder exists). Only the Python standard library is used.
 The binary is target/release/swarm-cli (built if missing) or $SWARM_CLI.
 """
 
@@ -244,6 +246,14 @@ def sampling(rows: list[dict[str, str]]) -> list[str]:
     return lines
 
 
+# The other papers' sections, each written by its own script, appended in this order.
+SECTIONS = [
+    ("REPRODUCTION.drag.md", "python3 examples/reproduce_drag.py"),
+    ("REPRODUCTION.tracking.md", "swarm-cli track examples/tracking.toml (docs/TRACKING.md)"),
+    ("REPRODUCTION.vadali.md", "python3 examples/vadali_reproduce.py"),
+]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -273,6 +283,12 @@ def main() -> None:
     tail = ROOT / "docs" / "REPRODUCTION.discussion.md"
     if tail.exists():
         lines += tail.read_text().rstrip().split("\n") + [""]
+    for name, how in SECTIONS:
+        part = ROOT / "docs" / name
+        if part.exists():
+            lines += part.read_text().rstrip().split("\n") + [""]
+        else:
+            lines += [f"(docs/{name} is missing: regenerate it with `{how}`.)", ""]
     if args.quick:
         lines.insert(0, "> QUICK RUN (2 seeds, 100 orbits): not the published comparison.\n")
     Path(args.output).write_text("\n".join(lines))

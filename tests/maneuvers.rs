@@ -193,7 +193,7 @@ fn multiburn_numbers_are_identical_on_one_and_two_threads() {
     let s = scenario(
         "j2_drag",
         3.0,
-        "[maneuvers]\ntheta_deg = [0.0, 90.0]\n[drag]\ncd_sigma = 0.1\n",
+        "[maneuvers]\ntheta_deg = [0.0, 180.0]\n[drag]\ncd_sigma = 0.1\n",
     );
     let pool = |n| {
         rayon::ThreadPoolBuilder::new()

@@ -103,6 +103,18 @@ impl GuidanceLaw {
         }
     }
 
+    /// Whether the law's cross-track velocity carries Eq. 22's `-n z tan(theta)` term (Eqs. 22,
+    /// 34 and 41): it diverges where the chief crosses theta = +-90 deg, so burns there need
+    /// `GuidanceOptions::tan_theta0_limit`.
+    pub fn uses_tan_theta(self) -> bool {
+        matches!(
+            self,
+            GuidanceLaw::HcwConcentricProCrosstrack
+                | GuidanceLaw::J2GradientConcentricPro
+                | GuidanceLaw::J2EnergyMatching
+        )
+    }
+
     /// The names accepted, for error messages.
     pub fn allowed_names() -> String {
         GuidanceLaw::ALL

@@ -58,6 +58,10 @@ pub enum ScheduleName {
     Interval,
 }
 
+/// Largest |tan(theta)| at which `[maneuvers]` re-burns a law with Eq. 22's tan term without a
+/// `guidance.tan_theta0_limit` (theta more than 5.7 deg from +-90 deg).
+pub const MAX_REBURN_TAN_THETA: f64 = 10.0;
+
 /// `[maneuvers]`: the multi-burn guidance of Morgan et al., Section V.B: after the initial burn
 /// of `[guidance]` at t = 0, `law` is re-applied to every deputy at each burn of the schedule.
 /// Default: Eq. 41 once per orbit where the chief crosses the equator northwards (theta = 0),
@@ -93,6 +97,45 @@ impl ManeuversConfig {
         self.every_orbits
             .and_then(|m| u32::try_from(m).ok())
             .unwrap_or(1)
+    }
+
+    /// Refuses re-burns where the law's `-n z tan(theta)` term (Eq. 22, used by Eqs. 34 and 41)
+    /// diverges, unless `guidance.tan_theta0_limit` caps it: arguments of latitude with
+    /// `|tan theta| > MAX_REBURN_TAN_THETA`, and interval schedules, whose burns fall at any
+    /// theta. At theta = 90 deg a deputy's z is nearly, but not exactly, zero, and
+    /// `z / cos(theta)` sends it off at km/s (a run burning there fails after a few hundred
+    /// orbits with a step-size underflow).
+    pub(crate) fn validate_tan_theta(&self, tan_limit: Option<f64>) -> Result<(), ScenarioError> {
+        if !self.law.uses_tan_theta() || tan_limit.is_some() {
+            return Ok(());
+        }
+        match self.schedule {
+            ScheduleName::ArgumentOfLatitude => {
+                for (k, t) in self.theta_deg().iter().enumerate() {
+                    if t.to_radians().tan().abs() > MAX_REBURN_TAN_THETA {
+                        return Err(ScenarioError::new(
+                            &format!("maneuvers.theta_deg[{k}]"),
+                            format!(
+                                "= {t} is where {}'s -n z tan(theta) term diverges (allowed: \
+                                 |tan theta| <= {MAX_REBURN_TAN_THETA}, i.e. more than 5.7 deg \
+                                 from 90 and 270, or set guidance.tan_theta0_limit)",
+                                self.law
+                            ),
+                        ));
+                    }
+                }
+                Ok(())
+            }
+            ScheduleName::Interval => Err(ScenarioError::new(
+                "maneuvers.schedule",
+                format!(
+                    "= \"interval\" burns at any argument of latitude, where {}'s -n z \
+                     tan(theta) term can diverge: set guidance.tan_theta0_limit (the paper \
+                     recommends 1) or use schedule = \"argument_of_latitude\"",
+                    self.law
+                ),
+            )),
+        }
     }
 
     pub(crate) fn validate(&self) -> Result<(), ScenarioError> {

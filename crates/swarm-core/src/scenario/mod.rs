@@ -120,6 +120,8 @@ impl Scenario {
         }
         if let Some(m) = &self.maneuvers {
             m.validate()?;
+            let tan_limit = self.guidance.as_ref().and_then(|g| g.tan_theta0_limit);
+            m.validate_tan_theta(tan_limit)?;
             if self.dynamics.formulation == Formulation::Inertial {
                 return Err(ScenarioError::new(
                     "maneuvers",

@@ -229,6 +229,20 @@ fn bad_maneuver_tables_name_the_key() {
             "maneuvers",
             "relative",
         ),
+        // Eq. 41's -n z tan(theta) diverges at theta = 90 deg: refused unless capped.
+        (
+            swarm_run("j2", "[maneuvers]\ntheta_deg = [0.0, 90.0]\n"),
+            "maneuvers.theta_deg[1]",
+            "diverges",
+        ),
+        (
+            swarm_run(
+                "j2",
+                "[maneuvers]\nschedule = \"interval\"\ninterval_orbits = 1.0\n",
+            ),
+            "maneuvers.schedule",
+            "guidance.tan_theta0_limit",
+        ),
         // A drag spread needs a model with drag.
         (
             swarm_run("j2", "[drag]\ncd_sigma = 0.1\n"),
@@ -250,6 +264,20 @@ fn bad_maneuver_tables_name_the_key() {
         let e = err(&text);
         assert_eq!(e.key, key, "{text}: {e}");
         assert!(e.to_string().contains(words), "{key}: {e}");
+    }
+    // With the cap, or with a law without the tan term, the same schedules are accepted.
+    for text in [
+        swarm_run(
+            "j2",
+            "tan_theta0_limit = 1.0\n[maneuvers]\ntheta_deg = [90.0]\n",
+        ),
+        swarm_run(
+            "j2",
+            "tan_theta0_limit = 1.0\n[maneuvers]\nschedule = \"interval\"\ninterval_orbits = 1.0\n",
+        ),
+        swarm_run("j2", "[maneuvers]\nlaw = \"eq14\"\ntheta_deg = [90.0]\n"),
+    ] {
+        parse_scenario(&text).unwrap_or_else(|e| panic!("{text}: {e}"));
     }
     // [maneuvers] belongs to `run`.
     let p = parse_scenario(&format!("{MINIMAL}\n[maneuvers]\n")).unwrap();
