@@ -18,6 +18,7 @@ from .scenario import Scenario
 __all__ = ["SWEEP_METRICS", "PropagationResult", "RunResult", "propagate", "run", "sweep"]
 
 Array = NDArray[np.float64]
+IntArray = NDArray[np.int64]
 
 #: The metric columns of a sweep result after the swept keys (as in the CLI's sweep.csv).
 SWEEP_METRICS = (
@@ -32,10 +33,26 @@ SWEEP_METRICS = (
 @dataclass(frozen=True)
 class RunResult:
     """The result of :func:`run`: the summary (exactly the CLI's summary.json), per-sample
-    curves, per-deputy values and, with ``keep_trajectories``, every sample.
+    curves, per-deputy values, the re-burns of a multi-burn run and, with
+    ``keep_trajectories``, every sample.
 
     Units are in the names; ``states`` are LVLH ``[x, y, z, x', y', z']`` [m, m/s],
     ``chief`` the hybrid elements ``[r, v_x, h, Omega, i, theta]``.
+
+    - collision_fraction.csv and drift.csv: ``cf_t_s`` (n_t,), ``collision_fraction_sampled``,
+      ``collision_fraction_continuous`` (``None`` under the sampled check) and
+      ``mean_drift_curve_m`` (n_t,);
+    - deputies.csv, one entry per deputy: ``deployment_m`` (n, 3), ``delta_v_m_s`` (n, 3) the
+      initial burn's LVLH velocity change, ``initial_delta_v_m_s`` (n,) its size in the
+      ``[metrics] delta_v`` convention (the CSV's ``delta_v_m_s`` column), ``drift_m``,
+      ``first_collision_s`` (``inf``: never), ``reburns`` (int, the number of re-burns),
+      ``reburn_delta_v_m_s`` (their sum, same convention), ``total_delta_v_m_s`` (initial
+      plus re-burns) and ``half_cd_a_over_m_m2_kg`` (``1/2 C_d A/m``, used only with drag);
+    - burns.csv, one entry per re-burn of ``[maneuvers]`` by time then deputy (empty without
+      the table; the initial burn is not included): ``burn_t_s`` (n_b,), ``burn_deputy``
+      (n_b,) int, ``burn_chief_theta_deg`` (n_b,) the chief's argument of latitude in
+      [0, 360) and ``burn_delta_v_m_s`` (n_b, 3) the LVLH velocity change. A sample at the
+      time of a burn holds the state before it.
     """
 
     summary: dict[str, Any]
@@ -48,6 +65,15 @@ class RunResult:
     delta_v_m_s: Array
     drift_m: Array
     first_collision_s: Array
+    initial_delta_v_m_s: Array
+    reburns: IntArray
+    reburn_delta_v_m_s: Array
+    total_delta_v_m_s: Array
+    half_cd_a_over_m_m2_kg: Array
+    burn_t_s: Array
+    burn_deputy: IntArray
+    burn_chief_theta_deg: Array
+    burn_delta_v_m_s: Array
     t_s: Array | None = None
     states: Array | None = None
     chief: Array | None = None
@@ -69,6 +95,13 @@ class RunResult:
         ):
             return self.collision_fraction_continuous
         return self.collision_fraction_sampled
+
+    @property
+    def burn_orbits(self) -> Array:
+        """Re-burn times in orbits of the initial chief period."""
+        period: float = self.summary["period_s"]
+        orbits: Array = self.burn_t_s / period
+        return orbits
 
 
 def _result(d: dict[str, Any], label: str = "") -> RunResult:

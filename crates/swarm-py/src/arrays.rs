@@ -46,8 +46,12 @@ pub fn flat<'a>(
     Ok((data, shape))
 }
 
-/// A new numpy array of `shape` owning `data`.
-pub fn array<'py>(py: Python<'py>, data: Vec<f64>, shape: &[usize]) -> PyResult<Bound<'py, PyAny>> {
-    let a: Bound<'py, PyArray1<f64>> = data.into_pyarray(py);
+/// A new numpy array of `shape` owning `data` (float64, or int64 for counts and indices).
+pub fn array<'py, T: numpy::Element>(
+    py: Python<'py>,
+    data: Vec<T>,
+    shape: &[usize],
+) -> PyResult<Bound<'py, PyAny>> {
+    let a: Bound<'py, PyArray1<T>> = data.into_pyarray(py);
     Ok(a.reshape(shape.to_vec())?.into_any())
 }

@@ -8,17 +8,103 @@ use crate::scenario::NativeScenario;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::atomic::Ordering;
-use swarm_core::experiment::{run_experiment, RunError, RunOutput};
-use swarm_core::propagation::{propagate_inertial, propagate_swarm, Trajectory};
-use swarm_core::scenario::Formulation;
+use swarm_core::experiment::{delta_v_value, run_experiment, RunError, RunOutput};
+use swarm_core::guidance::Burn;
+use swarm_core::propagation::{
+    propagate_inertial, propagate_swarm, SampleSink, SampleWindow, SinkError, Trajectory,
+};
+use swarm_core::scenario::{DeltaVName, Formulation, MetricsConfig};
+
+/// What a run streams besides its metrics: the re-burns (always) and every sample (on request).
+struct Streamed {
+    burns: Vec<Burn>,
+    trajectory: Option<Trajectory>,
+}
+
+impl SampleSink for Streamed {
+    fn on_window(&mut self, w: &SampleWindow<'_>) -> Result<(), SinkError> {
+        self.burns.extend_from_slice(w.burns());
+        match &mut self.trajectory {
+            Some(t) => t.on_window(w),
+            None => Ok(()),
+        }
+    }
+}
 
 fn output_dict<'py>(
     py: Python<'py>,
     o: RunOutput,
-    trajectory: Option<Trajectory>,
+    streamed: Streamed,
+    metrics: &MetricsConfig,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let n = o.initial.states.len();
+    // The deputies.csv columns: the initial burn and the re-burns in the `[metrics] delta_v`
+    // convention, their sum, the re-burn count and the drag parameter.
+    let initial: Vec<f64> = o
+        .initial
+        .delta_v
+        .iter()
+        .map(|dv| delta_v_value(metrics, dv))
+        .collect();
+    let reburn = match metrics.delta_v {
+        DeltaVName::SumAbs => o.reburns.sum_abs_m_s(),
+        DeltaVName::Euclidean => o.reburns.euclidean_m_s(),
+    }
+    .to_vec();
+    let total = initial.iter().zip(&reburn).map(|(a, b)| a + b).collect();
+    d.set_item("initial_delta_v_m_s", array(py, initial, &[n])?)?;
+    d.set_item("reburn_delta_v_m_s", array(py, reburn, &[n])?)?;
+    d.set_item("total_delta_v_m_s", array(py, total, &[n])?)?;
+    d.set_item(
+        "reburns",
+        array(
+            py,
+            o.reburns.count().iter().map(|&c| i64::from(c)).collect(),
+            &[n],
+        )?,
+    )?;
+    d.set_item(
+        "half_cd_a_over_m_m2_kg",
+        array(py, o.deputy_half_cd_a_over_m_m2_kg.clone(), &[n])?,
+    )?;
+    // burns.csv: one row per re-burn, by time then deputy.
+    let burns = &streamed.burns;
+    let nb = burns.len();
+    d.set_item(
+        "burn_t_s",
+        array(py, burns.iter().map(|b| b.t_s).collect(), &[nb])?,
+    )?;
+    d.set_item(
+        "burn_deputy",
+        array(
+            py,
+            burns
+                .iter()
+                .map(|b| i64::try_from(b.deputy).unwrap_or(i64::MAX))
+                .collect(),
+            &[nb],
+        )?,
+    )?;
+    d.set_item(
+        "burn_chief_theta_deg",
+        array(
+            py,
+            burns
+                .iter()
+                .map(|b| b.chief_theta_rad.to_degrees())
+                .collect(),
+            &[nb],
+        )?,
+    )?;
+    d.set_item(
+        "burn_delta_v_m_s",
+        array(
+            py,
+            burns.iter().flat_map(|b| b.delta_v_m_s).collect(),
+            &[nb, 3],
+        )?,
+    )?;
     d.set_item("summary_json", o.summary.to_json())?;
     let nt = o.collision_fraction.len();
     d.set_item(
@@ -77,7 +163,7 @@ fn output_dict<'py>(
         array(py, o.mean_drift_curve_m, &[nd])?,
     )?;
     d.set_item("first_collision_s", array(py, o.first_collision_s, &[n])?)?;
-    trajectory_items(py, &d, trajectory)?;
+    trajectory_items(py, &d, streamed.trajectory)?;
     Ok(d)
 }
 
@@ -111,21 +197,22 @@ pub fn run<'py>(
     keep_trajectories: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = scenario.inner.clone();
+    let metrics = s.metrics.clone().unwrap_or_default();
     let result = detached(py, move |cancel| {
-        let mut traj = keep_trajectories.then(Trajectory::default);
-        let forward = traj
-            .as_mut()
-            .map(|t| t as &mut dyn swarm_core::propagation::SampleSink);
+        let mut streamed = Streamed {
+            burns: Vec::new(),
+            trajectory: keep_trajectories.then(Trajectory::default),
+        };
         let mut progress = |_: f64| !cancel.load(Ordering::SeqCst);
-        let r = run_experiment(&s, forward, &mut progress);
-        (r, traj)
+        let r = run_experiment(&s, Some(&mut streamed), &mut progress);
+        (r, streamed)
     })?;
     match result {
-        (Ok(o), traj) => output_dict(py, o, traj),
-        (Err(RunError::Incomplete { error, partial }), traj) => {
+        (Ok(o), streamed) => output_dict(py, o, streamed, &metrics),
+        (Err(RunError::Incomplete { error, partial }), streamed) => {
             // The metrics up to the failure travel with the exception as `.partial`.
             let err = errors::swarm_error(py, "IntegrationError", error.to_string());
-            let partial = output_dict(py, *partial, traj)?;
+            let partial = output_dict(py, *partial, streamed, &metrics)?;
             err.value(py).setattr("partial", partial)?;
             Err(err)
         }
@@ -146,11 +233,8 @@ pub fn propagate<'py>(py: Python<'py>, scenario: &NativeScenario) -> PyResult<Bo
             t: Trajectory,
             cancel: &'c std::sync::atomic::AtomicBool,
         }
-        impl swarm_core::propagation::SampleSink for Cancellable<'_> {
-            fn on_window(
-                &mut self,
-                w: &swarm_core::propagation::SampleWindow<'_>,
-            ) -> Result<(), swarm_core::propagation::SinkError> {
+        impl SampleSink for Cancellable<'_> {
+            fn on_window(&mut self, w: &SampleWindow<'_>) -> Result<(), SinkError> {
                 if self.cancel.load(Ordering::SeqCst) {
                     return Err("cancelled".into());
                 }
