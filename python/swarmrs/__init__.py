@@ -8,6 +8,12 @@ Spacecraft under J2 and Atmospheric Drag Perturbations"), from Python and numpy:
     result = swarmrs.run(scenario)          # the CLI's summary.json in result.summary
     swarmrs.plot.collision_fraction(result)
 
+Multi-burn guidance (Morgan et al. Section V.B, a ``[maneuvers]`` table) under J2 and drag::
+
+    r = swarmrs.run("examples/multiburn.toml")
+    r.burn_t_s, r.burn_deputy, r.burn_delta_v_m_s   # every re-burn (the CLI's burns.csv)
+    r.reburns, r.total_delta_v_m_s                  # per deputy (deputies.csv)
+
 Vadali et al.'s formation design and control (``swarm-cli formation``)::
 
     f = swarmrs.run_formation(swarmrs.FormationScenario.load("examples/vadali_i49_balanced.toml"))

@@ -6,8 +6,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+import pytest
 import swarmrs
-from conftest import short_nominal
+from conftest import EXAMPLES, short_nominal
 
 
 def test_plots_return_figures_with_the_expected_axes() -> None:
@@ -24,3 +25,40 @@ def test_plots_return_figures_with_the_expected_axes() -> None:
     assert len(fig.axes[0].lines) == 5
     fig = swarmrs.plot.snapshot_3d(r.deployment_m)
     assert fig.axes[0].name == "3d"
+
+
+def test_formation_plots_draw_every_deputy() -> None:
+    s = swarmrs.FormationScenario.load(EXAMPLES / "vadali_i49_balanced.toml").replace(
+        output__orbits=2.0, output__history_orbits=2.0, output__states=True
+    )
+    r = swarmrs.run_formation(s)
+    r0 = swarmrs.run_formation(s.replace(control__phase_rate="zero"))
+    fig = swarmrs.plot.formation_cost([r, r0])
+    ax = fig.axes[0]
+    assert ax.get_xlabel() == "orbits" and len(ax.lines) == 2 * 7
+    assert len(ax.get_legend().get_texts()) == 2
+    fig = swarmrs.plot.formation_cost(r, scaled_to_year=False)
+    assert fig.axes[0].get_ylabel() == "cost [m²/s³]"
+    fig = swarmrs.plot.formation_controls(r, deputy=3, axis="z", orbits=1.0)
+    lines = fig.axes[0].lines
+    assert len(lines) == 2 and max(lines[0].get_xdata()) <= 1.0 + 1e-9
+    fig = swarmrs.plot.formation_control_difference(r)
+    assert len(fig.axes[0].lines) == 3
+    fig = swarmrs.plot.pco_yz(r, deputies=[0, 6])
+    assert len(fig.axes[0].lines) == 2
+    with pytest.raises(ValueError, match="axis"):
+        swarmrs.plot.formation_controls(r, axis="w")
+    with pytest.raises(ValueError, match="deputy"):
+        swarmrs.plot.formation_control_difference(r, deputy=7)
+    with pytest.raises(ValueError, match="states=True"):
+        swarmrs.plot.pco_yz(swarmrs.run_formation(s, states=False))
+
+
+def test_plots_of_a_multiburn_run() -> None:
+    s = swarmrs.Scenario.load(EXAMPLES / "multiburn.toml").replace(
+        output__orbits=2.0, swarm__deputies=10
+    )
+    r = swarmrs.run(s)
+    assert r.burn_t_s.size == 2 * 10
+    fig = swarmrs.plot.collision_fraction(r, continuous=True)
+    assert len(fig.axes[0].lines) == 1
