@@ -112,7 +112,8 @@ def _result(d: dict[str, Any], label: str = "") -> RunResult:
 def run(
     scenario: Scenario | str | os.PathLike[str], *, keep_trajectories: bool = False
 ) -> RunResult:
-    """Runs the experiment of a ``run`` scenario: deploy, burn, propagate, measure.
+    """Runs the experiment of a ``run`` scenario: deploy, burn, propagate (re-burning on the
+    ``[maneuvers]`` schedule, if any), measure; like ``swarm-cli run``.
 
     ``scenario`` is a :class:`Scenario` or the path of a TOML file. The GIL is released while it
     runs (other Python threads go on) and Ctrl-C interrupts it within a window (an orbit or

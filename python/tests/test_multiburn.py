@@ -194,3 +194,20 @@ def test_interval_schedule(schedule: str) -> None:
     epochs = np.unique(r.burn_t_s)
     np.testing.assert_allclose(epochs / r.summary["period_s"], [0.5, 1.0, 1.5, 2.0][: len(epochs)])
     assert len(epochs) >= 3
+
+
+def test_heterogeneous_drag_equals_the_cli(cli: str, tmp_path: Path) -> None:
+    # Truncated-normal C_d, A and m per deputy: 1/2 C_d A/m differs between deputies.
+    text = (
+        (EXAMPLES / "heterogeneous.toml")
+        .read_text()
+        .replace("deputies = 500", "deputies = 30")
+        .replace("orbits = 500.0", "orbits = 2.0")
+    )
+    out = run_cli(cli, tmp_path, text)
+    r = swarmrs.run(swarmrs.Scenario.from_toml(text))
+    assert without_timing(r.summary) == without_timing(load_summary(out))
+    assert_deputies_equal(r, read_deputies(out))
+    np.testing.assert_array_equal(read_burns(out)[:, 3:], r.burn_delta_v_m_s)
+    assert np.unique(r.half_cd_a_over_m_m2_kg).size == 30
+    assert abs(r.half_cd_a_over_m_m2_kg.mean() - 0.11) < 0.01
