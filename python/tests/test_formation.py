@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import csv
 import pickle
+import signal
 import subprocess
 import sys
 import textwrap
+import time
 from pathlib import Path
 
 import numpy as np
@@ -206,11 +208,31 @@ TICKS = textwrap.dedent(
 
 
 def test_gil_is_released_while_a_formation_runs() -> None:
-    text = short_formation(orbits=20.0)
+    text = short_formation(orbits=300.0)
     out = subprocess.run(
         [sys.executable, "-c", TICKS], input=text, capture_output=True, text=True, check=True
     )
     ticks = int(out.stdout.split()[-1])
-    # A held GIL allows at most a tick or two; 20 controlled orbits of seven deputies take well
-    # over 50 ms on any machine.
+    # A held GIL allows at most a tick or two; 300 controlled orbits of seven deputies take well
+    # over 100 ms on any machine.
     assert ticks >= 20, f"only {ticks} ticks while Rust was computing"
+
+
+def test_ctrl_c_interrupts_a_long_formation_run(tmp_path: Path) -> None:
+    path = tmp_path / "long.toml"
+    path.write_text(short_formation(orbits=20000.0))
+    code = (
+        "import sys, swarmrs\n"
+        "s = swarmrs.FormationScenario.load(sys.argv[1])\n"
+        "print('started', flush=True)\n"
+        "try:\n"
+        "    swarmrs.run_formation(s)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted')\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", code, str(path)], stdout=subprocess.PIPE, text=True)
+    assert p.stdout is not None and p.stdout.readline().strip() == "started"
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=20)
+    assert "interrupted" in out
