@@ -22,6 +22,7 @@ Needs the swarmrs package (`pip install .`) and matplotlib.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 import time
 from pathlib import Path
@@ -52,7 +53,7 @@ def run(name: str, orbits: float | None, deputies: int | None, label: str) -> sw
         f"{time.perf_counter() - start:.1f} s",
         file=sys.stderr,
     )
-    return swarmrs.RunResult(**{**r.__dict__, "label": label})
+    return dataclasses.replace(r, label=label)
 
 
 def save(fig: Any, out: Path, name: str) -> None:

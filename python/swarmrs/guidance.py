@@ -22,7 +22,7 @@ __all__ = ["Burn", "burn", "LAWS"] + [name for name, _ in _swarmrs.law_names()]
 LAWS: dict[str, str] = dict(_swarmrs.law_names())
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Burn:
     """Velocities after the burn [m/s] and delta-V per deputy [m/s] as the sum of absolute LVLH
     components (the paper's convention) and as the Euclidean norm."""

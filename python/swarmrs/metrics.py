@@ -32,7 +32,7 @@ def drift(positions: Any, t_s: Any, period_s: float, *, convention: str = "abs_y
     return out
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Collisions:
     """Collision metrics (Eqs. 2-3): CF after each sample, each deputy's first-collision time
     [s] (``inf``: never) and the closest approach ``(distance_m, t_s, i, j)``; the continuous

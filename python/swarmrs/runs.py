@@ -30,7 +30,7 @@ SWEEP_METRICS = (
 )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class RunResult:
     """The result of :func:`run`: the summary (exactly the CLI's summary.json), per-sample
     curves, per-deputy values, the re-burns of a multi-burn run and, with
@@ -136,7 +136,7 @@ def run(
     return _result(d)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class PropagationResult:
     """The result of :func:`propagate`: ``t_s`` (n_t,), ``states`` (n_t, n, 6) LVLH and
     ``chief`` (n_t, 6) hybrid elements, the numbers of the CLI's states.csv and chief.csv."""

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import multiprocessing
+import operator
 import pickle
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 from pathlib import Path
@@ -175,3 +176,16 @@ def test_sweep_runs_every_point_and_executors_agree(tmp_path: Path) -> None:
     np.testing.assert_array_equal(
         swarmrs.sweep(path)["drift_rate_m_per_orbit"], seq["drift_rate_m_per_orbit"]
     )
+
+
+def test_results_compare_by_identity_and_hash() -> None:
+    # Results hold numpy arrays: == is identity (no ambiguous element-wise truth value) and
+    # results can be dict keys or set members.
+    s = swarmrs.Scenario.from_toml(short_nominal(deputies=5, orbits=0.1))
+    a, b = swarmrs.run(s), swarmrs.run(s)
+    assert operator.eq(a, a) and a != b
+    assert len({a, b}) == 2
+    f = swarmrs.run_formation(
+        swarmrs.FormationScenario.load(EXAMPLES / "vadali_fig1.toml").replace(output__orbits=0.5)
+    )
+    assert operator.eq(f, f) and hash(f) == hash(f)
