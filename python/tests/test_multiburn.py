@@ -179,16 +179,24 @@ def test_drag_and_multiburn_differ_only_by_the_reburns() -> None:
     assert r.summary["maneuvers"]["burns"] == 0
 
 
-@pytest.mark.parametrize("schedule", ["interval"])
-def test_interval_schedule(schedule: str) -> None:
+def test_interval_schedule() -> None:
     text = short_multiburn(
         deputies=5,
         orbits=2.0,
         **{
-            'schedule = "argument_of_latitude"': f'schedule = "{schedule}"\ninterval_orbits = 0.5',
+            'schedule = "argument_of_latitude"': 'schedule = "interval"\ninterval_orbits = 0.5',
             "theta_deg = [0.0]": "",
             "every_orbits = 1": "",
         },
+    )
+    # Eq. 41's tan(theta) term diverges at theta = 90 deg, where interval burns may fall: the
+    # schedule is refused unless the term is capped.
+    with pytest.raises(swarmrs.ScenarioError, match="maneuvers.schedule"):
+        swarmrs.Scenario.from_toml(text)
+    text = text.replace(
+        'law = "j2_energy_matching"   # Eq. 41\n',
+        'law = "j2_energy_matching"   # Eq. 41\ntan_theta0_limit = 1.0\n',
+        1,
     )
     r = swarmrs.run(swarmrs.Scenario.from_toml(text))
     epochs = np.unique(r.burn_t_s)
