@@ -5,12 +5,49 @@ from __future__ import annotations
 import json
 import os
 import subprocess
+import sys
+import textwrap
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
+
+# While a Rust computation runs on one Python thread, another Python thread keeps ticking only
+# if the GIL is released. Counting ticks (not timing) keeps the GIL tests independent of how
+# loaded the machine is: a slower machine makes the computation longer and the count larger.
+# Scripts that use it define their jobs after this prelude and print count_ticks(job).
+TICK_COUNTER = textwrap.dedent(
+    """
+    import threading, time
+    def count_ticks(job):
+        started, done = threading.Event(), threading.Event()
+        def work():
+            started.set()
+            job()
+            done.set()
+        t = threading.Thread(target=work)
+        t.start()
+        started.wait()
+        ticks = 0
+        while not done.is_set():
+            time.sleep(0.001)
+            ticks += 1
+        t.join()
+        return ticks
+    """
+)
+
+
+def run_example(script: str, out: Path, *args: str) -> list[str]:
+    """Runs examples/SCRIPT with ARGS and `--out OUT`; returns the PNG names it wrote, sorted."""
+    subprocess.run(
+        [sys.executable, str(EXAMPLES / script), *args, "--out", str(out)],
+        check=True,
+        capture_output=True,
+    )
+    return sorted(p.name for p in out.glob("*.png"))
 
 
 @pytest.fixture(scope="session")

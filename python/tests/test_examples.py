@@ -2,30 +2,16 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
-from conftest import EXAMPLES
+from conftest import run_example
 
 pytest.importorskip("matplotlib")
 
 
 def test_vadali_figures_quick(tmp_path: Path) -> None:
-    subprocess.run(
-        [
-            sys.executable,
-            str(EXAMPLES / "vadali_figures.py"),
-            "--orbits",
-            "4",
-            "--out",
-            str(tmp_path),
-        ],
-        check=True,
-        capture_output=True,
-    )
-    names = sorted(p.name for p in tmp_path.glob("*.png"))
+    names = run_example("vadali_figures.py", tmp_path, "--orbits", "4")
     assert names == [
         "fig01_02_pco_yz.png",
         "fig05_cost_i49.png",
@@ -38,21 +24,7 @@ def test_vadali_figures_quick(tmp_path: Path) -> None:
 
 
 def test_multiburn_figures_short(tmp_path: Path) -> None:
-    subprocess.run(
-        [
-            sys.executable,
-            str(EXAMPLES / "multiburn_figures.py"),
-            "--orbits",
-            "3",
-            "--deputies",
-            "20",
-            "--out",
-            str(tmp_path),
-        ],
-        check=True,
-        capture_output=True,
-    )
-    names = sorted(p.name for p in tmp_path.glob("*.png"))
+    names = run_example("multiburn_figures.py", tmp_path, "--orbits", "3", "--deputies", "20")
     assert names == [
         "drag_vs_multiburn.png",
         "fig09_drag.png",

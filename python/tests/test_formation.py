@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import swarmrs
-from conftest import EXAMPLES, load_summary, without_timing
+from conftest import EXAMPLES, TICK_COUNTER, load_summary, without_timing
 
 
 def short_formation(name: str = "vadali_i49_balanced", orbits: float = 3.0) -> str:
@@ -185,24 +185,11 @@ def test_bad_dict_keys_raise_scenario_error() -> None:
 
 # As in test_threads.py: a Python thread keeps ticking while run_formation computes only if the
 # GIL is released. Ticks are counted, not timed.
-TICKS = textwrap.dedent(
+TICKS = TICK_COUNTER + textwrap.dedent(
     """
-    import sys, threading, time, swarmrs
+    import swarmrs
     s = swarmrs.FormationScenario.from_toml(open(0).read())
-    started, done = threading.Event(), threading.Event()
-    def work():
-        started.set()
-        swarmrs.run_formation(s)
-        done.set()
-    t = threading.Thread(target=work)
-    t.start()
-    started.wait()
-    ticks = 0
-    while not done.is_set():
-        time.sleep(0.001)
-        ticks += 1
-    t.join()
-    print(ticks)
+    print(count_ticks(lambda: swarmrs.run_formation(s)))
     """
 )
 

@@ -9,14 +9,11 @@ import textwrap
 import time
 from pathlib import Path
 
-from conftest import short_nominal
+from conftest import TICK_COUNTER, short_nominal
 
-# While a Rust computation runs on one Python thread, another Python thread keeps ticking only
-# if the GIL is released. Counting ticks (not timing) keeps the test independent of how loaded
-# the machine is: a slower machine makes the computation longer and the tick count larger.
-TICKS = textwrap.dedent(
+TICKS = TICK_COUNTER + textwrap.dedent(
     """
-    import sys, threading, time, numpy as np, swarmrs
+    import numpy as np, swarmrs
     s = swarmrs.Scenario.from_toml(open(0).read())
     chief = swarmrs.run(s.replace(output__orbits=0.01, swarm__deputies=2), keep_trajectories=True).chief[0]
     p = np.random.default_rng(0).normal(0.0, 500.0, (200_000, 3))
@@ -25,20 +22,7 @@ TICKS = textwrap.dedent(
         "run": lambda: swarmrs.run(s.replace(output__orbits=100.0, swarm__deputies=200)),
     }
     for name, job in jobs.items():
-        started, done = threading.Event(), threading.Event()
-        def work():
-            started.set()
-            job()
-            done.set()
-        t = threading.Thread(target=work)
-        t.start()
-        started.wait()
-        ticks = 0
-        while not done.is_set():
-            time.sleep(0.001)
-            ticks += 1
-        t.join()
-        print(name, ticks)
+        print(name, count_ticks(job))
     """
 )
 
