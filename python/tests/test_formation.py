@@ -85,7 +85,7 @@ def test_run_formation_equals_the_cli(cli: str, tmp_path: Path) -> None:
     np.testing.assert_array_equal(states[:, 12:15].reshape(nt, n, 3), r.reference_states[..., :3])
 
     # The per-deputy phases and the yearly scaling follow from the summary.
-    np.testing.assert_allclose(r.alpha0_deg, [0.0, 15.0, 30.0, 45.0, 60.0, 75.0, 90.0], atol=1e-12)
+    np.testing.assert_array_equal(r.alpha0_deg, [0.0, 15.0, 30.0, 45.0, 60.0, 75.0, 90.0])
     np.testing.assert_allclose(
         r.cost_scaled_to_year_m2_s3[-1],
         r.cost_m2_s3[-1] * swarmrs.formation.YEAR_S / r.summary["duration_s"],

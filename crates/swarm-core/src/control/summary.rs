@@ -123,7 +123,13 @@ impl FormationSummary {
             .enumerate()
             .map(|(j, d)| DeputyLine {
                 deputy: j,
-                alpha0_deg: d.alpha0_rad.to_degrees(),
+                // The phase as the scenario gives it (no degree-radian round trip).
+                alpha0_deg: s
+                    .formation
+                    .phases_deg
+                    .get(j)
+                    .copied()
+                    .unwrap_or_else(|| d.alpha0_rad.to_degrees()),
                 i_star_deg: special_inclinations_rad(d.alpha0_rad).0.to_degrees(),
                 i_double_star_deg: optimal_inclination_eq71_rad(d.alpha0_rad.cos().powi(2))
                     .to_degrees(),
