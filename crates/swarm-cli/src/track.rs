@@ -1,12 +1,203 @@
-//! `swarm-cli track`: follow a reference relative orbit with a feedback controller.
+//! `swarm-cli track`: deputies following a reference relative orbit under the impulsive LQR on
+//! the J2 (+ drag) truth model (Morgan et al., Section V.C: the J2-invariant reference of
+//! Eqs. 43-44 against the HCW concentric PRO of Eq. 14). Writes summary.json (the
+//! [`TrackingSummary`]), cases.csv (one row per case, means over the deputies) and, with
+//! `[output] history = true`, history.csv (one row per control instant of every flight).
 
 use crate::args::TrackArgs;
 use crate::error::CliError;
+use crate::output::{write_whole, PendingFile};
+use crate::propagate::prepare_out_dir;
+use std::io::Write;
+use std::path::Path;
+use swarm_core::tracking::{
+    parse_tracking_scenario, run_tracking, PreparedTracking, ReferenceKind, TrackingError,
+    TrackingOutput, TrackingScenario, TrackingSummary,
+};
+
+/// Header of cases.csv: one row per case (reference x drag x free/controlled x errors), the
+/// metrics averaged over the deputies whose flight succeeded, and the free drift of the same
+/// reference under the same truth model (empty where the free flight was not flown).
+pub const CASES_HEADER: &str = "case,reference,drag,controlled,errors,flights_ok,\
+delta_v_per_orbit_m_s,delta_v_sum_abs_per_orbit_m_s,delta_v_total_m_s,impulses_fired,\
+rms_position_error_m,max_position_error_m,final_position_error_m,\
+deviation_rate_m_per_orbit,eq1_drift_m_per_orbit,\
+free_deviation_rate_m_per_orbit,free_eq1_drift_m_per_orbit";
+
+/// Header of history.csv: per flight (case, deputy) and control instant, the reference and true
+/// LVLH states before the impulse, the impulse applied there and the running delta-V sum.
+pub const HISTORY_HEADER: &str = "case,deputy,t_s,orbit,argl_rad,\
+xr_m,yr_m,zr_m,vxr_m_s,vyr_m_s,vzr_m_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,\
+dvx_m_s,dvy_m_s,dvz_m_s,cumulative_delta_v_m_s";
+
+fn load(path: &Path) -> Result<(TrackingScenario, PreparedTracking), CliError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::Input(format!("cannot read {}: {e}", path.display())))?;
+    let input = |e: swarm_core::scenario::ScenarioError| {
+        CliError::Input(format!("{}: {e}", path.display()))
+    };
+    let scenario = parse_tracking_scenario(&text).map_err(input)?;
+    let prepared = scenario.prepare().map_err(input)?;
+    Ok((scenario, prepared))
+}
 
 /// Runs the command.
 pub fn run(args: &TrackArgs) -> Result<(), CliError> {
-    Err(CliError::Input(format!(
-        "{}: `track` is not implemented yet",
-        args.scenario.display()
-    )))
+    let (scenario, prepared) = load(&args.scenario)?;
+    prepare_out_dir(&args.out)?;
+    let io_err =
+        |e: std::io::Error| CliError::Runtime(format!("writing {}: {e}", args.out.display()));
+    let (output, status) = match run_tracking(&prepared) {
+        Ok(o) => (o, "ok".to_string()),
+        Err(TrackingError::Incomplete { partial }) => {
+            let status = format!(
+                "failed: {} flights failed, the first: {}",
+                partial.failures.len(),
+                partial.failures.first().map_or("", |s| s.as_str())
+            );
+            (*partial, status)
+        }
+        // A reference without an Eq. 41 solution or a controller that cannot be designed is
+        // a problem of the input; a chief that cannot be integrated is a failed run.
+        Err(e @ (TrackingError::Reference { .. } | TrackingError::Controller(_))) => {
+            return Err(CliError::Input(format!("{}: {e}", args.scenario.display())))
+        }
+        Err(e) => return Err(CliError::Runtime(format!("track run failed: {e}"))),
+    };
+    let summary = TrackingSummary::new(&scenario, &prepared, &output, status);
+    write_cases(&args.out, &summary).map_err(io_err)?;
+    if prepared.flight.keep_history {
+        write_history(&args.out, &output, prepared.flight.period_s).map_err(io_err)?;
+    }
+    write_whole(
+        &args.out,
+        "summary.json",
+        (summary.to_json() + "\n").as_bytes(),
+    )
+    .map_err(io_err)?;
+    if !output.failures.is_empty() {
+        return Err(CliError::Runtime(format!(
+            "track run: {}; the flights that succeeded are in {}",
+            summary.status,
+            args.out.join("summary.json").display()
+        )));
+    }
+    if !args.quiet {
+        eprintln!("{}", console_line(&summary, &args.out));
+    }
+    Ok(())
+}
+
+/// The one-line summary: delta-V per orbit to follow each reference (first drag setting,
+/// without errors where flown) and the closure of the J2 reference.
+fn console_line(s: &TrackingSummary, out: &Path) -> String {
+    let first_drag = s.truth.drag_cases.first().copied().unwrap_or(false);
+    let mut parts = Vec::new();
+    for kind in ReferenceKind::ALL {
+        let mut rows = s
+            .tracking
+            .iter()
+            .filter(|t| t.reference == kind && t.drag == first_drag);
+        let row = rows.clone().find(|t| !t.errors).or_else(|| rows.next());
+        if let Some(t) = row {
+            parts.push(format!(
+                "{} {:.4e} m/s/orbit",
+                kind.name(),
+                t.delta_v_per_orbit_m_s
+            ));
+        }
+    }
+    let tracked = if parts.is_empty() {
+        "no controlled flights".to_string()
+    } else {
+        format!(
+            "dV ({}{}): {}",
+            if first_drag { "J2+drag" } else { "J2" },
+            if s.tracking.iter().all(|t| t.errors) {
+                ", with errors"
+            } else {
+                ""
+            },
+            parts.join(", ")
+        )
+    };
+    format!(
+        "{} deputies, {} orbits, {} cases: {tracked}; J2 reference closure {:.3} m, centre \
+         drift {:.3e} m/orbit; {:.2} s -> {}",
+        s.n_deputies,
+        s.orbits,
+        s.cases.len(),
+        s.reference.mean_closure_position_error_m,
+        s.reference.mean_centre_drift_m_per_orbit,
+        s.wall_time_s,
+        out.join("summary.json").display()
+    )
+}
+
+fn write_cases(dir: &Path, s: &TrackingSummary) -> std::io::Result<()> {
+    let mut f = PendingFile::create(dir, "cases.csv")?;
+    writeln!(f.w(), "{CASES_HEADER}")?;
+    for c in &s.cases {
+        let free = s
+            .free_drift
+            .iter()
+            .find(|d| d.reference == c.reference && d.drag == c.drag);
+        let (free_dev, free_eq1) = free.map_or((String::new(), String::new()), |d| {
+            (
+                d.deviation_rate_m_per_orbit.to_string(),
+                d.eq1_drift_m_per_orbit.to_string(),
+            )
+        });
+        let m = &c.mean;
+        writeln!(
+            f.w(),
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{free_dev},{free_eq1}",
+            c.case,
+            c.reference.name(),
+            c.drag,
+            c.controlled,
+            c.errors,
+            c.flights_ok,
+            m.delta_v_per_orbit_m_s,
+            m.delta_v_sum_abs_per_orbit_m_s,
+            m.delta_v_total_m_s,
+            m.impulses_fired,
+            m.rms_position_error_m,
+            m.max_position_error_m,
+            m.final_position_error_m,
+            m.deviation_rate_m_per_orbit,
+            m.eq1_drift_m_per_orbit,
+        )?;
+    }
+    f.finish().map(|_| ())
+}
+
+fn write_history(dir: &Path, out: &TrackingOutput, period_s: f64) -> std::io::Result<()> {
+    let mut f = PendingFile::create(dir, "history.csv")?;
+    writeln!(f.w(), "{HISTORY_HEADER}")?;
+    for (c, case) in out.cases.iter().enumerate() {
+        for (j, flight) in case.flights.iter().enumerate() {
+            let Some(flight) = flight else { continue };
+            for h in &flight.history {
+                write!(
+                    f.w(),
+                    "{c},{j},{},{},{}",
+                    h.t_s,
+                    h.t_s / period_s,
+                    h.argl_rad
+                )?;
+                for v in h
+                    .reference
+                    .iter()
+                    .chain(&h.deputy)
+                    .chain(&h.delta_v_m_s)
+                    .chain(std::iter::once(&h.cumulative_delta_v_m_s))
+                {
+                    write!(f.w(), ",{v}")?;
+                }
+                f.w().write_all(b"\n")?;
+            }
+        }
+    }
+    f.finish().map(|_| ())
 }

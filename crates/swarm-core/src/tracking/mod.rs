@@ -41,4 +41,3 @@ pub use reference::{
 };
 pub use scenario::{parse_tracking_scenario, CaseSpec, PreparedTracking, TrackingScenario};
 pub use summary::TrackingSummary;
-

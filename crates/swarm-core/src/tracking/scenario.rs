@@ -34,7 +34,7 @@
 //! [output]
 //! orbits = 20.0
 //! samples_per_orbit = 100       # metric samples (tracking error, Eq. 1 drift)
-//! history = true                # history.csv (one row per control instant)
+//! history = false               # true: history.csv (one row per control instant)
 //! ```
 
 use super::errors::ErrorModel;
@@ -294,8 +294,8 @@ pub struct TrackingOutputConfig {
     /// Metric samples per orbit (default 100).
     #[serde(default = "default_samples")]
     pub samples_per_orbit: u32,
-    /// Write history.csv (default true).
-    #[serde(default = "default_true")]
+    /// Write history.csv (default false).
+    #[serde(default)]
     pub history: bool,
 }
 
@@ -311,7 +311,7 @@ impl Default for TrackingOutputConfig {
         TrackingOutputConfig {
             orbits: default_orbits(),
             samples_per_orbit: default_samples(),
-            history: true,
+            history: false,
         }
     }
 }
