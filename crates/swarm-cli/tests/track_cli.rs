@@ -41,8 +41,8 @@ fn track(scenario: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
     bin().args(&args).output().unwrap()
 }
 
-/// examples/tracking.toml: 2 references x 2 drag settings x (free, controlled, controlled with
-/// errors) = 12 cases; cases.csv has one row per case in summary order, history.csv one row
+/// examples/tracking.toml: 3 references x 2 drag settings x (free, controlled, controlled with
+/// errors) = 18 cases; cases.csv has one row per case in summary order, history.csv one row
 /// per control instant of every flight (20 orbits x 10 impulses + the end = 201), and the
 /// console line reports the delta-V of both references.
 #[test]
@@ -53,7 +53,9 @@ fn the_example_writes_summary_cases_and_history() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let console = String::from_utf8_lossy(&o.stderr);
     assert_eq!(console.trim_end().lines().count(), 1, "{console}");
-    assert!(console.contains("j2_invariant") && console.contains("hcw_pro"));
+    for name in ["j2_invariant", "j2_natural", "hcw_pro"] {
+        assert!(console.contains(name), "{console}");
+    }
     assert!(console.contains("m/s/orbit"), "{console}");
 
     let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
@@ -68,7 +70,7 @@ fn the_example_writes_summary_cases_and_history() {
          max_position_error_m,final_position_error_m,deviation_rate_m_per_orbit,\
          eq1_drift_m_per_orbit,free_deviation_rate_m_per_orbit,free_eq1_drift_m_per_orbit"
     );
-    assert_eq!(rows.len(), 12);
+    assert_eq!(rows.len(), 18);
     let find = |reference: &str, drag: &str, controlled: &str, errors: &str| {
         rows.iter()
             .find(|r| r[1] == reference && r[2] == drag && r[3] == controlled && r[4] == errors)
@@ -104,7 +106,7 @@ fn the_example_writes_summary_cases_and_history() {
         "case,deputy,t_s,orbit,argl_rad,xr_m,yr_m,zr_m,vxr_m_s,vyr_m_s,vzr_m_s,x_m,y_m,z_m,\
          vx_m_s,vy_m_s,vz_m_s,dvx_m_s,dvy_m_s,dvz_m_s,cumulative_delta_v_m_s"
     );
-    assert_eq!(history.len(), 12 * 201);
+    assert_eq!(history.len(), 18 * 201);
     // The last row of every flight carries its total delta-V.
     for (c, r) in rows.iter().enumerate() {
         let last = &history[c * 201 + 200];
@@ -141,9 +143,9 @@ fn bad_keys_are_named_with_their_range() {
     let base = std::fs::read_to_string(example("tracking.toml")).unwrap();
     let cases = [
         (
-            base.replace("impulses_per_orbit = 10", "impulses_per_orbit = 0"),
+            base.replace("impulses_per_orbit = 10", "impulses_per_orbit = 2"),
             "controller.impulses_per_orbit",
-            "1 to 1000",
+            "3 to 1000",
         ),
         (
             base.replace(

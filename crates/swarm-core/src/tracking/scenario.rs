@@ -15,7 +15,7 @@
 //! harmonics = 8                 # Fourier harmonics of the closed J2 reference
 //! fit_samples_per_orbit = 360
 //! [controller]                  # impulsive discrete LQR on the HCW model
-//! impulses_per_orbit = 10
+//! impulses_per_orbit = 10        # 3 to 1000
 //! position_weight_m = 1.0       # Q = I / p^2 on positions
 //! velocity_weight_m_s = 1e-3    # Q = I / v^2 on velocities
 //! delta_v_weight_m_s = 1e-3     # R = I / dv^2
@@ -146,7 +146,7 @@ impl Default for ReferenceConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerConfig {
-    /// Impulses per orbit (default 10).
+    /// Impulses per orbit, 3 to 1000 (default 10).
     #[serde(default = "default_impulses")]
     pub impulses_per_orbit: u32,
     /// Position error that costs as much as the impulse weight [m] (default 1).
@@ -509,11 +509,14 @@ impl TrackingScenario {
             ));
         }
         let c = &self.controller;
-        if !(1..=1000).contains(&c.impulses_per_orbit) {
+        // With 1 or 2 impulses per orbit sin(n dt) = 0: on the HCW model an impulse then
+        // cannot move the cross-track position at the next instant, so no gain stabilises it.
+        if !(3..=1000).contains(&c.impulses_per_orbit) {
             return Err(ScenarioError::new(
                 "controller.impulses_per_orbit",
                 format!(
-                    "= {} is out of range (allowed: 1 to 1000)",
+                    "= {} is out of range (allowed: 3 to 1000; with 1 or 2 per orbit the \
+                     cross-track position is not controllable on the HCW model)",
                     c.impulses_per_orbit
                 ),
             ));
@@ -778,7 +781,7 @@ mod tests {
             (
                 "[controller]\nimpulses_per_orbit = 0",
                 "controller.impulses_per_orbit",
-                "1 to 1000",
+                "3 to 1000",
             ),
             (
                 "[controller]\ndelta_v_weight_m_s = -1.0",
