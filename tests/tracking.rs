@@ -64,7 +64,7 @@ fn case(
 ///   computed here from the constants (6.58e-3 rad; the fit must agree within 1 %);
 /// - consequently a deputy placed by Eq. 41 and left free under J2 departs from the closed
 ///   reference at a rate between that phase shift times the smallest and the largest in-plane
-///   semi-axis of the ellipse (measured 2.88 m/orbit; bounds 1.86 and 3.73 m/orbit), while its
+///   semi-axis of the ellipse (measured 2.88 m/orbit; bounds 1.86 and 3.72 m/orbit), while its
 ///   distance from the natural (unclosed) J2 trajectory stays below 1e-6 m: the closed
 ///   reference's departure is the ellipse's rotation, not an integration artefact.
 /// - the closed reference itself is exactly periodic in the argument of latitude.
@@ -185,6 +185,40 @@ fn following_the_j2_references_costs_less_than_the_hcw_pro() {
     assert!(pro_free > 1.0, "{pro_free}");
     assert!(j2_free < 0.03, "{j2_free}");
     assert!(pro_free / j2_free > 100.0);
+}
+
+/// (b, swarm) The paper's drift numbers are swarm means (Eq. 1, 500 deputies N(0, 0.5 km)).
+/// Here 50 deputies N(0, 500 m), seed 1, fly free under J2 for 20 orbits from Eq. 14 and from
+/// Eq. 41. Measured: Eq. 14 drifts 19.27 m/orbit (required 10 to 40, "tens of m"; the paper
+/// reports 20.0), Eq. 41 10.97 mm/orbit (required below 20 mm/orbit; the paper's 7.55 is over
+/// 500 orbits, and 500 deputies over 500 orbits give 7.81 here, docs/REPRODUCTION.tracking.md:
+/// a 20-orbit rate also carries the slow change of max |y| as the ellipses turn, which is not
+/// linear in time). The closed references' centres
+/// drift 8.68 mm/orbit on average (required 3 to 15 mm/orbit), while their states close to
+/// 5.88 m on average (required above 1 m): the "few mm" holds for the centre, not the state.
+#[test]
+fn free_drift_of_a_swarm_is_tens_of_m_per_orbit_for_eq14_and_mm_for_eq41() {
+    let (_, _, s) = run(
+        "[dynamics]\nmodel = \"j2\"\n[reference]\nswarm = { deputies = 50, sigma_m = 500.0, \
+         seed = 1 }\n[cases]\nreferences = [\"j2_invariant\", \"hcw_pro\"]\nerrors = []\n\
+         [output]\norbits = 20.0\n",
+    );
+    assert_eq!(s.n_deputies, 50);
+    let pro = case(&s, ReferenceKind::HcwPro, false, false, false).eq1_drift_m_per_orbit;
+    let j2 = case(&s, ReferenceKind::J2Invariant, false, false, false).eq1_drift_m_per_orbit;
+    let r = &s.reference;
+    eprintln!(
+        "swarm free drift: Eq. 14 {pro:.4} m/orbit, Eq. 41 {j2:.4e} m/orbit; closed references: \
+         centre drift {:.4e} m/orbit, closure {:.3} m",
+        r.mean_centre_drift_m_per_orbit, r.mean_closure_position_error_m
+    );
+    assert!(pro > 10.0 && pro < 40.0, "{pro}");
+    assert!(j2 > 0.0 && j2 < 0.02, "{j2}");
+    assert!(
+        r.mean_centre_drift_m_per_orbit > 3e-3 && r.mean_centre_drift_m_per_orbit < 1.5e-2,
+        "{r:?}"
+    );
+    assert!(r.mean_closure_position_error_m > 1.0, "{r:?}");
 }
 
 /// The flights of a short campaign with errors: three deputies, both references, J2 + drag.
