@@ -625,6 +625,7 @@ fn paper_simulation(inc_deg: f64, phase_rate: PhaseRate, orbits: f64) -> Formati
         history_s: 0.0,
         rtol: 1e-12,
         atol: 1e-6,
+        parallel_min_deputies: swarm_core::control::simulation::DEFAULT_PARALLEL_MIN_DEPUTIES,
     }
 }
 
@@ -689,6 +690,10 @@ fn formation_run_is_the_same_on_any_thread_count() {
     // history covers the whole run.
     let mut sim = paper_simulation(70.0, PhaseRate::FormationOptimum, 3.0);
     sim.history_s = sim.duration_s;
+    // Seven deputies run serially by default; force the parallel path, and compare it with
+    // the serial one too.
+    let serial = sim.run().unwrap();
+    sim.parallel_min_deputies = 0;
     let on = |threads: usize| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -698,6 +703,9 @@ fn formation_run_is_the_same_on_any_thread_count() {
     };
     let one = on(1);
     assert_eq!(one.history.len(), 7 * 300);
+    assert_eq!(one.samples, serial.samples);
+    assert_eq!(one.history, serial.history);
+    assert_eq!(one.deputies, serial.deputies);
     for threads in [2, 3] {
         let many = on(threads);
         assert_eq!(one.samples, many.samples, "{threads} threads");

@@ -500,6 +500,7 @@ impl FormationScenario {
             history_s: self.output.history_orbits * period,
             rtol: self.integrator.rtol,
             atol: self.integrator.atol,
+            parallel_min_deputies: super::simulation::DEFAULT_PARALLEL_MIN_DEPUTIES,
         })
     }
 }

@@ -93,7 +93,18 @@ pub struct FormationSimulation {
     pub rtol: f64,
     /// Absolute tolerance of the truth integration [m, m/s].
     pub atol: f64,
+    /// Fewest deputies for which the filter runs in parallel
+    /// ([`DEFAULT_PARALLEL_MIN_DEPUTIES`]). Below it every control update runs serially: the
+    /// fork-join of each update costs more than a few deputies' filtering saves. The numbers
+    /// are the same either way.
+    pub parallel_min_deputies: usize,
 }
+
+/// The default of [`FormationSimulation::parallel_min_deputies`]. On 2 cores the parallel
+/// filter never paid (docs/BENCHMARKS.md): the paper's seven deputies over 1500 orbits take
+/// 2.0 s serially and 2.7 s in parallel, and 8, 16 and 32 deputies over 300 orbits
+/// 0.52/0.54, 0.94/1.00 and 1.71/1.72 s. Larger formations on more cores are untested.
+pub const DEFAULT_PARALLEL_MIN_DEPUTIES: usize = 64;
 
 /// A failure of the simulation.
 #[derive(Debug, thiserror::Error)]
@@ -419,6 +430,7 @@ impl FormationSimulation {
         } else {
             0
         });
+        let parallel = deputies.len() >= self.parallel_min_deputies;
         let start = Instant::now();
         for k in 0..=steps {
             let t = integ.t();
@@ -436,15 +448,19 @@ impl FormationSimulation {
                 //    independent of each other, in parallel.
                 let chief_mean = {
                     let ctl: &Controller = ctl;
-                    rayon::join(
-                        || ctl.filter.mean_state(&chief, t, &mut chief_history),
-                        || {
-                            deputies.par_iter_mut().enumerate().for_each(|(j, d)| {
-                                d.prepare(ctl, j, &rates, &deputy_state(states, j), t);
-                            });
-                        },
-                    )
-                    .0
+                    let prepare = |(j, d): (usize, &mut DeputyLoop)| {
+                        d.prepare(ctl, j, &rates, &deputy_state(states, j), t);
+                    };
+                    if parallel {
+                        rayon::join(
+                            || ctl.filter.mean_state(&chief, t, &mut chief_history),
+                            || deputies.par_iter_mut().enumerate().for_each(prepare),
+                        )
+                        .0
+                    } else {
+                        deputies.iter_mut().enumerate().for_each(prepare);
+                        ctl.filter.mean_state(&chief, t, &mut chief_history)
+                    }
                     .map_err(filter_error)?
                 };
                 if let Some(error) = deputies.iter().find_map(|d| d.failure) {
@@ -457,7 +473,11 @@ impl FormationSimulation {
                 let ctl: &Controller = ctl;
                 // 3. On refresh, the deputies' short-periodic averages, in parallel.
                 if refresh {
-                    deputies.par_iter_mut().for_each(|d| d.refresh(ctl));
+                    if parallel {
+                        deputies.par_iter_mut().for_each(|d| d.refresh(ctl));
+                    } else {
+                        deputies.iter_mut().for_each(|d| d.refresh(ctl));
+                    }
                     if let Some(error) = deputies.iter().find_map(|d| d.failure) {
                         return Err(filter_error(error));
                     }
