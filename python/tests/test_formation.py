@@ -209,7 +209,10 @@ def test_ctrl_c_interrupts_a_long_formation_run(tmp_path: Path) -> None:
     path = tmp_path / "long.toml"
     path.write_text(short_formation(orbits=20000.0))
     code = (
-        "import sys, swarmrs\n"
+        # A shell that starts CI in the background may pass SIGINT on as ignored, and Python
+        # then installs no KeyboardInterrupt handler: restore it before the run.
+        "import signal, sys, swarmrs\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         "s = swarmrs.FormationScenario.load(sys.argv[1])\n"
         "print('started', flush=True)\n"
         "try:\n"

@@ -46,7 +46,10 @@ def test_ctrl_c_interrupts_a_long_run_within_a_second(tmp_path: Path) -> None:
     path = tmp_path / "long.toml"
     path.write_text(short_nominal(deputies=500, orbits=100000.0))
     code = (
-        "import sys, swarmrs\n"
+        # A shell that starts CI in the background may pass SIGINT on as ignored, and Python
+        # then installs no KeyboardInterrupt handler: restore it before the run.
+        "import signal, sys, swarmrs\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         "try:\n"
         "    swarmrs.run(swarmrs.Scenario.load(sys.argv[1]))\n"
         "except KeyboardInterrupt:\n"
