@@ -57,7 +57,7 @@ impl RelativeModel {
     ///
     /// # Errors
     /// [`DynamicsError::BelowSurface`] if drag is on and the deputy is below the surface.
-    #[inline]
+    #[inline(always)]
     pub fn acceleration(
         &self,
         f: &ChiefFrame,
