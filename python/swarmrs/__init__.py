@@ -20,8 +20,17 @@ Vadali et al.'s formation design and control (``swarm-cli formation``)::
     f.summary["formation_cost_per_year_m2_s3"]
     swarmrs.plot.formation_cost(f)          # the paper's Figs. 5-8
 
+Tracking a J2-invariant reference vs the HCW PRO with an impulsive LQR (Morgan et al. Section
+V.C, ``swarm-cli track``), with and without navigation/actuator errors::
+
+    t = swarmrs.run_tracking(swarmrs.TrackingScenario.load("examples/tracking.toml"))
+    t.summary["tracking"]                   # delta-V per orbit per reference (summary.json)
+    t.cases["delta_v_per_orbit_m_s"]        # one entry per case (cases.csv)
+    t.history_delta_v_m_s                   # every impulse (history.csv, output.history)
+
 Submodules: :mod:`swarmrs.frames` (conversions), :mod:`swarmrs.guidance` (the burn laws),
-:mod:`swarmrs.metrics` (drift and collisions of any trajectory), :mod:`swarmrs.plot`
+:mod:`swarmrs.metrics` (drift and collisions of any trajectory), :mod:`swarmrs.tracking`
+(the cases.csv / history.csv column names), :mod:`swarmrs.plot`
 (matplotlib, imported lazily). Units are SI and are part of every name.
 """
 
@@ -34,7 +43,8 @@ from ._swarmrs import __version__
 from .errors import IntegrationError, ScenarioError, SwarmError
 from .formation import FormationResult, run_formation
 from .runs import SWEEP_METRICS, PropagationResult, RunResult, propagate, run, sweep
-from .scenario import FormationScenario, Scenario
+from .scenario import FormationScenario, Scenario, TrackingScenario
+from .tracking import TrackingResult, run_tracking
 
 __all__ = [
     "SWEEP_METRICS",
@@ -46,6 +56,8 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "SwarmError",
+    "TrackingResult",
+    "TrackingScenario",
     "__version__",
     "frames",
     "guidance",
@@ -54,6 +66,7 @@ __all__ = [
     "propagate",
     "run",
     "run_formation",
+    "run_tracking",
     "sweep",
 ]
 

@@ -11,7 +11,7 @@ from . import _swarmrs
 if TYPE_CHECKING:
     from typing_extensions import Self
 
-__all__ = ["FormationScenario", "Scenario"]
+__all__ = ["FormationScenario", "Scenario", "TrackingScenario"]
 
 
 def _drop_none(value: Any) -> Any:
@@ -38,8 +38,8 @@ class _NativeTables(Protocol):
 
 class _Tables:
     """A validated set of TOML tables held by a native scenario; the constructors, conversions,
-    ``replace``, equality and pickling shared by :class:`Scenario` and
-    :class:`FormationScenario`. Subclasses name their native parsers."""
+    ``replace``, equality and pickling shared by :class:`Scenario`,
+    :class:`FormationScenario` and :class:`TrackingScenario`. Subclasses name their native parsers."""
 
     __slots__ = ("_native",)
     _native: _NativeTables
@@ -203,4 +203,63 @@ class FormationScenario(_Tables):
             f"<FormationScenario {len(d['formation']['phases_deg'])} deputies, "
             f"i0 = {d['chief']['inclination_deg']} deg, {self.mode}, "
             f"{d['output']['orbits']} orbits>"
+        )
+
+
+class TrackingScenario(_Tables):
+    """A validated tracking scenario after Morgan et al., Section V.C, the schema of
+    ``swarm-cli track`` (docs/TRACKING.md, "Scenario keys"): ``[chief]``, ``[dynamics]`` (the
+    truth model, ``"j2"`` or ``"j2_drag"``), ``[integrator]``, ``[drag]``, ``[reference]``
+    (the deputies' LVLH positions at t = 0 and the Fourier fit of the closed J2 reference),
+    ``[controller]`` (the impulsive discrete LQR on the HCW model), ``[errors]`` (navigation
+    and actuator errors of the cases with errors), ``[cases]`` and ``[output]``.
+
+    Built like :class:`Scenario`: :meth:`load`, :meth:`from_toml`, :meth:`from_dict`,
+    keyword arguments per table, and :meth:`replace`::
+
+        s = TrackingScenario.load("examples/tracking.toml")
+        s.replace(output__orbits=5.0, cases__references=["j2_invariant", "hcw_pro"])
+
+    Invalid input raises :class:`swarmrs.ScenarioError` naming the key and the allowed range.
+    Run it with :func:`swarmrs.run_tracking`.
+    """
+
+    __slots__ = ()
+    _native: _swarmrs.NativeTrackingScenario
+
+    @staticmethod
+    def _parse_toml(text: str) -> _swarmrs.NativeTrackingScenario:
+        return _swarmrs.NativeTrackingScenario.from_toml(text)
+
+    @staticmethod
+    def _parse_json(text: str) -> _swarmrs.NativeTrackingScenario:
+        return _swarmrs.NativeTrackingScenario.from_json(text)
+
+    @property
+    def period_s(self) -> float:
+        """Period of the initial osculating chief orbit [s], the unit of ``output.orbits``."""
+        return self._native.period_s()
+
+    @property
+    def positions_m(self) -> list[tuple[float, float, float]]:
+        """The deputies' LVLH positions at t = 0 [m]: ``reference.positions_m``, or the
+        seeded draw of ``reference.swarm``."""
+        return [(p[0], p[1], p[2]) for p in self._native.positions_m()]
+
+    @property
+    def n_deputies(self) -> int:
+        """The number of deputies."""
+        return len(self._native.positions_m())
+
+    @property
+    def cases(self) -> list[tuple[str, bool, bool, bool]]:
+        """The cases in run order (the rows of cases.csv): ``(reference, drag, controlled,
+        errors)``."""
+        return self._native.cases()
+
+    def __repr__(self) -> str:
+        d = self.to_dict()
+        return (
+            f"<TrackingScenario {self.n_deputies} deputies, {len(self.cases)} cases, "
+            f"{d['dynamics']['model']}, {d['output']['orbits']} orbits>"
         )

@@ -14,6 +14,7 @@ mod guidance;
 mod metrics;
 mod runs;
 mod scenario;
+mod tracking;
 
 /// The native module.
 #[pymodule]
@@ -26,6 +27,8 @@ fn _swarmrs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(runs::propagate, m)?)?;
     m.add_class::<formation::NativeFormationScenario>()?;
     m.add_function(wrap_pyfunction!(formation::run_formation, m)?)?;
+    m.add_class::<tracking::NativeTrackingScenario>()?;
+    m.add_function(wrap_pyfunction!(tracking::run_tracking, m)?)?;
     m.add_function(wrap_pyfunction!(frames::classical_to_eci, m)?)?;
     m.add_function(wrap_pyfunction!(frames::eci_to_classical, m)?)?;
     m.add_function(wrap_pyfunction!(frames::eci_to_hybrid, m)?)?;
