@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import math
+import operator
 import pickle
 import signal
 import subprocess
@@ -212,6 +213,18 @@ def test_tracking_results_pickle() -> None:
         np.testing.assert_array_equal(back.cases[name], r.cases[name])
     assert back.history_states is not None and r.history_states is not None
     np.testing.assert_array_equal(back.history_states, r.history_states)
+
+
+def test_run_tracking_takes_a_path_and_results_compare_by_identity(tmp_path: Path) -> None:
+    path = tmp_path / "tracking.toml"
+    path.write_text(short_tracking(orbits=1.0))  # output.history = true
+    a = swarmrs.run_tracking(path)
+    b = swarmrs.run_tracking(str(path), history=False)
+    assert a.history_t_s is not None and b.history_t_s is None and b.history_case is None
+    assert without_timing(a.summary) == without_timing(b.summary)
+    # Results hold numpy arrays: == is identity, and they can be dict keys or set members.
+    assert operator.eq(a, a) and a != b
+    assert len({a, b}) == 2
 
 
 @pytest.mark.parametrize(
