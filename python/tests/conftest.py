@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import subprocess
 import sys
 import textwrap
+import time
 from pathlib import Path
 
 import pytest
@@ -38,6 +40,30 @@ TICK_COUNTER = textwrap.dedent(
         return ticks
     """
 )
+
+
+def interrupt_child(code: str, *args: str, after_s: float, timeout_s: float) -> tuple[str, float]:
+    """Runs `code` in a child Python, sends it SIGINT `after_s` seconds after it prints
+    `started`, and returns (the rest of its stdout, seconds from the signal to its exit).
+
+    The child first restores Python's KeyboardInterrupt handler: a CI shell that starts jobs in
+    the background passes SIGINT on as ignored, and Python then installs none. A child that
+    outlives `timeout_s` after the signal is killed, so a failing test leaves no run behind."""
+    prelude = "import signal\nsignal.signal(signal.SIGINT, signal.default_int_handler)\n"
+    p = subprocess.Popen(
+        [sys.executable, "-c", prelude + code, *args], stdout=subprocess.PIPE, text=True
+    )
+    try:
+        assert p.stdout is not None and p.stdout.readline().strip() == "started"
+        time.sleep(after_s)
+        sent = time.perf_counter()
+        p.send_signal(signal.SIGINT)
+        out, _ = p.communicate(timeout=timeout_s)
+        return out, time.perf_counter() - sent
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
 
 
 def run_example(script: str, out: Path, *args: str) -> list[str]:

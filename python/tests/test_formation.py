@@ -4,17 +4,15 @@ from __future__ import annotations
 
 import csv
 import pickle
-import signal
 import subprocess
 import sys
 import textwrap
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 import swarmrs
-from conftest import EXAMPLES, TICK_COUNTER, load_summary, without_timing
+from conftest import EXAMPLES, TICK_COUNTER, interrupt_child, load_summary, without_timing
 
 
 def short_formation(name: str = "vadali_i49_balanced", orbits: float = 3.0) -> str:
@@ -209,10 +207,7 @@ def test_ctrl_c_interrupts_a_long_formation_run(tmp_path: Path) -> None:
     path = tmp_path / "long.toml"
     path.write_text(short_formation(orbits=20000.0))
     code = (
-        # A shell that starts CI in the background may pass SIGINT on as ignored, and Python
-        # then installs no KeyboardInterrupt handler: restore it before the run.
-        "import signal, sys, swarmrs\n"
-        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
+        "import sys, swarmrs\n"
         "s = swarmrs.FormationScenario.load(sys.argv[1])\n"
         "print('started', flush=True)\n"
         "try:\n"
@@ -220,9 +215,6 @@ def test_ctrl_c_interrupts_a_long_formation_run(tmp_path: Path) -> None:
         "except KeyboardInterrupt:\n"
         "    print('interrupted')\n"
     )
-    p = subprocess.Popen([sys.executable, "-c", code, str(path)], stdout=subprocess.PIPE, text=True)
-    assert p.stdout is not None and p.stdout.readline().strip() == "started"
-    time.sleep(1.0)
-    p.send_signal(signal.SIGINT)
-    out, _ = p.communicate(timeout=20)
+    out, elapsed = interrupt_child(code, str(path), after_s=1.0, timeout_s=20.0)
     assert "interrupted" in out
+    assert elapsed < 1.0, f"took {elapsed:.2f} s to stop"

@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-import signal
 import subprocess
 import sys
 import textwrap
-import time
 from pathlib import Path
 
-from conftest import TICK_COUNTER, short_nominal
+from conftest import TICK_COUNTER, interrupt_child, short_nominal
 
 TICKS = TICK_COUNTER + textwrap.dedent(
     """
@@ -46,20 +44,14 @@ def test_ctrl_c_interrupts_a_long_run_within_a_second(tmp_path: Path) -> None:
     path = tmp_path / "long.toml"
     path.write_text(short_nominal(deputies=500, orbits=100000.0))
     code = (
-        # A shell that starts CI in the background may pass SIGINT on as ignored, and Python
-        # then installs no KeyboardInterrupt handler: restore it before the run.
-        "import signal, sys, swarmrs\n"
-        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
+        "import sys, swarmrs\n"
+        "s = swarmrs.Scenario.load(sys.argv[1])\n"
+        "print('started', flush=True)\n"
         "try:\n"
-        "    swarmrs.run(swarmrs.Scenario.load(sys.argv[1]))\n"
+        "    swarmrs.run(s)\n"
         "except KeyboardInterrupt:\n"
         "    print('interrupted')\n"
     )
-    p = subprocess.Popen([sys.executable, "-c", code, str(path)], stdout=subprocess.PIPE, text=True)
-    time.sleep(2.0)
-    sent = time.perf_counter()
-    p.send_signal(signal.SIGINT)
-    out, _ = p.communicate(timeout=10)
-    elapsed = time.perf_counter() - sent
+    out, elapsed = interrupt_child(code, str(path), after_s=1.0, timeout_s=10.0)
     assert "interrupted" in out
     assert elapsed < 1.0, f"took {elapsed:.2f} s to stop"

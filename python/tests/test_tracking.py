@@ -6,17 +6,15 @@ import csv
 import math
 import operator
 import pickle
-import signal
 import subprocess
 import sys
 import textwrap
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 import swarmrs
-from conftest import EXAMPLES, TICK_COUNTER, load_summary, without_timing
+from conftest import EXAMPLES, TICK_COUNTER, interrupt_child, load_summary, without_timing
 from swarmrs.tracking import CASES_COLUMNS, HISTORY_COLUMNS
 
 # Three deputies (the positions of the core's tests/tracking.rs), so that the deputy order of
@@ -314,9 +312,5 @@ def test_ctrl_c_during_a_campaign_is_not_lost(tmp_path: Path) -> None:
         "except KeyboardInterrupt:\n"
         "    print('interrupted')\n"
     )
-    p = subprocess.Popen([sys.executable, "-c", code, str(path)], stdout=subprocess.PIPE, text=True)
-    assert p.stdout is not None and p.stdout.readline().strip() == "started"
-    time.sleep(0.3)
-    p.send_signal(signal.SIGINT)
-    out, _ = p.communicate(timeout=120)
+    out, _ = interrupt_child(code, str(path), after_s=0.3, timeout_s=120.0)
     assert "interrupted" in out and "finished" not in out
