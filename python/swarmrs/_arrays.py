@@ -11,7 +11,9 @@ from numpy.typing import NDArray
 
 from .errors import ScenarioError
 
+#: The array types of the package's results.
 Array = NDArray[np.float64]
+IntArray = NDArray[np.int64]
 
 
 def as_f64(x: Any, name: str, shape: tuple[int | None, ...]) -> Array:

@@ -10,14 +10,13 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from . import _swarmrs
+from ._arrays import Array
 from .scenario import FormationScenario
 
 __all__ = ["YEAR_S", "FormationResult", "run_formation"]
 
-Array = NDArray[np.float64]
 
 #: Seconds per Julian year, the yearly extrapolation of costs [s] (as in the CLI).
 YEAR_S = 365.25 * 86400.0

@@ -9,16 +9,14 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from . import _swarmrs
+from ._arrays import Array, IntArray
 from .errors import IntegrationError, ScenarioError
 from .scenario import Scenario
 
 __all__ = ["SWEEP_METRICS", "PropagationResult", "RunResult", "propagate", "run", "sweep"]
 
-Array = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 #: The metric columns of a sweep result after the swept keys (as in the CLI's sweep.csv).
 SWEEP_METRICS = (

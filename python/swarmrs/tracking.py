@@ -14,13 +14,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _swarmrs
+from ._arrays import Array, IntArray
 from .errors import IntegrationError
 from .scenario import TrackingScenario
 
 __all__ = ["CASES_COLUMNS", "HISTORY_COLUMNS", "TrackingResult", "run_tracking"]
 
-Array = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 #: The columns of the CLI's cases.csv, in its order (the keys of :attr:`TrackingResult.cases`).
 CASES_COLUMNS = (

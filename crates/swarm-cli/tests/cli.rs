@@ -2,19 +2,11 @@
 //! and one-line errors with exit code 2 for bad input, writing nothing.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use swarm_core::propagation::{propagate_swarm, Trajectory};
 use swarm_core::scenario::parse_scenario;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_swarm-cli"))
-}
-
-fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples")
-        .join(name)
-}
+mod common;
+use common::{bin, example};
 
 fn read_csv(path: &Path) -> (String, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(path).unwrap();

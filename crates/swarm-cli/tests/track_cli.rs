@@ -2,18 +2,10 @@
 //! examples/tracking.toml, their agreement with each other, and one-line errors (exit code 2,
 //! nothing written) that name the offending key and its allowed range.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_swarm-cli"))
-}
-
-fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples")
-        .join(name)
-}
+mod common;
+use common::{bin, example};
 
 /// A CSV file as its header and its rows of raw fields.
 fn read_csv(path: &Path) -> (String, Vec<Vec<String>>) {

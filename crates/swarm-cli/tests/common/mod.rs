@@ -1,0 +1,16 @@
+//! Helpers shared by the CLI's end-to-end tests.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The `swarm-cli` binary built for the tests.
+pub fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_swarm-cli"))
+}
+
+/// The path of `examples/NAME` in the repository.
+pub fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name)
+}
