@@ -59,7 +59,8 @@ FOOTER = """Costs are the sum over the seven deputies of `int (u_y^2 + u_z^2) dt
 to a year by the ratio of durations (1500 mean orbits). "Eq. 66" is the analytical prediction
 integrated over the run; "balance" is the ratio of the largest to the smallest deputy cost.
 Every simulated cost is within 3 % of the paper's. The wall time is that of one run on this
-machine's 2 cores (the deputies are filtered and controlled in parallel)."""
+machine's 2 cores as the script ran, and moves with the machine's load (docs/BENCHMARKS.md,
+section 9, has the benchmark: 2.0 s on a quiet machine)."""
 
 
 def run(example, out):
