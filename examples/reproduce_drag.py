@@ -20,25 +20,16 @@ import argparse
 import csv
 import json
 import math
-import os
 import statistics
 import subprocess
 import sys
 from pathlib import Path
 
+from _cli import swarm_cli
+
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "out" / "section5"
 CHECKPOINTS = [100.0, 150.0, 200.0, 300.0, 500.0]
-
-
-def cli() -> str:
-    exe = os.environ.get("SWARM_CLI")
-    if exe:
-        return exe
-    path = ROOT / "target" / "release" / "swarm-cli"
-    if not path.exists():
-        subprocess.run(["cargo", "build", "--release", "-p", "swarm-cli"], cwd=ROOT, check=True)
-    return str(path)
 
 
 def variant(example: str, orbits: float, seed: int, replace: dict[str, str]) -> str:
@@ -62,7 +53,7 @@ def run(name: str, text: str, reuse: bool) -> Path:
     spec = OUT / f"{name}.toml"
     spec.write_text(text)
     print(f"run {name} ...", file=sys.stderr, flush=True)
-    subprocess.run([cli(), "run", str(spec), "--out", str(out), "--quiet"], check=True)
+    subprocess.run([swarm_cli(), "run", str(spec), "--out", str(out), "--quiet"], check=True)
     return out
 
 

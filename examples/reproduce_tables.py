@@ -16,11 +16,12 @@ from __future__ import annotations
 
 import argparse
 import csv
-import os
 import statistics
 import subprocess
 import sys
 from pathlib import Path
+
+from _cli import swarm_cli
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "out" / "reproduction"
@@ -70,16 +71,6 @@ HEADLINE = {  # law: (equation, paper drift m/orbit, paper collisions, paper dV 
 }
 
 
-def cli() -> str:
-    exe = os.environ.get("SWARM_CLI")
-    if exe:
-        return exe
-    path = ROOT / "target" / "release" / "swarm-cli"
-    if not path.exists():
-        subprocess.run(["cargo", "build", "--release", "-p", "swarm-cli"], cwd=ROOT, check=True)
-    return str(path)
-
-
 def run_sweep(name: str, quick: bool, reuse: bool = False) -> list[dict[str, str]]:
     src = (ROOT / "examples" / f"{name}.toml").read_text()
     if quick:
@@ -93,7 +84,7 @@ def run_sweep(name: str, quick: bool, reuse: bool = False) -> list[dict[str, str
         print(f"sweep {name}: reusing {out}", file=sys.stderr, flush=True)
     else:
         print(f"sweep {name} ...", file=sys.stderr, flush=True)
-        subprocess.run([cli(), "sweep", str(spec), "--out", str(out), "--quiet"], check=True)
+        subprocess.run([swarm_cli(), "sweep", str(spec), "--out", str(out), "--quiet"], check=True)
     with open(out / "sweep.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     for i, row in enumerate(rows):

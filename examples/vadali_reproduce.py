@@ -16,8 +16,9 @@ import pathlib
 import subprocess
 import sys
 
+from _cli import swarm_cli
+
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-BINARY = ROOT / "target" / "release" / "swarm-cli"
 
 # (example, inclination [deg], paper's alpha' [deg/day], paper's cost [m^2/s^3/yr], what)
 CONTROLLED = [
@@ -65,7 +66,7 @@ section 9, has the benchmark: 2.0 s on a quiet machine)."""
 
 def run(example, out):
     target = out / example
-    cmd = [str(BINARY), "formation", str(ROOT / "examples" / f"{example}.toml")]
+    cmd = [swarm_cli(), "formation", str(ROOT / "examples" / f"{example}.toml")]
     subprocess.run(cmd + ["--out", str(target), "--quiet"], check=True)
     return target
 
@@ -86,8 +87,6 @@ def main():
     args = parser.parse_args()
     out = pathlib.Path(args.out)
     if not args.skip_run:
-        if not BINARY.exists():
-            subprocess.run(["cargo", "build", "--release", "-p", "swarm-cli"], cwd=ROOT, check=True)
         for example, *_ in FREE + CONTROLLED:
             print(f"running {example} ...", file=sys.stderr)
             run(example, out)

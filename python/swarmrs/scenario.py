@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 import os
-from typing import TYPE_CHECKING, Any, Protocol
+from typing import TYPE_CHECKING, Any, ClassVar, Protocol
 
 from . import _swarmrs
 
@@ -36,21 +36,30 @@ class _NativeTables(Protocol):
     def to_json(self) -> str: ...
 
 
+class _NativeParser(Protocol):
+    """A native scenario class: its parsers."""
+
+    def from_toml(self, text: str) -> _NativeTables: ...
+    def from_json(self, text: str) -> _NativeTables: ...
+
+
 class _Tables:
     """A validated set of TOML tables held by a native scenario; the constructors, conversions,
     ``replace``, equality and pickling shared by :class:`Scenario`,
-    :class:`FormationScenario` and :class:`TrackingScenario`. Subclasses name their native parsers."""
+    :class:`FormationScenario` and :class:`TrackingScenario`. Each subclass names its native
+    class in ``_NATIVE``."""
 
     __slots__ = ("_native",)
     _native: _NativeTables
+    _NATIVE: ClassVar[_NativeParser]
 
-    @staticmethod
-    def _parse_toml(text: str) -> _NativeTables:
-        raise NotImplementedError
+    @classmethod
+    def _parse_toml(cls, text: str) -> _NativeTables:
+        return cls._NATIVE.from_toml(text)
 
-    @staticmethod
-    def _parse_json(text: str) -> _NativeTables:
-        raise NotImplementedError
+    @classmethod
+    def _parse_json(cls, text: str) -> _NativeTables:
+        return cls._NATIVE.from_json(text)
 
     def __init__(self, **tables: Any) -> None:
         self._native = self._parse_json(json.dumps(_drop_none(tables)))
@@ -126,13 +135,7 @@ class Scenario(_Tables):
     __slots__ = ()
     _native: _swarmrs.NativeScenario
 
-    @staticmethod
-    def _parse_toml(text: str) -> _swarmrs.NativeScenario:
-        return _swarmrs.NativeScenario.from_toml(text)
-
-    @staticmethod
-    def _parse_json(text: str) -> _swarmrs.NativeScenario:
-        return _swarmrs.NativeScenario.from_json(text)
+    _NATIVE = _swarmrs.NativeScenario
 
     @staticmethod
     def _toml_of_dict(tables: dict[str, Any]) -> str:
@@ -179,13 +182,7 @@ class FormationScenario(_Tables):
     __slots__ = ()
     _native: _swarmrs.NativeFormationScenario
 
-    @staticmethod
-    def _parse_toml(text: str) -> _swarmrs.NativeFormationScenario:
-        return _swarmrs.NativeFormationScenario.from_toml(text)
-
-    @staticmethod
-    def _parse_json(text: str) -> _swarmrs.NativeFormationScenario:
-        return _swarmrs.NativeFormationScenario.from_json(text)
+    _NATIVE = _swarmrs.NativeFormationScenario
 
     @property
     def mode(self) -> str:
@@ -227,13 +224,7 @@ class TrackingScenario(_Tables):
     __slots__ = ()
     _native: _swarmrs.NativeTrackingScenario
 
-    @staticmethod
-    def _parse_toml(text: str) -> _swarmrs.NativeTrackingScenario:
-        return _swarmrs.NativeTrackingScenario.from_toml(text)
-
-    @staticmethod
-    def _parse_json(text: str) -> _swarmrs.NativeTrackingScenario:
-        return _swarmrs.NativeTrackingScenario.from_json(text)
+    _NATIVE = _swarmrs.NativeTrackingScenario
 
     @property
     def period_s(self) -> float:

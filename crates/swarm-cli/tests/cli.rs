@@ -335,27 +335,22 @@ fn expect_input_error(args: &[&str], file_text: &str, key: &str) {
 #[test]
 fn run_and_sweep_errors_name_the_key() {
     let base = std::fs::read_to_string(example("nominal.toml")).unwrap();
-    expect_input_error(
-        &["run"],
-        &base.replace("law = \"j2_energy_matching\"", "law = \"eq99\""),
-        "guidance.law",
-    );
-    expect_input_error(
-        &["run"],
-        &base.replace("sigma_m = 500.0", "sigma_m = 0.0"),
-        "swarm.sigma_m",
-    );
-    expect_input_error(
-        &["run"],
-        &base.replace("sigma_m = 500.0", "sigma_m = -5.0"),
-        "swarm.sigma_m",
-    );
-    expect_input_error(
-        &["run"],
-        &base.replace("deputies = 500", "deputies = 0"),
-        "swarm.deputies",
-    );
-    expect_input_error(&["run"], &base.replace("[swarm]", "[swarmm]"), "swarmm");
+    // (text in nominal.toml, its replacement, the key the error must name)
+    let cases = [
+        (
+            "law = \"j2_energy_matching\"",
+            "law = \"eq99\"",
+            "guidance.law",
+        ),
+        ("sigma_m = 500.0", "sigma_m = 0.0", "swarm.sigma_m"),
+        ("sigma_m = 500.0", "sigma_m = -5.0", "swarm.sigma_m"),
+        ("deputies = 500", "deputies = 0", "swarm.deputies"),
+        ("[swarm]", "[swarmm]", "swarmm"),
+    ];
+    for (old, new, key) in cases {
+        assert!(base.contains(old), "{old}");
+        expect_input_error(&["run"], &base.replace(old, new), key);
+    }
     expect_input_error(
         &["run"],
         &base
@@ -367,21 +362,20 @@ fn run_and_sweep_errors_name_the_key() {
         "output.samples_per_orbit",
     );
     let sweep = std::fs::read_to_string(example("inclination.toml")).unwrap();
-    expect_input_error(
-        &["sweep"],
-        &sweep.replace("\"chief.inclination_deg\"", "\"chief.inclination\""),
-        "chief.inclination",
-    );
-    expect_input_error(
-        &["sweep"],
-        &sweep.replace("[0.0, 30.0, 45.0, 60.0, 90.0]", "[]"),
-        "chief.inclination_deg",
-    );
-    expect_input_error(
-        &["sweep"],
-        &sweep.replace("[0.0, 30.0, 45.0, 60.0, 90.0]", "[0.0, 190.0]"),
-        "chief.inclination_deg",
-    );
+    let values = "[0.0, 30.0, 45.0, 60.0, 90.0]";
+    let cases = [
+        (
+            "\"chief.inclination_deg\"",
+            "\"chief.inclination\"",
+            "chief.inclination",
+        ),
+        (values, "[]", "chief.inclination_deg"),
+        (values, "[0.0, 190.0]", "chief.inclination_deg"),
+    ];
+    for (old, new, key) in cases {
+        assert!(sweep.contains(old), "{old}");
+        expect_input_error(&["sweep"], &sweep.replace(old, new), key);
+    }
 }
 
 #[test]

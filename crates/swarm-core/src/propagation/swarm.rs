@@ -287,6 +287,16 @@ fn deputy_rhs(
     Ok(())
 }
 
+/// The double buffer's slot `current` (being filled) and the other one (the previous window).
+fn now_and_previous<T>(pair: &mut [T; 2], current: usize) -> (&mut T, &mut T) {
+    let [a, b] = pair;
+    if current == 0 {
+        (a, b)
+    } else {
+        (b, a)
+    }
+}
+
 struct BlockRun {
     integrator: Option<Integrator<BlockData>>,
     first: usize,
@@ -652,30 +662,9 @@ pub fn propagate_swarm_with_burns(
             }
             return Err(chief_err(o));
         }
-        let (buf_now, buf_prev) = {
-            let [a, b] = &mut buffers;
-            if current == 0 {
-                (a, b)
-            } else {
-                (b, a)
-            }
-        };
-        let (chief_now, chief_prev) = {
-            let [a, b] = &mut chief_states;
-            if current == 0 {
-                (a, b)
-            } else {
-                (b, a)
-            }
-        };
-        let (burns_now, burns_prev) = {
-            let [a, b] = &mut window_burns;
-            if current == 0 {
-                (a, b)
-            } else {
-                (b, a)
-            }
-        };
+        let (buf_now, buf_prev) = now_and_previous(&mut buffers, current);
+        let (chief_now, chief_prev) = now_and_previous(&mut chief_states, current);
+        let (burns_now, burns_prev) = now_and_previous(&mut window_burns, current);
         let span = WindowSpan {
             times,
             s0,
