@@ -35,4 +35,5 @@ pub mod integrate;
 pub mod metrics;
 pub mod propagation;
 pub mod scenario;
+pub mod simd;
 pub mod tracking;

@@ -64,6 +64,97 @@ impl RelativeModel {
         half_b: f64,
         s: &[f64],
     ) -> Result<[f64; 3], DynamicsError> {
+        let state = [s[0], s[1], s[2], s[3], s[4], s[5]];
+        let (mut a, rj) = self.conservative_acceleration(f, &state);
+        if let Some(d) = &self.drag {
+            self.add_drag(d, f, half_b, &state, rj, &mut a)?;
+        }
+        Ok(a)
+    }
+
+    /// The derivatives `[x', y', z', x'', y'', z'']` of a block of deputies, `y` holding their
+    /// LVLH states one after another and `half_b` their `1/2 C_d A/m`; the same numbers, bit for
+    /// bit, as [`RelativeModel::acceleration`] deputy by deputy.
+    ///
+    /// Without drag the deputies are taken [`LANES`] at a time in structure-of-arrays form, so
+    /// that the compiler evaluates the gravity and frame terms (square root and division
+    /// included) in SIMD registers across deputies.
+    ///
+    /// # Errors
+    /// [`DynamicsError::BelowSurface`] if drag is on and a deputy is below the surface.
+    #[inline(always)]
+    pub fn block_derivative(
+        &self,
+        f: &ChiefFrame,
+        half_b: &[f64],
+        y: &[f64],
+        dydt: &mut [f64],
+    ) -> Result<(), DynamicsError> {
+        debug_assert_eq!(y.len(), 6 * half_b.len());
+        debug_assert_eq!(dydt.len(), y.len());
+        if self.drag.is_some() {
+            for ((s, d), b) in y.chunks_exact(6).zip(dydt.chunks_exact_mut(6)).zip(half_b) {
+                let a = self.acceleration(f, *b, s)?;
+                d[..3].copy_from_slice(&s[3..]);
+                d[3..].copy_from_slice(&a);
+            }
+            return Ok(());
+        }
+        conservative_block(self, f, y, dydt);
+        Ok(())
+    }
+
+    /// [`RelativeModel::block_derivative`] without drag.
+    #[inline(always)]
+    fn conservative_block_portable(&self, f: &ChiefFrame, y: &[f64], dydt: &mut [f64]) {
+        let mut ys = y.chunks_exact(6 * LANES);
+        let mut ds = dydt.chunks_exact_mut(6 * LANES);
+        for (yc, dc) in (&mut ys).zip(&mut ds) {
+            self.conservative_lanes(f, yc, dc);
+        }
+        for (s, d) in ys
+            .remainder()
+            .chunks_exact(6)
+            .zip(ds.into_remainder().chunks_exact_mut(6))
+        {
+            let state = [s[0], s[1], s[2], s[3], s[4], s[5]];
+            let (a, _) = self.conservative_acceleration(f, &state);
+            d[..3].copy_from_slice(&s[3..]);
+            d[3..].copy_from_slice(&a);
+        }
+    }
+
+    /// [`LANES`] deputies' derivatives without drag: the states are transposed into one array
+    /// per component, the scalar law is applied lane by lane (a loop the compiler vectorises),
+    /// and the result is transposed back.
+    #[inline(always)]
+    fn conservative_lanes(&self, f: &ChiefFrame, y: &[f64], dydt: &mut [f64]) {
+        let mut s = [[0.0; LANES]; 6];
+        for l in 0..LANES {
+            for c in 0..6 {
+                s[c][l] = y[6 * l + c];
+            }
+        }
+        let mut a = [[0.0; LANES]; 3];
+        for l in 0..LANES {
+            let state = [s[0][l], s[1][l], s[2][l], s[3][l], s[4][l], s[5][l]];
+            let (al, _) = self.conservative_acceleration(f, &state);
+            a[0][l] = al[0];
+            a[1][l] = al[1];
+            a[2][l] = al[2];
+        }
+        for l in 0..LANES {
+            for c in 0..3 {
+                dydt[6 * l + c] = s[3 + c][l];
+                dydt[6 * l + 3 + c] = a[c][l];
+            }
+        }
+    }
+
+    /// Gravity difference and frame terms of Eq. 62 (everything but drag) for one deputy state,
+    /// with the deputy's distance `r_j` [m] from the Earth's centre.
+    #[inline(always)]
+    fn conservative_acceleration(&self, f: &ChiefFrame, s: &[f64; 6]) -> ([f64; 3], f64) {
         let (x, y, z) = (s[0], s[1], s[2]);
         let (xd, yd, zd) = (s[3], s[4], s[5]);
         let r = f.x[0];
@@ -113,38 +204,62 @@ impl RelativeModel {
         a[0] += 2.0 * wz * yd + az * y - wx * wz * z + wz * wz * x;
         a[1] += -2.0 * wz * xd + 2.0 * wx * zd - az * x + ax * z + (wx * wx + wz * wz) * y;
         a[2] += -2.0 * wx * yd - ax * y - wx * wz * x + wx * wx * z;
+        (a, rj)
+    }
 
-        if let Some(d) = &self.drag {
-            // V_aj = V_a + l' + w x l (- w_e x l).
-            let mut v = [
-                f.v_atm_m_s[0] + xd - wz * y,
-                f.v_atm_m_s[1] + yd + wz * x - wx * z,
-                f.v_atm_m_s[2] + zd + wx * y,
+    /// Adds the differential drag of Eq. 64 to `a` for a deputy at state `s`, distance `rj` [m].
+    #[inline(always)]
+    fn add_drag(
+        &self,
+        d: &RelativeDrag,
+        f: &ChiefFrame,
+        half_b: f64,
+        s: &[f64; 6],
+        rj: f64,
+        a: &mut [f64; 3],
+    ) -> Result<(), DynamicsError> {
+        let (x, y, z) = (s[0], s[1], s[2]);
+        let (xd, yd, zd) = (s[3], s[4], s[5]);
+        let (wx, wz) = (f.omega_x_rad_s, f.omega_z_rad_s);
+        // V_aj = V_a + l' + w x l (- w_e x l).
+        let mut v = [
+            f.v_atm_m_s[0] + xd - wz * y,
+            f.v_atm_m_s[1] + yd + wz * x - wx * z,
+            f.v_atm_m_s[2] + zd + wx * y,
+        ];
+        if d.velocity == DragVelocity::Exact {
+            let we = [
+                OMEGA_EARTH_RAD_S * f.z_hat[0],
+                OMEGA_EARTH_RAD_S * f.z_hat[1],
+                OMEGA_EARTH_RAD_S * f.z_hat[2],
             ];
-            if d.velocity == DragVelocity::Exact {
-                let we = [
-                    OMEGA_EARTH_RAD_S * f.z_hat[0],
-                    OMEGA_EARTH_RAD_S * f.z_hat[1],
-                    OMEGA_EARTH_RAD_S * f.z_hat[2],
-                ];
-                v[0] -= we[1] * z - we[2] * y;
-                v[1] -= we[2] * x - we[0] * z;
-                v[2] -= we[0] * y - we[1] * x;
-            }
-            let alt = rj - R_EARTH_M;
-            if alt < 0.0 {
-                return Err(DynamicsError::BelowSurface { altitude_m: alt });
-            }
-            let (rho, _) = d.atmosphere.density(alt);
-            let vn = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-            let cj = half_b * rho * vn;
-            for k in 0..3 {
-                a[k] += -cj * v[k] + f.c_va * f.v_atm_m_s[k];
-            }
+            v[0] -= we[1] * z - we[2] * y;
+            v[1] -= we[2] * x - we[0] * z;
+            v[2] -= we[0] * y - we[1] * x;
         }
-        Ok(a)
+        let alt = rj - R_EARTH_M;
+        if alt < 0.0 {
+            return Err(DynamicsError::BelowSurface { altitude_m: alt });
+        }
+        let (rho, _) = d.atmosphere.density(alt);
+        let vn = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        let cj = half_b * rho * vn;
+        for k in 0..3 {
+            a[k] += -cj * v[k] + f.c_va * f.v_atm_m_s[k];
+        }
+        Ok(())
     }
 }
+
+crate::simd::avx2_dispatch! {
+    /// [`RelativeModel::block_derivative`] without drag, in AVX2 registers where the CPU has them.
+    fn conservative_block(m: &RelativeModel, f: &ChiefFrame, y: &[f64], dydt: &mut [f64])
+        = RelativeModel::conservative_block_portable;
+}
+
+/// Deputies per SIMD group of [`RelativeModel::block_derivative`]: four f64 lanes fill an AVX2
+/// register, two SSE2 registers.
+pub const LANES: usize = 4;
 
 #[cfg(test)]
 mod tests {

@@ -787,11 +787,15 @@ enum Slot {
     New,
 }
 
-/// Evaluates Hairer's nested dense-output polynomial
-/// `r1 + s (r2 + (1-s) (r3 + s (r4 + (1-s) (r5 + ...))))` at fraction `s` of the step, for
-/// coefficient vectors `coef` of length `dim` each.
-#[inline]
-pub fn dense_eval(coef: &[f64], dim: usize, s: f64, out: &mut [f64]) {
+crate::simd::avx2_dispatch! {
+    /// Evaluates Hairer's nested dense-output polynomial
+    /// `r1 + s (r2 + (1-s) (r3 + s (r4 + (1-s) (r5 + ...))))` at fraction `s` of the step, for
+    /// coefficient vectors `coef` of length `dim` each.
+    pub fn dense_eval(coef: &[f64], dim: usize, s: f64, out: &mut [f64]) = dense_eval_portable;
+}
+
+#[inline(always)]
+fn dense_eval_portable(coef: &[f64], dim: usize, s: f64, out: &mut [f64]) {
     let s1 = 1.0 - s;
     let m = coef.len() / dim;
     out[..dim].copy_from_slice(&coef[(m - 1) * dim..m * dim]);
@@ -804,11 +808,17 @@ pub fn dense_eval(coef: &[f64], dim: usize, s: f64, out: &mut [f64]) {
     }
 }
 
-/// `out = base + h * sum_j c_j k_j` over the nonzero `c_j` (`base` absent: zero), with `k` the
-/// stage matrix of vectors of length `dim`. Terms are applied four at a time in one pass over
-/// `out`, which the compiler vectorises; no allocation.
-#[inline]
-fn lincomb(out: &mut [f64], base: Option<&[f64]>, h: f64, c: &[f64], k: &[f64], dim: usize) {
+crate::simd::avx2_dispatch! {
+    /// `out = base + h * sum_j c_j k_j` over the nonzero `c_j` (`base` absent: zero), with `k`
+    /// the stage matrix of vectors of length `dim`.
+    fn lincomb(out: &mut [f64], base: Option<&[f64]>, h: f64, c: &[f64], k: &[f64], dim: usize)
+        = lincomb_portable;
+}
+
+/// [`lincomb`]'s body. Terms are applied four at a time in one pass over `out`, which the
+/// compiler vectorises; no allocation.
+#[inline(always)]
+fn lincomb_portable(out: &mut [f64], base: Option<&[f64]>, h: f64, c: &[f64], k: &[f64], dim: usize) {
     match base {
         Some(b) => out.copy_from_slice(b),
         None => out.fill(0.0),

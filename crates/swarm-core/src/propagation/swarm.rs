@@ -277,11 +277,7 @@ fn deputy_rhs(
         }
         DeputyDynamics::Nonlinear(m) => {
             let f = chief.frame_at(t)?;
-            for ((s, d), b) in y.chunks_exact(6).zip(dydt.chunks_exact_mut(6)).zip(half_b) {
-                let a = m.acceleration(&f, *b, s)?;
-                d[..3].copy_from_slice(&s[3..]);
-                d[3..].copy_from_slice(&a);
-            }
+            m.block_derivative(&f, half_b, y, dydt)?;
         }
     }
     Ok(())
