@@ -796,16 +796,52 @@ crate::simd::avx2_dispatch! {
 
 #[inline(always)]
 fn dense_eval_portable(coef: &[f64], dim: usize, s: f64, out: &mut [f64]) {
+    // Horner's rule element by element, CHUNK elements at a time held in registers; the same
+    // operations in the same order as one pass over `out` per coefficient vector.
+    const CHUNK: usize = 16;
     let s1 = 1.0 - s;
     let m = coef.len() / dim;
-    out[..dim].copy_from_slice(&coef[(m - 1) * dim..m * dim]);
+    let weight = |r: usize| if r % 2 == 0 { s } else { s1 };
+    let full = dim / CHUNK * CHUNK;
+    for i0 in (0..full).step_by(CHUNK) {
+        let mut acc = [0.0; CHUNK];
+        acc.copy_from_slice(&coef[(m - 1) * dim + i0..(m - 1) * dim + i0 + CHUNK]);
+        for r in (0..m - 1).rev() {
+            // r is 0-based; Hairer's r_{r+1} is followed by s for odd r+1, (1-s) for even.
+            let w = weight(r);
+            let c = &coef[r * dim + i0..r * dim + i0 + CHUNK];
+            for j in 0..CHUNK {
+                acc[j] = c[j] + w * acc[j];
+            }
+        }
+        out[i0..i0 + CHUNK].copy_from_slice(&acc);
+    }
+    let tail = &mut out[full..dim];
+    tail.copy_from_slice(&coef[(m - 1) * dim + full..m * dim]);
     for r in (0..m - 1).rev() {
-        // r is 0-based; Hairer's r_{r+1} is followed by s for odd r+1, (1-s) for even.
-        let w = if r % 2 == 0 { s } else { s1 };
-        for (o, c) in out[..dim].iter_mut().zip(&coef[r * dim..(r + 1) * dim]) {
+        let w = weight(r);
+        for (o, c) in tail.iter_mut().zip(&coef[r * dim + full..(r + 1) * dim]) {
             *o = c + w * *o;
         }
     }
+}
+
+/// [`dense_eval`] for a state of fixed dimension `D` (the chief's hybrid elements), unrolled by
+/// the compiler: the same numbers as `dense_eval(coef, D, s, out)`.
+#[inline]
+pub fn dense_eval_fixed<const D: usize>(coef: &[f64], s: f64) -> [f64; D] {
+    let s1 = 1.0 - s;
+    let m = coef.len() / D;
+    let mut out = [0.0; D];
+    out.copy_from_slice(&coef[(m - 1) * D..m * D]);
+    for r in (0..m - 1).rev() {
+        let w = if r % 2 == 0 { s } else { s1 };
+        let c = &coef[r * D..(r + 1) * D];
+        for j in 0..D {
+            out[j] = c[j] + w * out[j];
+        }
+    }
+    out
 }
 
 crate::simd::avx2_dispatch! {
@@ -819,10 +855,6 @@ crate::simd::avx2_dispatch! {
 /// compiler vectorises; no allocation.
 #[inline(always)]
 fn lincomb_portable(out: &mut [f64], base: Option<&[f64]>, h: f64, c: &[f64], k: &[f64], dim: usize) {
-    match base {
-        Some(b) => out.copy_from_slice(b),
-        None => out.fill(0.0),
-    }
     let mut terms: [(f64, usize); 16] = [(0.0, 0); 16];
     let mut nt = 0;
     for (j, cj) in c.iter().enumerate() {
@@ -832,34 +864,55 @@ fn lincomb_portable(out: &mut [f64], base: Option<&[f64]>, h: f64, c: &[f64], k:
         }
     }
     let out = &mut out[..dim];
+    let mut groups = terms[..nt].chunks(4);
+    // The first group adds to `base` (or to zero) directly: the same sums as copying `base` into
+    // `out` first, without the copy.
+    match (groups.next(), base) {
+        (None, Some(b)) => out.copy_from_slice(&b[..dim]),
+        (None, None) => out.fill(0.0),
+        (Some(g), Some(b)) => add_terms(out, g, k, dim, |i, _| b[i]),
+        (Some(g), None) => add_terms(out, g, k, dim, |_, _| 0.0),
+    }
+    for g in groups {
+        add_terms(out, g, k, dim, |_, o| o);
+    }
+}
+
+/// `out[i] = start(i, out[i]) + sum_g a_g k_{j_g}[i]` for a group of up to four terms `(a, j)`.
+#[inline(always)]
+fn add_terms(
+    out: &mut [f64],
+    g: &[(f64, usize)],
+    k: &[f64],
+    dim: usize,
+    start: impl Fn(usize, f64) -> f64,
+) {
     let kv = |j: usize| &k[j * dim..(j + 1) * dim];
-    for g in terms[..nt].chunks(4) {
-        match *g {
-            [(a0, j0), (a1, j1), (a2, j2), (a3, j3)] => {
-                let (k0, k1, k2, k3) = (kv(j0), kv(j1), kv(j2), kv(j3));
-                for (i, o) in out.iter_mut().enumerate() {
-                    *o += a0 * k0[i] + a1 * k1[i] + a2 * k2[i] + a3 * k3[i];
-                }
+    match *g {
+        [(a0, j0), (a1, j1), (a2, j2), (a3, j3)] => {
+            let (k0, k1, k2, k3) = (kv(j0), kv(j1), kv(j2), kv(j3));
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = start(i, *o) + (a0 * k0[i] + a1 * k1[i] + a2 * k2[i] + a3 * k3[i]);
             }
-            [(a0, j0), (a1, j1), (a2, j2)] => {
-                let (k0, k1, k2) = (kv(j0), kv(j1), kv(j2));
-                for (i, o) in out.iter_mut().enumerate() {
-                    *o += a0 * k0[i] + a1 * k1[i] + a2 * k2[i];
-                }
-            }
-            [(a0, j0), (a1, j1)] => {
-                let (k0, k1) = (kv(j0), kv(j1));
-                for (i, o) in out.iter_mut().enumerate() {
-                    *o += a0 * k0[i] + a1 * k1[i];
-                }
-            }
-            [(a0, j0)] => {
-                let k0 = kv(j0);
-                for (o, kv0) in out.iter_mut().zip(k0) {
-                    *o += a0 * kv0;
-                }
-            }
-            _ => {}
         }
+        [(a0, j0), (a1, j1), (a2, j2)] => {
+            let (k0, k1, k2) = (kv(j0), kv(j1), kv(j2));
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = start(i, *o) + (a0 * k0[i] + a1 * k1[i] + a2 * k2[i]);
+            }
+        }
+        [(a0, j0), (a1, j1)] => {
+            let (k0, k1) = (kv(j0), kv(j1));
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = start(i, *o) + (a0 * k0[i] + a1 * k1[i]);
+            }
+        }
+        [(a0, j0)] => {
+            let k0 = kv(j0);
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = start(i, *o) + a0 * k0[i];
+            }
+        }
+        _ => {}
     }
 }

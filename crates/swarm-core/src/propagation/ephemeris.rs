@@ -6,7 +6,7 @@
 //! the chief's equations of motion ([`ChiefDynamics::frame`]).
 
 use crate::dynamics::{ChiefDynamics, ChiefFrame, DynamicsError};
-use crate::integrate::solver::dense_eval;
+use crate::integrate::solver::dense_eval_fixed;
 use crate::integrate::{Integrator, IntegratorOptions, Method, Outcome, Stats, Tolerance};
 use std::collections::VecDeque;
 
@@ -73,9 +73,10 @@ impl ChiefEphemeris {
     #[inline]
     pub fn state_at(&self, t: f64) -> Result<[f64; 6], DynamicsError> {
         let seg = self.segment(t)?;
-        let mut x = [0.0; 6];
-        dense_eval(&seg.coef, 6, (t - seg.t0) / (seg.t1 - seg.t0), &mut x);
-        Ok(x)
+        Ok(dense_eval_fixed::<6>(
+            &seg.coef,
+            (t - seg.t0) / (seg.t1 - seg.t0),
+        ))
     }
 
     /// The chief's frame quantities at `t` [s].
