@@ -9,7 +9,7 @@ use swarm_core::dynamics::{
     RelativeModel,
 };
 use swarm_core::frames::{elements_to_hybrid, ClassicalElements};
-use swarm_core::integrate::Method;
+use swarm_core::integrate::{DenseOutput, Method};
 use swarm_core::propagation::{DeputyDynamics, PropagationSettings, SwarmProblem};
 
 /// A chief orbit from the altitude of its semi-major axis [km], e, and i, RAAN, argp, nu [deg].
@@ -161,6 +161,7 @@ pub fn settings(method: Method, rtol: f64, atol: f64, period_s: f64) -> Propagat
         fixed_step_s: period_s / 200.0,
         h_max_s: period_s / 4.0,
         block_size: 32,
+        dense_output: DenseOutput::Method,
         window_samples: 60,
     }
 }

@@ -34,7 +34,7 @@ use swarm_core::formation::{
     RateMatching,
 };
 use swarm_core::frames::{eci_to_hybrid, CartesianState};
-use swarm_core::integrate::{ErrorNorm, Integrator, IntegratorOptions, Method};
+use swarm_core::integrate::{DenseOutput, ErrorNorm, Integrator, IntegratorOptions, Method};
 use swarm_core::propagation::{
     propagate_inertial, DeputyDynamics, PropagationSettings, SwarmProblem, Trajectory,
 };
@@ -476,6 +476,7 @@ fn pco_states_feed_propagate_inertial() {
         fixed_step_s: period / 200.0,
         h_max_s: period / 4.0,
         block_size: 32,
+        dense_output: DenseOutput::Method,
         window_samples: 60,
     };
     let times: Vec<f64> = (0..=40).map(|k| f64::from(k) * period / 20.0).collect();

@@ -14,8 +14,10 @@
 use swarm_core::atmosphere::Atmosphere;
 use swarm_core::constants::MU_EARTH_M3_S2;
 use swarm_core::dynamics::DragVelocity;
-use swarm_core::integrate::Method;
-use swarm_core::propagation::{propagate_inertial, propagate_swarm, sample_times, Trajectory};
+use swarm_core::integrate::{DenseOutput, Method};
+use swarm_core::propagation::{
+    propagate_inertial, propagate_swarm, sample_times, PropagationSettings, Trajectory,
+};
 use swarm_tests::*;
 
 const POSITION_TOL_M: f64 = 1e-4;
@@ -28,6 +30,19 @@ fn disagreement(
     velocity: DragVelocity,
     atmosphere: Atmosphere,
 ) -> (f64, f64) {
+    disagreement_with(chief, model, velocity, atmosphere, &|period| {
+        settings(Method::Dop853, 1e-12, 1e-9, period)
+    })
+}
+
+/// [`disagreement`] with the relative model integrated with `relative(period_s)`.
+fn disagreement_with(
+    chief: [f64; 6],
+    model: &str,
+    velocity: DragVelocity,
+    atmosphere: Atmosphere,
+    relative: &dyn Fn(f64) -> PropagationSettings,
+) -> (f64, f64) {
     let a = -MU_EARTH_M3_S2
         / (2.0
             * (0.5 * (chief[1].powi(2) + (chief[2] / chief[0]).powi(2))
@@ -38,13 +53,7 @@ fn disagreement(
     let p = problem_with(chief, model, velocity, atmosphere, deputies, true);
     let times = sample_times(period, 10.0, 60);
     let mut rel = Trajectory::default();
-    propagate_swarm(
-        &p,
-        &settings(Method::Dop853, 1e-12, 1e-9, period),
-        &times,
-        &mut rel,
-    )
-    .unwrap();
+    propagate_swarm(&p, &relative(period), &times, &mut rel).unwrap();
     let mut truth = Trajectory::default();
     propagate_inertial(
         &p,
@@ -104,6 +113,34 @@ fn j2_relative_model_matches_inertial_truth() {
 #[test]
 fn j2_drag_relative_model_matches_inertial_truth() {
     check("j2_drag");
+}
+
+/// The settings of a scenario run (`examples/nominal.toml`: rtol 1e-10, atol 1e-7, blocks of 64,
+/// samples from the second-order Hermite dense output) against the truth, J2. Measured:
+/// 1.3e-4 to 1.4e-4 m and 1.3e-6 to 1.4e-6 m/s; with DOP853's own dense output instead,
+/// 6e-6 to 9e-6 m and 3e-9 to 4e-9 m/s. So the Hermite interpolant's error (about
+/// `|r^(6)| h^6 / 46080` with `h ~ T / 17`) dominates for these 2 km swarms; it does not grow
+/// with the length of the run. The assertions are the 1 mm and 10x the measured
+/// velocity disagreement.
+#[test]
+fn scenario_settings_match_inertial_truth() {
+    for (label, chief) in cases() {
+        let (dp, dv) = disagreement_with(
+            chief,
+            "j2",
+            DragVelocity::Exact,
+            Atmosphere::default(),
+            &|period| PropagationSettings {
+                block_size: 64,
+                dense_output: DenseOutput::SecondOrderHermite,
+                chief_tol: 1e-13,
+                ..settings(Method::Dop853, 1e-10, 1e-7, period)
+            },
+        );
+        println!("scenario settings {label}: position {dp:.2e} m, velocity {dv:.2e} m/s");
+        assert!(dp < 1e-3, "{label}: position {dp} m");
+        assert!(dv < 1e-5, "{label}: velocity {dv} m/s");
+    }
 }
 
 /// Morgan Eq. 70 as printed (no `- w_e x l` in the deputy's atmosphere-relative velocity) is

@@ -171,6 +171,10 @@ fn bad_inputs_fail_with_one_line_naming_the_key_and_write_nothing() {
             base.replace("model = \"j2\" ", "model = \"j9\" "),
             "dynamics.model",
         ),
+        (
+            base.replace("atol = 1e-9 ", "atol = 1e-9\ndense_output = \"cubic\"\n"),
+            "integrator.dense_output",
+        ),
     ];
     for (text, key) in cases {
         let dir = tempfile::tempdir().unwrap();

@@ -10,7 +10,7 @@ use rand_chacha::ChaCha8Rng;
 use swarm_core::constants::{MU_EARTH_M3_S2, R_EARTH_M};
 use swarm_core::dynamics::{ChiefDynamics, Gravity, GravityField, RelativeModel};
 use swarm_core::frames::elements_to_hybrid;
-use swarm_core::integrate::Method;
+use swarm_core::integrate::{DenseOutput, Method};
 use swarm_core::propagation::{
     propagate_swarm, sample_times, DeputyDynamics, PropagationSettings, SampleSink, SampleWindow,
     SinkError, SwarmProblem,
@@ -54,6 +54,7 @@ fn bench(c: &mut Criterion) {
         fixed_step_s: period / 200.0,
         h_max_s: period / 4.0,
         block_size: 32,
+        dense_output: DenseOutput::Method,
         window_samples: 60,
     };
     let times = sample_times(period, 5.0, 60);

@@ -19,7 +19,7 @@ use swarm_core::dynamics::{
     RelativeModel,
 };
 use swarm_core::frames::elements_to_hybrid;
-use swarm_core::integrate::Method;
+use swarm_core::integrate::{DenseOutput, Method};
 use swarm_core::propagation::{
     propagate_inertial, propagate_swarm, sample_times, DeputyDynamics, PropagationSettings,
     SampleSink, SampleWindow, SinkError, SwarmProblem, Trajectory,
@@ -99,6 +99,7 @@ fn settings(method: Method, rtol: f64) -> PropagationSettings {
         fixed_step_s: period() / 200.0,
         h_max_s: period() / 4.0,
         block_size: 32,
+        dense_output: DenseOutput::Method,
         window_samples: 60,
     }
 }

@@ -312,4 +312,50 @@ mod tests {
             );
         }
     }
+
+    /// The block derivative (SIMD lanes, AVX2 where the CPU has it, scalar remainder) gives
+    /// `[l', acceleration]` deputy by deputy bit for bit, with and without drag, for a block
+    /// that is not a multiple of [`LANES`].
+    #[test]
+    fn block_derivative_equals_acceleration_bit_for_bit() {
+        let x = [6.9e6, 3.0, 5.25e10, 0.2, 0.9, 1.3];
+        let n = 4 * LANES + 3;
+        let y: Vec<f64> = (0..6 * n)
+            .map(|i| {
+                let u = ((i * 7919 + 13) % 1000) as f64 / 500.0 - 1.0;
+                if i % 6 < 3 {
+                    800.0 * u
+                } else {
+                    0.4 * u
+                }
+            })
+            .collect();
+        let half_b: Vec<f64> = (0..n).map(|j| 0.01 + 1e-3 * j as f64).collect();
+        for (gravity, drag) in [
+            (Gravity::Kepler, None),
+            (Gravity::J2, None),
+            (
+                Gravity::J2,
+                Some(RelativeDrag {
+                    atmosphere: Atmosphere::default(),
+                    velocity: DragVelocity::Exact,
+                }),
+            ),
+        ] {
+            let field = GravityField::earth(gravity);
+            let chief = ChiefDynamics { field, drag: None };
+            let f = chief.frame(&x).unwrap();
+            let model = RelativeModel { field, drag };
+            let mut d = vec![0.0; 6 * n];
+            model.block_derivative(&f, &half_b, &y, &mut d).unwrap();
+            for j in 0..n {
+                let s = &y[6 * j..6 * j + 6];
+                let a = model.acceleration(&f, half_b[j], s).unwrap();
+                let want = [s[3], s[4], s[5], a[0], a[1], a[2]];
+                for c in 0..6 {
+                    assert_eq!(d[6 * j + c].to_bits(), want[c].to_bits(), "deputy {j}");
+                }
+            }
+        }
+    }
 }

@@ -24,7 +24,7 @@ pub mod tableau;
 
 pub use controller::Controller;
 pub use event::{brent_root, Direction, Event};
-pub use options::{ErrorNorm, IntegratorOptions, Method, OptionsError, Tolerance};
+pub use options::{DenseOutput, ErrorNorm, IntegratorOptions, Method, OptionsError, Tolerance};
 pub use outcome::{Outcome, Stats};
 pub use solver::Integrator;
 pub use tableau::Tableau;

@@ -119,6 +119,33 @@ pub enum ErrorNorm {
     },
 }
 
+/// How the dense output between steps (samples, event location) is formed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DenseOutput {
+    /// The method's own continuous extension: DOP853's 7th-order polynomial (three extra stages
+    /// per step), DOPRI5's 4th-order one, RK4's cubic Hermite.
+    #[default]
+    Method,
+    /// For second-order systems laid out in groups of six `[r (3), v (3)]` with `f = [v, a]`
+    /// (the deputies' LVLH states): in position the quintic Hermite polynomial matching `r`, `v`
+    /// and `a` at both ends of the step (error O(h^6)); in velocity the quartic matching `v` and
+    /// `a` at both ends whose integral over the step is the step's change of position, which is
+    /// the derivative of the position quintic (error O(h^5)). It needs no extra stage: DOP853
+    /// then costs 12 evaluations per step instead of 15 with samples in every step.
+    SecondOrderHermite,
+}
+
+impl DenseOutput {
+    /// The name used in scenario files.
+    pub fn name(self) -> &'static str {
+        match self {
+            DenseOutput::Method => "method",
+            DenseOutput::SecondOrderHermite => "second_order_hermite",
+        }
+    }
+}
+
 /// Options of an integration run. Tolerances act on the scaled error
 /// `err_i / (atol_i + rtol_i * max(|y_i|, |y_new,i|))` as in Hairer's codes.
 #[derive(Clone, Debug, PartialEq)]
@@ -139,6 +166,8 @@ pub struct IntegratorOptions {
     pub controller: Controller,
     /// Error norm.
     pub norm: ErrorNorm,
+    /// Dense output.
+    pub dense: DenseOutput,
 }
 
 impl IntegratorOptions {
@@ -152,6 +181,7 @@ impl IntegratorOptions {
             max_steps: 100_000_000,
             controller: Controller::hairer(method),
             norm: ErrorNorm::Rms,
+            dense: DenseOutput::Method,
         }
     }
 
@@ -215,6 +245,13 @@ impl IntegratorOptions {
                     allowed: "a divisor of the system dimension",
                 });
             }
+        }
+        if self.dense == DenseOutput::SecondOrderHermite && (dim == 0 || !dim.is_multiple_of(6)) {
+            return Err(OptionsError::Invalid {
+                name: "dense",
+                value: dim as f64,
+                allowed: "second_order_hermite needs a state of groups [r (3), v (3)]: a dimension that is a multiple of 6",
+            });
         }
         self.controller.validate()
     }

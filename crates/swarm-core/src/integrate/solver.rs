@@ -4,7 +4,7 @@
 //! event location do not allocate.
 
 use super::event::{brent_root, Event};
-use super::options::{ErrorNorm, IntegratorOptions, Method, OptionsError};
+use super::options::{DenseOutput, ErrorNorm, IntegratorOptions, Method, OptionsError};
 use super::outcome::{Outcome, Stats};
 use super::tableau::{ErrorEstimator, Tableau};
 use super::OdeSystem;
@@ -73,6 +73,7 @@ impl<S: OdeSystem> Integrator<S> {
     ) -> Result<Self, OptionsError> {
         let dim = system.dim();
         opts.validate(tab, dim)?;
+        let n_dense = dense_coefficients(tab, opts.dense);
         Ok(Integrator {
             system,
             tab,
@@ -86,7 +87,7 @@ impl<S: OdeSystem> Integrator<S> {
             y_stage: vec![0.0; dim],
             y_out: vec![0.0; dim],
             k: vec![0.0; tab.total_stages * dim],
-            dense: vec![0.0; tab.dense_coefficients() * dim],
+            dense: vec![0.0; n_dense * dim],
             g_prev: Vec::new(),
             pending_event: None,
             h: 0.0,
@@ -538,6 +539,19 @@ impl<S: OdeSystem> Integrator<S> {
         let dim = self.dim;
         let tab = self.tab;
         let h = self.t - self.t_prev;
+        if self.opts.dense == DenseOutput::SecondOrderHermite {
+            let f1 = &self.k[tab.fsal_stage * dim..(tab.fsal_stage + 1) * dim];
+            second_order_hermite(
+                &self.y_prev,
+                &self.y,
+                &self.k[..dim],
+                f1,
+                h,
+                &mut self.dense,
+            );
+            self.dense_valid = true;
+            return Ok(());
+        }
         for s in tab.fsal_stage + 1..tab.total_stages {
             self.stage_state(s, h, true);
             self.eval(self.t_prev + tab.c[s] * h, Slot::Stage, s)?;
@@ -780,6 +794,54 @@ impl<S: OdeSystem> Integrator<S> {
     }
 }
 
+/// Number of dense-output coefficient vectors of `tab` with dense output `dense`.
+fn dense_coefficients(tab: &Tableau, dense: DenseOutput) -> usize {
+    match dense {
+        DenseOutput::Method => tab.dense_coefficients(),
+        DenseOutput::SecondOrderHermite => 6,
+    }
+}
+
+/// The coefficients (Hairer's nested form, six vectors of length `dim`, evaluated by
+/// [`dense_eval`]) of [`DenseOutput::SecondOrderHermite`] over a step of length `h` from state
+/// `y0` with derivative `f0` to `y1` with derivative `f1`.
+///
+/// With `p(s) = r1 + s (r2 + (1-s) (r3 + s (r4 + (1-s) (r5 + s r6))))`, `r1..r4` make the cubic
+/// Hermite polynomial of the end values and derivatives, and `s^2 (1-s)^2 (r5 + s r6)` changes
+/// neither. In position, `r5` and `r6` set `p''` at the ends to `h^2 a`:
+/// `p''(0) = 2 (r4 - r3) + 2 r5`, `p''(1) = -2 r3 - 4 r4 + 2 (r5 + r6)`. In velocity, `r6 = 0`
+/// (a quartic) and `r5` sets the integral: the cubic integrates to `(v0 + v1)/2 + h (a0 - a1)/12`
+/// and `s^2 (1-s)^2` to 1/30, so `r5 = 30 ((x1 - x0)/h - (v0 + v1)/2 - h (a0 - a1)/12)`.
+fn second_order_hermite(y0: &[f64], y1: &[f64], f0: &[f64], f1: &[f64], h: f64, out: &mut [f64]) {
+    let dim = y0.len();
+    let (r1, rest) = out.split_at_mut(dim);
+    let (r2, rest) = rest.split_at_mut(dim);
+    let (r3, rest) = rest.split_at_mut(dim);
+    let (r4, rest) = rest.split_at_mut(dim);
+    let (r5, r6) = rest.split_at_mut(dim);
+    for i in 0..dim {
+        let d = y1[i] - y0[i];
+        r1[i] = y0[i];
+        r2[i] = d;
+        r3[i] = h * f0[i] - d;
+        r4[i] = d - h * f1[i] - r3[i];
+    }
+    let h2 = h * h;
+    for g in (0..dim).step_by(6) {
+        for c in g..g + 3 {
+            let (a0, a1) = (f0[c + 3], f1[c + 3]);
+            r5[c] = 0.5 * h2 * a0 + r3[c] - r4[c];
+            r6[c] = 0.5 * h2 * a1 + r3[c] + 2.0 * r4[c] - r5[c];
+        }
+        for c in g + 3..g + 6 {
+            let (v0, v1, a0, a1) = (y0[c], y1[c], f0[c], f1[c]);
+            let mean = (y1[c - 3] - y0[c - 3]) / h;
+            r5[c] = 30.0 * (mean - 0.5 * (v0 + v1) - h * (a0 - a1) / 12.0);
+            r6[c] = 0.0;
+        }
+    }
+}
+
 #[derive(Clone, Copy)]
 enum Slot {
     State,
@@ -801,7 +863,7 @@ fn dense_eval_portable(coef: &[f64], dim: usize, s: f64, out: &mut [f64]) {
     const CHUNK: usize = 16;
     let s1 = 1.0 - s;
     let m = coef.len() / dim;
-    let weight = |r: usize| if r % 2 == 0 { s } else { s1 };
+    let weight = |r: usize| if r.is_multiple_of(2) { s } else { s1 };
     let full = dim / CHUNK * CHUNK;
     for i0 in (0..full).step_by(CHUNK) {
         let mut acc = [0.0; CHUNK];
@@ -835,7 +897,7 @@ pub fn dense_eval_fixed<const D: usize>(coef: &[f64], s: f64) -> [f64; D] {
     let mut out = [0.0; D];
     out.copy_from_slice(&coef[(m - 1) * D..m * D]);
     for r in (0..m - 1).rev() {
-        let w = if r % 2 == 0 { s } else { s1 };
+        let w = if r.is_multiple_of(2) { s } else { s1 };
         let c = &coef[r * D..(r + 1) * D];
         for j in 0..D {
             out[j] = c[j] + w * out[j];
@@ -854,7 +916,14 @@ crate::simd::avx2_dispatch! {
 /// [`lincomb`]'s body. Terms are applied four at a time in one pass over `out`, which the
 /// compiler vectorises; no allocation.
 #[inline(always)]
-fn lincomb_portable(out: &mut [f64], base: Option<&[f64]>, h: f64, c: &[f64], k: &[f64], dim: usize) {
+fn lincomb_portable(
+    out: &mut [f64],
+    base: Option<&[f64]>,
+    h: f64,
+    c: &[f64],
+    k: &[f64],
+    dim: usize,
+) {
     let mut terms: [(f64, usize); 16] = [(0.0, 0); 16];
     let mut nt = 0;
     for (j, cj) in c.iter().enumerate() {
@@ -914,5 +983,124 @@ fn add_terms(
             }
         }
         _ => {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Uniform numbers in [-1, 1) from a fixed-seed LCG (no dependency on an RNG crate).
+    fn uniform(n: usize, seed: u64) -> Vec<f64> {
+        let mut s = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (0..n)
+            .map(|_| {
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (s >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+            })
+            .collect()
+    }
+
+    /// The dispatched kernels (AVX2 on a CPU that has it) give the baseline copies' numbers bit
+    /// for bit, over the shapes the integrators use (DOP853: 16 stages, 8 dense vectors).
+    #[test]
+    fn kernel_copies_agree_bit_for_bit() {
+        for dim in [6, 12, 190, 192, 384] {
+            let k = uniform(16 * dim, dim as u64);
+            let base = uniform(dim, 7);
+            let mut c = uniform(16, 3);
+            c[2] = 0.0;
+            c[5] = 0.0;
+            for nc in [1, 3, 9, 12, 16] {
+                for b in [Some(&base[..]), None] {
+                    let (mut x, mut y) = (vec![0.0; dim], vec![0.0; dim]);
+                    lincomb(&mut x, b, 0.37, &c[..nc], &k, dim);
+                    lincomb_portable(&mut y, b, 0.37, &c[..nc], &k, dim);
+                    assert!(x.iter().zip(&y).all(|(p, q)| p.to_bits() == q.to_bits()));
+                }
+            }
+            let coef = uniform(8 * dim, 11);
+            let (mut x, mut y) = (vec![0.0; dim], vec![0.0; dim]);
+            dense_eval(&coef, dim, 0.3, &mut x);
+            dense_eval_portable(&coef, dim, 0.3, &mut y);
+            assert!(x.iter().zip(&y).all(|(p, q)| p.to_bits() == q.to_bits()));
+        }
+        let coef = uniform(42, 5);
+        let mut x = [0.0; 6];
+        dense_eval(&coef, 6, 0.61, &mut x);
+        assert_eq!(x, dense_eval_fixed::<6>(&coef, 0.61));
+    }
+
+    /// The largest position and velocity error of the second-order Hermite output over one step
+    /// `[t0, t0 + h]` of a trajectory given by `state(t) -> ([r, v], [v, a])`.
+    fn hermite_error(h: f64, t0: f64, state: &dyn Fn(f64) -> ([f64; 6], [f64; 6])) -> (f64, f64) {
+        let (y0, f0) = state(t0);
+        let (y1, f1) = state(t0 + h);
+        let mut coef = vec![0.0; 36];
+        second_order_hermite(&y0, &y1, &f0, &f1, h, &mut coef);
+        let (mut ep, mut ev) = (0.0f64, 0.0f64);
+        for i in 1..40 {
+            let s = f64::from(i) / 40.0;
+            let mut y = [0.0; 6];
+            dense_eval(&coef, 6, s, &mut y);
+            let (exact, _) = state(t0 + s * h);
+            for c in 0..3 {
+                ep = ep.max((y[c] - exact[c]).abs());
+                ev = ev.max((y[c + 3] - exact[c + 3]).abs());
+            }
+        }
+        (ep, ev)
+    }
+
+    /// The interpolant reproduces a quintic trajectory exactly, in position and in velocity (a
+    /// quartic), to rounding.
+    #[test]
+    fn second_order_hermite_is_exact_for_quintics() {
+        let p = uniform(18, 21);
+        let poly = |t: f64| {
+            let mut y = [0.0; 6];
+            let mut f = [0.0; 6];
+            for c in 0..3 {
+                let q = &p[6 * c..6 * c + 6];
+                // x = sum q_k t^k, k = 0..5; v = x'; a = x''.
+                let x: f64 = (0..6).map(|k| q[k] * t.powi(k as i32)).sum();
+                let v: f64 = (1..6).map(|k| k as f64 * q[k] * t.powi(k as i32 - 1)).sum();
+                let a: f64 = (2..6)
+                    .map(|k| (k * (k - 1)) as f64 * q[k] * t.powi(k as i32 - 2))
+                    .sum();
+                (y[c], y[c + 3], f[c], f[c + 3]) = (x, v, v, a);
+            }
+            (y, f)
+        };
+        let (ep, ev) = hermite_error(0.8, 0.3, &poly);
+        assert!(ep < 1e-14 && ev < 1e-14, "position {ep:e}, velocity {ev:e}");
+    }
+
+    /// On a harmonic oscillator the position error falls as h^6 and the velocity error as h^5
+    /// (fitted over h = 0.4, 0.2, 0.1 rad; measured 6.0 and 5.0).
+    #[test]
+    fn second_order_hermite_converges_at_orders_6_and_5() {
+        let osc = |t: f64| {
+            let (s, c) = t.sin_cos();
+            let r = [c, 0.5 * s, -0.25 * c];
+            let v = [-s, 0.5 * c, 0.25 * s];
+            let a = [-r[0], -r[1], -r[2]];
+            (
+                [r[0], r[1], r[2], v[0], v[1], v[2]],
+                [v[0], v[1], v[2], a[0], a[1], a[2]],
+            )
+        };
+        let hs = [0.4, 0.2, 0.1];
+        let errs: Vec<(f64, f64)> = hs.iter().map(|&h| hermite_error(h, 1.1, &osc)).collect();
+        let order = |e0: f64, e1: f64| (e0 / e1).log2();
+        for w in errs.windows(2) {
+            let (op, ov) = (order(w[0].0, w[1].0), order(w[0].1, w[1].1));
+            assert!((5.8..6.2).contains(&op), "position order {op}");
+            assert!((4.8..5.2).contains(&ov), "velocity order {ov}");
+        }
     }
 }

@@ -22,8 +22,8 @@ use super::ephemeris::{ChiefEphemeris, ChiefPropagator};
 use crate::dynamics::{ChiefDynamics, DynamicsError, Hcw, RelativeModel};
 use crate::guidance::{burn_velocity, Burn, BurnClock, ManeuverPlan};
 use crate::integrate::{
-    ErrorNorm, Integrator, IntegratorOptions, Method, OdeSystem, OptionsError, Outcome, Stats,
-    Tolerance,
+    DenseOutput, ErrorNorm, Integrator, IntegratorOptions, Method, OdeSystem, OptionsError,
+    Outcome, Stats, Tolerance,
 };
 use rayon::prelude::*;
 
@@ -56,6 +56,8 @@ pub struct PropagationSettings {
     pub h_max_s: f64,
     /// Deputies per block.
     pub block_size: usize,
+    /// Dense output of the deputy blocks (the chief always uses its method's own).
+    pub dense_output: DenseOutput,
     /// Samples per output window (memory: two buffers of window x n x 6 values, one being
     /// integrated while the sink reads the other).
     pub window_samples: usize,
@@ -326,6 +328,7 @@ fn block_options(s: &PropagationSettings) -> IntegratorOptions {
     o.atol = Tolerance::Scalar(s.atol);
     o.h_max_s = s.h_max_s;
     o.norm = ErrorNorm::MaxGroupRms { group: 6 };
+    o.dense = s.dense_output;
     if s.method == Method::Rk4 {
         o.h_init_s = s.fixed_step_s;
     }

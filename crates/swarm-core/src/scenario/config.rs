@@ -4,7 +4,7 @@ use super::error::ScenarioError;
 use crate::atmosphere::Atmosphere;
 use crate::constants::R_EARTH_M;
 use crate::dynamics::DragVelocity;
-use crate::integrate::Method;
+use crate::integrate::{DenseOutput, Method};
 use serde::{Deserialize, Serialize};
 
 /// Chief altitude used when neither `altitude_km` nor `semi_major_axis_km` is given (the paper's
@@ -631,10 +631,15 @@ pub struct IntegratorConfig {
     pub step_s: Option<f64>,
     /// Largest step [s] (default: period / 4).
     pub h_max_s: Option<f64>,
-    /// Deputies integrated together in one block (default 32). Results do not depend on the
+    /// Deputies integrated together in one block (default 64: the chief's frame, computed once
+    /// per block stage, is shared by more deputies; docs/BENCHMARKS.md section 4). Results do not depend on the
     /// thread count; they depend on the block size only at the tolerance level.
     #[serde(default = "default_block_size")]
     pub block_size: usize,
+    /// Dense output of the deputies between steps, where the samples come from (default
+    /// `second_order_hermite`; `method` for the method's own, DOP853's 7th-order polynomial).
+    #[serde(default = "default_dense_output")]
+    pub dense_output: DenseOutput,
 }
 
 fn default_method() -> Method {
@@ -647,7 +652,10 @@ fn default_atol() -> f64 {
     1e-9
 }
 fn default_block_size() -> usize {
-    32
+    64
+}
+fn default_dense_output() -> DenseOutput {
+    DenseOutput::SecondOrderHermite
 }
 
 impl Default for IntegratorConfig {
@@ -660,6 +668,7 @@ impl Default for IntegratorConfig {
             step_s: None,
             h_max_s: None,
             block_size: default_block_size(),
+            dense_output: default_dense_output(),
         }
     }
 }

@@ -269,6 +269,7 @@ impl Scenario {
             fixed_step_s: i.step_s.unwrap_or(period_s / 200.0),
             h_max_s: i.h_max_s.unwrap_or(period_s / 4.0),
             block_size: i.block_size,
+            dense_output: i.dense_output,
             window_samples: window_samples(self.output.samples_per_orbit, n_deputies),
         };
         if settings.method == Method::Rk4 && settings.fixed_step_s > settings.h_max_s {
