@@ -4,7 +4,7 @@
 //! event location do not allocate.
 
 use super::event::{brent_root, Event};
-use super::options::{DenseOutput, ErrorNorm, IntegratorOptions, Method, OptionsError};
+use super::options::{DenseOutput, ErrorNorm, IntegratorOptions, Method, OptionsError, Tolerance};
 use super::outcome::{Outcome, Stats};
 use super::tableau::{ErrorEstimator, Tableau};
 use super::OdeSystem;
@@ -312,24 +312,44 @@ impl<S: OdeSystem> Integrator<S> {
                 lincomb(&mut self.y_out, None, 1.0, &e3[..stages], &self.k, dim);
             }
         }
+        // The squared scaled errors, in place: one division per component, in a loop the
+        // compiler vectorises.
+        let dop853 = matches!(self.tab.error, ErrorEstimator::Dop853 { .. });
+        match (&self.opts.atol, &self.opts.rtol) {
+            (Tolerance::Scalar(atol), Tolerance::Scalar(rtol)) => {
+                let (atol, rtol) = (*atol, *rtol);
+                for i in 0..dim {
+                    let inv = 1.0 / (atol + rtol * self.y[i].abs().max(self.y_new[i].abs()));
+                    self.y_stage[i] = (self.y_stage[i] * inv).powi(2);
+                    if dop853 {
+                        self.y_out[i] = (self.y_out[i] * inv).powi(2);
+                    }
+                }
+            }
+            _ => {
+                for i in 0..dim {
+                    let inv = 1.0 / self.scale(i);
+                    self.y_stage[i] = (self.y_stage[i] * inv).powi(2);
+                    if dop853 {
+                        self.y_out[i] = (self.y_out[i] * inv).powi(2);
+                    }
+                }
+            }
+        }
         let mut worst: f64 = 0.0;
         for g in 0..groups {
             let range = g * group..(g + 1) * group;
             let e = match self.tab.error {
                 ErrorEstimator::None => 0.0,
                 ErrorEstimator::Embedded { .. } => {
-                    let mut sum = 0.0;
-                    for i in range {
-                        sum += (self.y_stage[i] / self.scale(i)).powi(2);
-                    }
+                    let sum: f64 = self.y_stage[range].iter().sum();
                     (sum / group as f64).sqrt()
                 }
                 ErrorEstimator::Dop853 { .. } => {
                     let (mut s5, mut s3) = (0.0, 0.0);
                     for i in range {
-                        let sk = self.scale(i);
-                        s5 += (self.y_stage[i] / sk).powi(2);
-                        s3 += (self.y_out[i] / sk).powi(2);
+                        s5 += self.y_stage[i];
+                        s3 += self.y_out[i];
                     }
                     let mut deno = s5 + 0.01 * s3;
                     if deno <= 0.0 {
@@ -819,25 +839,23 @@ fn second_order_hermite(y0: &[f64], y1: &[f64], f0: &[f64], f1: &[f64], h: f64, 
     let (r3, rest) = rest.split_at_mut(dim);
     let (r4, rest) = rest.split_at_mut(dim);
     let (r5, r6) = rest.split_at_mut(dim);
-    for i in 0..dim {
-        let d = y1[i] - y0[i];
-        r1[i] = y0[i];
-        r2[i] = d;
-        r3[i] = h * f0[i] - d;
-        r4[i] = d - h * f1[i] - r3[i];
-    }
-    let h2 = h * h;
+    r1.copy_from_slice(y0);
+    let (inv_h, half_h2, h_12) = (1.0 / h, 0.5 * h * h, h / 12.0);
     for g in (0..dim).step_by(6) {
         for c in g..g + 3 {
-            let (a0, a1) = (f0[c + 3], f1[c + 3]);
-            r5[c] = 0.5 * h2 * a0 + r3[c] - r4[c];
-            r6[c] = 0.5 * h2 * a1 + r3[c] + 2.0 * r4[c] - r5[c];
-        }
-        for c in g + 3..g + 6 {
-            let (v0, v1, a0, a1) = (y0[c], y1[c], f0[c], f1[c]);
-            let mean = (y1[c - 3] - y0[c - 3]) / h;
-            r5[c] = 30.0 * (mean - 0.5 * (v0 + v1) - h * (a0 - a1) / 12.0);
-            r6[c] = 0.0;
+            // Position component c, velocity component q = c + 3.
+            let q = c + 3;
+            let d = y1[c] - y0[c];
+            let p3 = h * f0[c] - d;
+            let p4 = d - h * f1[c] - p3;
+            let p5 = half_h2 * f0[q] + p3 - p4;
+            (r2[c], r3[c], r4[c], r5[c]) = (d, p3, p4, p5);
+            r6[c] = half_h2 * f1[q] + p3 + 2.0 * p4 - p5;
+            let dv = y1[q] - y0[q];
+            let v3 = h * f0[q] - dv;
+            (r2[q], r3[q], r4[q]) = (dv, v3, dv - h * f1[q] - v3);
+            r5[q] = 30.0 * (d * inv_h - 0.5 * (y0[q] + y1[q]) - h_12 * (f0[q] - f1[q]));
+            r6[q] = 0.0;
         }
     }
 }
