@@ -180,9 +180,7 @@ impl SampleSink for MetricsSink<'_, '_> {
         let start = Instant::now();
         for k in 0..w.len() {
             let t = w.t_s[k];
-            for (j, s) in w.deputies_at(k).enumerate() {
-                self.drift.add(t, j, s[1]);
-            }
+            self.drift.add_sample(t, w.deputies_at(k).map(|s| s[1]));
             self.drift_curve
                 .push(self.drift.mean_drift_m(self.drift_convention));
         }

@@ -50,6 +50,27 @@ impl DriftAccumulator {
         }
     }
 
+    /// Adds one sample of every deputy at time `t_s`: `y_m` yields the along-track positions of
+    /// deputies `0, 1, ...` in order. The same result as [`DriftAccumulator::add`] for each.
+    pub fn add_sample(&mut self, t_s: f64, y_m: impl Iterator<Item = f64>) {
+        let all = self.max_abs_all.iter_mut().zip(self.max_all.iter_mut());
+        if t_s <= self.first_orbit_end_s * (1.0 + 1e-12) {
+            let first = self.max_abs_first.iter_mut().zip(self.max_first.iter_mut());
+            for (((abs_all, all), (abs_first, first)), y) in all.zip(first).zip(y_m) {
+                let a = y.abs();
+                *abs_all = abs_all.max(a);
+                *all = all.max(y);
+                *abs_first = abs_first.max(a);
+                *first = first.max(y);
+            }
+        } else {
+            for ((abs_all, all), y) in all.zip(y_m) {
+                *abs_all = abs_all.max(y.abs());
+                *all = all.max(y);
+            }
+        }
+    }
+
     /// `D_j` of every deputy [m] in `convention`.
     pub fn drifts_m(&self, convention: DriftConvention) -> Vec<f64> {
         let (all, first) = match convention {
@@ -65,8 +86,23 @@ impl DriftAccumulator {
             DriftConvention::AbsoluteY => (&self.max_abs_all, &self.max_abs_first),
             DriftConvention::SignedY => (&self.max_all, &self.max_first),
         };
-        let sum: f64 = all.iter().zip(first).map(|(a, f)| a - f).sum();
-        sum / all.len().max(1) as f64
+        // Eight partial sums, added in a fixed order: vectorised, and the same on every machine
+        // and thread count.
+        const LANES: usize = 8;
+        let mut part = [0.0; LANES];
+        let (a8, f8) = (all.chunks_exact(LANES), first.chunks_exact(LANES));
+        let tail: f64 = a8
+            .remainder()
+            .iter()
+            .zip(f8.remainder())
+            .map(|(a, f)| a - f)
+            .sum();
+        for (a, f) in a8.zip(f8) {
+            for l in 0..LANES {
+                part[l] += a[l] - f[l];
+            }
+        }
+        (part.iter().sum::<f64>() + tail) / all.len().max(1) as f64
     }
 }
 
@@ -93,5 +129,32 @@ mod tests {
         // y peaks at t = T/2 (101) and at t = 9.5 T (119).
         assert!((d_signed - 18.0).abs() < 1e-2, "{d_signed}");
         assert_eq!(acc.mean_drift_m(DriftConvention::AbsoluteY), d_abs);
+    }
+
+    /// A whole sample at once gives the per-deputy accumulation exactly, and the mean equals the
+    /// plain sum to rounding, for a swarm that is not a multiple of the eight partial sums.
+    #[test]
+    fn add_sample_matches_add_and_the_mean_the_plain_sum() {
+        let (n, period) = (21, 10.0);
+        let (mut one, mut all) = (
+            DriftAccumulator::new(n, period),
+            DriftAccumulator::new(n, period),
+        );
+        for k in 0..50 {
+            let t = f64::from(k) * 0.5;
+            let ys: Vec<f64> = (0..n)
+                .map(|j| (j as f64 + 1.0) * (0.3 * t + j as f64).sin() * (1.0 + 0.01 * t))
+                .collect();
+            for (j, y) in ys.iter().enumerate() {
+                one.add(t, j, *y);
+            }
+            all.add_sample(t, ys.iter().copied());
+        }
+        assert_eq!(one, all);
+        for c in [DriftConvention::AbsoluteY, DriftConvention::SignedY] {
+            let d = all.drifts_m(c);
+            let plain = d.iter().sum::<f64>() / n as f64;
+            assert!((all.mean_drift_m(c) - plain).abs() <= 1e-14 * plain.abs().max(1.0));
+        }
     }
 }

@@ -191,6 +191,8 @@ const HALF_SHELL_3D: [[i64; 3]; 13] = [
 pub struct SweepScratch {
     keys: Vec<u64>,
     tmp: Vec<u64>,
+    /// The points in sweep order with their indices, so that the sweep reads memory in order.
+    sorted: Vec<([f64; 3], usize)>,
 }
 
 /// Sorts `a` by its upper 32 bits (LSD radix, 4 passes of 8 bits), using `tmp`.
@@ -253,16 +255,19 @@ pub fn sweep_pairs_within(
         (u64::from(q) << 32) | i as u64
     }));
     radix_sort_upper32(&mut scratch.keys, &mut scratch.tmp);
-    let keys = &scratch.keys;
+    scratch.sorted.clear();
+    scratch.sorted.extend(scratch.keys.iter().map(|k| {
+        let i = (k & 0xffff_ffff) as usize;
+        (points[i], i)
+    }));
+    let sorted = &scratch.sorted;
     let r2 = radius * radius;
     // Keys equal to within one quantum may be out of coordinate order: stop only beyond it.
     let reach = radius + 2.0 * quantum;
     for a in 0..n {
-        let ia = (keys[a] & 0xffff_ffff) as usize;
-        let pa = &points[ia];
-        for kb in &keys[a + 1..] {
-            let ib = (kb & 0xffff_ffff) as usize;
-            let pb = &points[ib];
+        let (pa, ia) = (&sorted[a].0, sorted[a].1);
+        for (pb, ib) in &sorted[a + 1..] {
+            let ib = *ib;
             if pb[axis] - pa[axis] > reach {
                 break;
             }
