@@ -6,7 +6,9 @@ equal accuracy; and the Python package's overhead against the CLI on the nominal
     python3 examples/bench_scipy.py        # a few minutes; prints markdown for docs/BENCHMARKS.md
 
 SciPy integrates chief and deputies in one state with a vectorised numpy right-hand side.
-Accuracy is the largest deputy position error at the samples against swarmrs at rtol 1e-13.
+Accuracy is the largest deputy position error at the samples against swarmrs at rtol 1e-13 with
+DOP853's own dense output. swarmrs is timed with that dense output (as SciPy's) and with the
+scenarios' default, the second-order Hermite samples.
 """
 
 from __future__ import annotations
@@ -67,12 +69,12 @@ def rhs(_t: float, y: np.ndarray) -> np.ndarray:
 
 
 def propagate_scenario(
-    states: np.ndarray, rtol: float, atol: float, orbits: float
+    states: np.ndarray, rtol: float, atol: float, orbits: float, dense: str = "method"
 ) -> swarmrs.Scenario:
     base = swarmrs.Scenario.load(ROOT / "examples" / "nominal.toml").to_dict()
     for key in ("swarm", "guidance", "metrics"):
         base.pop(key)
-    base["integrator"].update(rtol=rtol, atol=atol, chief_tol=min(rtol, 1e-13))
+    base["integrator"].update(rtol=rtol, atol=atol, chief_tol=min(rtol, 1e-13), dense_output=dense)
     base["output"]["orbits"] = orbits
     base["deputy"] = [{"position_m": list(s[:3]), "velocity_m_s": list(s[3:])} for s in states]
     return swarmrs.Scenario.from_dict(base)
@@ -102,12 +104,14 @@ def main() -> None:
     print("| solver | rtol | wall time [s] | max position error [m] |")
     print("|---|---|---|---|")
     rows = []
-    for rtol in (1e-10, 1e-11):
-        s = propagate_scenario(states, rtol, rtol * 1e3, orbits)
-        t, p = best_of(3, lambda s=s: swarmrs.propagate(s))
-        e = err(p.states[:, :, :3])
-        rows.append(("swarmrs", rtol, t, e))
-        print(f"| swarmrs (DOP853, Rust) | {rtol:.0e} | {t:.3f} | {e:.2e} |")
+    # DOP853's own dense output (as SciPy's), then the scenarios' default samples.
+    for dense in ("method", "second_order_hermite"):
+        for rtol in (1e-10, 1e-11):
+            s = propagate_scenario(states, rtol, rtol * 1e3, orbits, dense)
+            t, p = best_of(3, lambda s=s: swarmrs.propagate(s))
+            e = err(p.states[:, :, :3])
+            rows.append(("swarmrs", rtol, t, e))
+            print(f"| swarmrs (DOP853, Rust, dense {dense}) | {rtol:.0e} | {t:.3f} | {e:.2e} |")
     y0 = np.concatenate([chief0, states.ravel()])
     for rtol in (1e-10, 1e-11, 1e-12):
         t0 = time.perf_counter()

@@ -83,6 +83,19 @@ fn bench(c: &mut Criterion) {
                 acc
             })
         });
+        // The propagator's path: the whole block at once (SIMD lanes, AVX2 where available).
+        let y: Vec<f64> = deps.iter().flatten().copied().collect();
+        let half_b = vec![b; deps.len()];
+        let mut dydt = vec![0.0; y.len()];
+        g.bench_with_input(BenchmarkId::new("block", name), &x, |bn, x| {
+            bn.iter(|| {
+                let f = chief.frame(black_box(x)).unwrap();
+                model
+                    .block_derivative(&f, &half_b, black_box(&y), &mut dydt)
+                    .unwrap();
+                dydt[3]
+            })
+        });
     }
     g.finish();
 }

@@ -841,21 +841,34 @@ fn second_order_hermite(y0: &[f64], y1: &[f64], f0: &[f64], f1: &[f64], h: f64, 
     let (r5, r6) = rest.split_at_mut(dim);
     r1.copy_from_slice(y0);
     let (inv_h, half_h2, h_12) = (1.0 / h, 0.5 * h * h, h / 12.0);
-    for g in (0..dim).step_by(6) {
-        for c in g..g + 3 {
-            // Position component c, velocity component q = c + 3.
+    let group = |v: &[f64], o: usize| -> [f64; 6] {
+        let mut g = [0.0; 6];
+        g.copy_from_slice(&v[o..o + 6]);
+        g
+    };
+    for o in (0..dim).step_by(6) {
+        let (y0, y1, f0, f1) = (group(y0, o), group(y1, o), group(f0, o), group(f1, o));
+        // Rows r2..r6 of this spacecraft: position components 0..3, velocity components 3..6.
+        let mut r = [[0.0; 6]; 5];
+        for c in 0..3 {
             let q = c + 3;
             let d = y1[c] - y0[c];
             let p3 = h * f0[c] - d;
             let p4 = d - h * f1[c] - p3;
             let p5 = half_h2 * f0[q] + p3 - p4;
-            (r2[c], r3[c], r4[c], r5[c]) = (d, p3, p4, p5);
-            r6[c] = half_h2 * f1[q] + p3 + 2.0 * p4 - p5;
+            (r[0][c], r[1][c], r[2][c], r[3][c]) = (d, p3, p4, p5);
+            r[4][c] = half_h2 * f1[q] + p3 + 2.0 * p4 - p5;
             let dv = y1[q] - y0[q];
             let v3 = h * f0[q] - dv;
-            (r2[q], r3[q], r4[q]) = (dv, v3, dv - h * f1[q] - v3);
-            r5[q] = 30.0 * (d * inv_h - 0.5 * (y0[q] + y1[q]) - h_12 * (f0[q] - f1[q]));
-            r6[q] = 0.0;
+            (r[0][q], r[1][q], r[2][q]) = (dv, v3, dv - h * f1[q] - v3);
+            r[3][q] = 30.0 * (d * inv_h - 0.5 * (y0[q] + y1[q]) - h_12 * (f0[q] - f1[q]));
+            r[4][q] = 0.0;
+        }
+        for (row, out) in r
+            .iter()
+            .zip([&mut *r2, &mut *r3, &mut *r4, &mut *r5, &mut *r6])
+        {
+            out[o..o + 6].copy_from_slice(row);
         }
     }
 }
