@@ -78,7 +78,9 @@ fn bench(c: &mut Criterion) {
                 let f = chief.frame(black_box(x)).unwrap();
                 let mut acc = 0.0;
                 for s in &deps {
-                    acc += model.acceleration(&f, b, black_box(s)).unwrap()[0];
+                    // All three components, so that none is optimised away.
+                    let a = model.acceleration(&f, b, black_box(s)).unwrap();
+                    acc += a[0] + a[1] + a[2];
                 }
                 acc
             })

@@ -92,15 +92,17 @@ impl RelativeModel {
     ) -> Result<(), DynamicsError> {
         debug_assert_eq!(y.len(), 6 * half_b.len());
         debug_assert_eq!(dydt.len(), y.len());
-        if self.drag.is_some() {
+        conservative_block(self, f, y, dydt);
+        if let Some(drag) = &self.drag {
+            // Drag deputy by deputy, added to the vectorised rest as in `acceleration`.
             for ((s, d), b) in y.chunks_exact(6).zip(dydt.chunks_exact_mut(6)).zip(half_b) {
-                let a = self.acceleration(f, *b, s)?;
-                d[..3].copy_from_slice(&s[3..]);
+                let state = [s[0], s[1], s[2], s[3], s[4], s[5]];
+                let (_, _, rj) = deputy_distance(f.x[0], s[0], s[1], s[2]);
+                let mut a = [d[3], d[4], d[5]];
+                self.add_drag(drag, f, *b, &state, rj, &mut a)?;
                 d[3..].copy_from_slice(&a);
             }
-            return Ok(());
         }
-        conservative_block(self, f, y, dydt);
         Ok(())
     }
 
@@ -167,11 +169,7 @@ impl RelativeModel {
 
         // Deputy position from the Earth's centre, in LVLH.
         let rx = r + x;
-        // r_j^2 - r^2 = 2 r x + |l|^2, computed without cancellation.
-        let l2 = x * x + y * y + z * z;
-        let dr2 = 2.0 * r * x + l2;
-        let rj2 = r * r + dr2;
-        let rj = rj2.sqrt();
+        let (dr2, rj2, rj) = deputy_distance(r, x, y, z);
         // One division gives both 1/r_j and 1/(r_j + r).
         let q = 1.0 / (rj * (rj + r));
         let inv_rj = (rj + r) * q;
@@ -255,6 +253,16 @@ crate::simd::avx2_dispatch! {
     /// [`RelativeModel::block_derivative`] without drag, in AVX2 registers where the CPU has them.
     fn conservative_block(m: &RelativeModel, f: &ChiefFrame, y: &[f64], dydt: &mut [f64])
         = RelativeModel::conservative_block_portable;
+}
+
+/// `(r_j^2 - r^2, r_j^2, r_j)` for a deputy at LVLH `(x, y, z)` [m] from a chief at radius `r`
+/// [m], with `r_j^2 - r^2 = 2 r x + |l|^2` computed without cancellation.
+#[inline(always)]
+fn deputy_distance(r: f64, x: f64, y: f64, z: f64) -> (f64, f64, f64) {
+    let l2 = x * x + y * y + z * z;
+    let dr2 = 2.0 * r * x + l2;
+    let rj2 = r * r + dr2;
+    (dr2, rj2, rj2.sqrt())
 }
 
 /// Deputies per SIMD group of [`RelativeModel::block_derivative`]: four f64 lanes fill an AVX2
