@@ -35,6 +35,10 @@ pub struct Summary {
     pub rtol: f64,
     /// Absolute tolerance [m, m/s].
     pub atol: f64,
+    /// Dense output the samples come from (`integrator.dense_output`).
+    pub dense_output: String,
+    /// Deputies per integration block (`integrator.block_size`).
+    pub block_size: usize,
     /// Deployment seed.
     pub seed: u64,
     /// Deployment standard deviation [m].
@@ -261,6 +265,8 @@ impl Summary {
             method: scenario.integrator.method.name().to_string(),
             rtol: scenario.integrator.rtol,
             atol: scenario.integrator.atol,
+            dense_output: scenario.integrator.dense_output.name().to_string(),
+            block_size: scenario.integrator.block_size,
             seed: swarm.seed,
             sigma_m: swarm.sigma_m,
             spacing: match swarm.spacing {
