@@ -28,6 +28,21 @@ def test_scenario_constructors_agree() -> None:
     assert r.to_dict()["swarm"]["deputies"] == 7
 
 
+def test_dense_output_choice_reaches_the_summary_and_moves_samples_only_slightly() -> None:
+    base = swarmrs.Scenario.from_toml(short_nominal()).replace(
+        output__orbits=2.0, swarm__deputies=20
+    )
+    hermite = swarmrs.run(base, keep_trajectories=True)
+    method = swarmrs.run(base.replace(integrator__dense_output="method"), keep_trajectories=True)
+    assert hermite.summary["dense_output"] == "second_order_hermite"
+    assert method.summary["dense_output"] == "method"
+    assert hermite.summary["block_size"] == 64
+    assert hermite.states is not None and method.states is not None
+    # Same steps, different interpolants: within the Hermite bound (docs/MODELS.md section 6).
+    gap = float(np.abs(hermite.states[..., :3] - method.states[..., :3]).max())
+    assert 0.0 < gap < 1e-3
+
+
 def test_scenarios_pickle() -> None:
     a = swarmrs.Scenario.from_toml(short_nominal())
     assert pickle.loads(pickle.dumps(a)) == a
@@ -40,6 +55,7 @@ def test_scenarios_pickle() -> None:
         ("sigma_m = 500.0", "sigma_m = -1.0", "swarm.sigma_m"),
         ('law = "j2_energy_matching"', 'law = "eq99"', "guidance.law"),
         ("[swarm]", "[swarmz]", "swarmz"),
+        ("atol = 1e-7", 'atol = 1e-7\ndense_output = "cubic"', "integrator.dense_output"),
     ],
 )
 def test_scenario_errors_are_value_errors_naming_the_key(old: str, new: str, key: str) -> None:
