@@ -195,11 +195,11 @@ pub struct SweepScratch {
     sorted: Vec<([f64; 3], usize)>,
 }
 
-/// Sorts `a` by its upper 32 bits (LSD radix, 4 passes of 8 bits), using `tmp`.
-fn radix_sort_upper32(a: &mut Vec<u64>, tmp: &mut Vec<u64>) {
+/// Sorts `a` by its bits 32 to 47 (LSD radix, 2 passes of 8 bits), using `tmp`.
+fn radix_sort_key16(a: &mut Vec<u64>, tmp: &mut Vec<u64>) {
     tmp.clear();
     tmp.resize(a.len(), 0);
-    for pass in 0..4 {
+    for pass in 0..2 {
         let shift = 32 + 8 * pass;
         let mut count = [0usize; 257];
         for v in a.iter() {
@@ -218,7 +218,7 @@ fn radix_sort_upper32(a: &mut Vec<u64>, tmp: &mut Vec<u64>) {
 }
 
 /// Sort-and-sweep pair search: the points are sorted along the axis of largest spread (radix
-/// sort on the coordinate quantised to 32 bits) and each point is compared only with the
+/// sort on the coordinate quantised to 16 bits) and each point is compared only with the
 /// following points less than `radius` away along it. For swarm clouds and radii much smaller
 /// than the cloud (X = 1 m in a cloud of kilometres) this visits a handful of candidates per
 /// point, in O(n) time plus the candidates. Calls `f(i, j, d2)` for every pair `i < j` with
@@ -247,14 +247,16 @@ pub fn sweep_pairs_within(
     if !span.is_finite() {
         return;
     }
-    let scale = f64::from(u32::MAX) / span;
-    let quantum = span / f64::from(u32::MAX);
+    // 16-bit keys: two radix passes. The sweep is exact whatever the quantum (see `reach`);
+    // for a 3 km cloud the quantum is 5 cm.
+    let scale = f64::from(u16::MAX) / span;
+    let quantum = span / f64::from(u16::MAX);
     scratch.keys.clear();
     scratch.keys.extend(points.iter().enumerate().map(|(i, p)| {
         let q = ((p[axis] - lo[axis]) * scale) as u32;
         (u64::from(q) << 32) | i as u64
     }));
-    radix_sort_upper32(&mut scratch.keys, &mut scratch.tmp);
+    radix_sort_key16(&mut scratch.keys, &mut scratch.tmp);
     scratch.sorted.clear();
     scratch.sorted.extend(scratch.keys.iter().map(|k| {
         let i = (k & 0xffff_ffff) as usize;
