@@ -434,14 +434,14 @@ pub struct Common {
 /// 1.6 cm over 500 orbits, a chief at 1e-13 1.2 mm (docs/BENCHMARKS.md, tolerance study).
 pub const DEFAULT_CHIEF_TOL: f64 = 1e-13;
 
-/// Samples per output window: ten orbits, or fewer so that a window holds at most about
-/// 4 million numbers (32 MB) whatever the swarm size. Every window ends in a join of the
-/// blocks' threads with the metrics of the previous window; ten orbits instead of one cut
-/// the nominal run's end-to-end time by about 4 % (docs/BENCHMARKS.md section 4). The numbers
-/// do not depend on the window.
+/// Samples per output window: one orbit, or fewer so that a window holds at most about
+/// 4 million numbers (32 MB) whatever the swarm size. A failure loses at most the window in
+/// progress. (Ten-orbit windows were about 4 % faster end to end for the nominal run, because
+/// every window ends in a join of the block threads with the metrics; not worth ten times the
+/// loss on a re-entry. docs/BENCHMARKS.md section 4.)
 pub fn window_samples(samples_per_orbit: u32, n_deputies: usize) -> usize {
     let cap = (4_000_000 / (6 * n_deputies.max(1))).max(1);
-    (samples_per_orbit as usize * 10).min(cap).max(1)
+    (samples_per_orbit as usize).min(cap).max(1)
 }
 
 #[cfg(test)]

@@ -148,8 +148,8 @@ fn drag_defaults_and_chief_mean() {
 
 #[test]
 fn window_size_bounds_memory() {
-    assert_eq!(window_samples(60, 500), 600);
-    assert_eq!(window_samples(60, 10_000), 66);
+    assert_eq!(window_samples(60, 500), 60);
+    assert_eq!(window_samples(60, 10_000), 60);
     assert_eq!(window_samples(60, 100_000), 6);
     assert_eq!(window_samples(60, 10_000_000), 1);
 }
