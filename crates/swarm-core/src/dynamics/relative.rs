@@ -76,9 +76,10 @@ impl RelativeModel {
     /// LVLH states one after another and `half_b` their `1/2 C_d A/m`; the same numbers, bit for
     /// bit, as [`RelativeModel::acceleration`] deputy by deputy.
     ///
-    /// Without drag the deputies are taken [`LANES`] at a time in structure-of-arrays form, so
-    /// that the compiler evaluates the gravity and frame terms (square root and division
-    /// included) in SIMD registers across deputies.
+    /// The gravity and frame terms are evaluated [`LANES`] deputies at a time in
+    /// structure-of-arrays form, so that the compiler keeps them (square root and division
+    /// included) in SIMD registers across deputies (AVX2 where the CPU has it). Drag, if on, is
+    /// then added deputy by deputy.
     ///
     /// # Errors
     /// [`DynamicsError::BelowSurface`] if drag is on and a deputy is below the surface.
@@ -106,7 +107,8 @@ impl RelativeModel {
         Ok(())
     }
 
-    /// [`RelativeModel::block_derivative`] without drag.
+    /// [`RelativeModel::block_derivative`] without drag (the baseline copy of
+    /// `conservative_block`).
     #[inline(always)]
     fn conservative_block_portable(&self, f: &ChiefFrame, y: &[f64], dydt: &mut [f64]) {
         let mut ys = y.chunks_exact(6 * LANES);
