@@ -23,9 +23,18 @@ struct Segment {
 pub struct ChiefEphemeris {
     dynamics: ChiefDynamics,
     segments: VecDeque<Segment>,
+    /// Number of segments dropped from the front so far: segment `i` of `segments` has the
+    /// global index `dropped + i`, which [`SegmentHint`]s hold.
+    dropped: usize,
     /// Spare coefficient buffers, reused so that extending does not allocate in steady state.
     spare: Vec<Vec<f64>>,
 }
+
+/// The global index of the segment a caller used last, so that a caller moving forward in
+/// time (an integrator's stages) finds its segment without a binary search. Any hint gives
+/// the same segment as none.
+#[derive(Clone, Debug, Default)]
+pub struct SegmentHint(std::cell::Cell<usize>);
 
 impl ChiefEphemeris {
     /// An empty ephemeris for `dynamics`.
@@ -33,6 +42,7 @@ impl ChiefEphemeris {
         ChiefEphemeris {
             dynamics,
             segments: VecDeque::new(),
+            dropped: 0,
             spare: Vec::new(),
         }
     }
@@ -53,17 +63,51 @@ impl ChiefEphemeris {
     }
 
     fn segment(&self, t: f64) -> Result<&Segment, DynamicsError> {
-        // Index of the last segment starting at or before t.
-        let p = self.segments.partition_point(|s| s.t0 <= t);
-        let seg = if p == 0 {
-            self.segments.front()
-        } else {
-            self.segments.get(p - 1)
-        };
-        match seg {
+        self.segment_hinted(t, None)
+    }
+
+    /// The segment holding `t`: the last one starting at or before `t`, tried first at the
+    /// hint and its neighbours, then by binary search.
+    fn segment_hinted(
+        &self,
+        t: f64,
+        hint: Option<&SegmentHint>,
+    ) -> Result<&Segment, DynamicsError> {
+        let n = self.segments.len();
+        // True if segment i is the last one starting at or before t.
+        let last_start =
+            |i: usize| self.segments[i].t0 <= t && (i + 1 == n || self.segments[i + 1].t0 > t);
+        let guess = hint.and_then(|h| h.0.get().checked_sub(self.dropped));
+        let found = guess.and_then(|g| {
+            [g, g + 1, g.wrapping_sub(1)]
+                .into_iter()
+                .find(|&i| i < n && last_start(i))
+        });
+        let p = found.unwrap_or_else(|| {
+            self.segments
+                .partition_point(|s| s.t0 <= t)
+                .saturating_sub(1)
+        });
+        if let Some(h) = hint {
+            h.0.set(self.dropped + p);
+        }
+        match self.segments.get(p) {
             Some(s) if t >= s.t0 && t <= s.t1 => Ok(s),
             _ => Err(DynamicsError::OutsideEphemeris { t_s: t }),
         }
+    }
+
+    /// [`ChiefEphemeris::frame_at`] with a hint of where the caller last was (same result).
+    ///
+    /// # Errors
+    /// Outside the covered range, or the chief dynamics' error.
+    #[inline]
+    pub fn frame_at_hinted(&self, t: f64, hint: &SegmentHint) -> Result<ChiefFrame, DynamicsError> {
+        let seg = self.segment_hinted(t, Some(hint))?;
+        self.dynamics.frame(&dense_eval_fixed::<6>(
+            &seg.coef,
+            (t - seg.t0) / (seg.t1 - seg.t0),
+        ))
     }
 
     /// The chief's hybrid state at `t` [s].
@@ -99,6 +143,7 @@ impl ChiefEphemeris {
         while self.segments.len() > 1 && self.segments[0].t1 < t {
             if let Some(s) = self.segments.pop_front() {
                 self.spare.push(s.coef);
+                self.dropped += 1;
             }
         }
     }
@@ -114,6 +159,7 @@ impl ChiefEphemeris {
     pub fn clear(&mut self) {
         while let Some(s) = self.segments.pop_front() {
             self.spare.push(s.coef);
+            self.dropped += 1;
         }
     }
 }
@@ -201,5 +247,43 @@ impl std::fmt::Debug for ChiefPropagator {
         f.debug_struct("ChiefPropagator")
             .field("t", &self.integrator.t())
             .finish()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::{Gravity, GravityField};
+
+    /// A hinted lookup gives the unhinted frame bit for bit, for times that move forward, back
+    /// and jump (an integrator's stages and rejected steps), at segment boundaries, after
+    /// segments are dropped, and outside the covered range.
+    #[test]
+    fn hinted_lookup_matches_the_binary_search() {
+        let field = GravityField::earth(Gravity::J2);
+        let dynamics = ChiefDynamics { field, drag: None };
+        let x0 = [6.878e6, 0.0, 5.2e10, 0.0, 0.785, 0.785];
+        let mut prop = ChiefPropagator::new(dynamics, Method::Dop853, 1e-12, &x0, 0.0, 1e3)
+            .expect("valid options");
+        prop.start(0.0, &x0).unwrap();
+        let mut eph = ChiefEphemeris::new(dynamics);
+        prop.extend(&mut eph, 20_000.0, 20_000.0).unwrap();
+        let edges: Vec<f64> = eph.segments.iter().map(|s| s.t0).collect();
+        let hint = SegmentHint::default();
+        let mut times: Vec<f64> = (0..400).map(|k| 50.0 * f64::from(k)).collect();
+        times.extend([7_000.0, 300.0, 19_999.0, 5.0, -1.0, 25_000.0]);
+        times.extend(edges.iter().copied());
+        for (k, &t) in times.iter().enumerate() {
+            if k == 300 {
+                eph.drop_before(6_000.0);
+            }
+            let plain = eph.frame_at(t).map(|f| f.x);
+            let hinted = eph.frame_at_hinted(t, &hint).map(|f| f.x);
+            match (plain, hinted) {
+                (Ok(a), Ok(b)) => assert_eq!(a, b, "t = {t}"),
+                (Err(_), Err(_)) => {}
+                (a, b) => panic!("t = {t}: {a:?} vs {b:?}"),
+            }
+        }
     }
 }

@@ -6,7 +6,7 @@ pub mod inertial;
 pub mod swarm;
 pub mod trajectory;
 
-pub use ephemeris::{ChiefEphemeris, ChiefPropagator};
+pub use ephemeris::{ChiefEphemeris, ChiefPropagator, SegmentHint};
 pub use inertial::propagate_inertial;
 pub use swarm::{
     propagate_swarm, sample_times, DeputyDynamics, PropagationError, PropagationReport,

@@ -18,7 +18,7 @@
 //!   the chief's trajectory ([`BurnClock`]); every block stops exactly at each burn time, applies
 //!   the law to its deputies and continues from the new state.
 
-use super::ephemeris::{ChiefEphemeris, ChiefPropagator};
+use super::ephemeris::{ChiefEphemeris, ChiefPropagator, SegmentHint};
 use crate::dynamics::{ChiefDynamics, DynamicsError, Hcw, RelativeModel};
 use crate::guidance::{burn_velocity, Burn, BurnClock, ManeuverPlan};
 use crate::integrate::{
@@ -224,6 +224,8 @@ pub enum PropagationError {
 struct BlockData {
     model: DeputyDynamics,
     half_b: Vec<f64>,
+    /// Where in the chief ephemeris the block's last stage was.
+    chief_hint: SegmentHint,
 }
 
 impl OdeSystem for BlockData {
@@ -252,21 +254,21 @@ impl OdeSystem for AttachedBlock<'_> {
 
     #[inline]
     fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), DynamicsError> {
-        deputy_rhs(&self.data.model, self.chief, &self.data.half_b, t, y, dydt)
+        deputy_rhs(&self.data, self.chief, t, y, dydt)
     }
 }
 
 /// The derivative of a block of deputy states at time `t`, given the chief ephemeris.
 #[inline]
 fn deputy_rhs(
-    model: &DeputyDynamics,
+    block: &BlockData,
     chief: &ChiefEphemeris,
-    half_b: &[f64],
     t: f64,
     y: &[f64],
     dydt: &mut [f64],
 ) -> Result<(), DynamicsError> {
-    match model {
+    let half_b = &block.half_b;
+    match &block.model {
         DeputyDynamics::Hcw { n_rad_s } => {
             let hcw = Hcw {
                 n_rad_s: *n_rad_s,
@@ -278,7 +280,7 @@ fn deputy_rhs(
             }
         }
         DeputyDynamics::Nonlinear(m) => {
-            let f = chief.frame_at(t)?;
+            let f = chief.frame_at_hinted(t, &block.chief_hint)?;
             m.block_derivative(&f, half_b, y, dydt)?;
         }
     }
@@ -581,6 +583,7 @@ pub fn propagate_swarm_with_burns(
         let data = BlockData {
             model: problem.deputy_dynamics,
             half_b: problem.deputy_half_cd_a_over_m_m2_kg[first..first + nb].to_vec(),
+            chief_hint: SegmentHint::default(),
         };
         let mut y0 = Vec::with_capacity(6 * nb);
         for s in &problem.deputies0[first..first + nb] {
