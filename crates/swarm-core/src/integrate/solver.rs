@@ -312,19 +312,12 @@ impl<S: OdeSystem> Integrator<S> {
                 lincomb(&mut self.y_out, None, 1.0, &e3[..stages], &self.k, dim);
             }
         }
-        // The squared scaled errors, in place: one division per component, in a loop the
-        // compiler vectorises.
+        // The squared scaled errors, in place: one division per component, in a vectorised pass.
         let dop853 = matches!(self.tab.error, ErrorEstimator::Dop853 { .. });
+        let e3: &mut [f64] = if dop853 { &mut self.y_out } else { &mut [] };
         match (&self.opts.atol, &self.opts.rtol) {
             (Tolerance::Scalar(atol), Tolerance::Scalar(rtol)) => {
-                let (atol, rtol) = (*atol, *rtol);
-                for i in 0..dim {
-                    let inv = 1.0 / (atol + rtol * self.y[i].abs().max(self.y_new[i].abs()));
-                    self.y_stage[i] = (self.y_stage[i] * inv).powi(2);
-                    if dop853 {
-                        self.y_out[i] = (self.y_out[i] * inv).powi(2);
-                    }
-                }
+                scaled_squares(&mut self.y_stage, e3, &self.y, &self.y_new, *atol, *rtol);
             }
             _ => {
                 for i in 0..dim {
@@ -504,7 +497,7 @@ impl<S: OdeSystem> Integrator<S> {
                 fac = f;
                 self.err_old = err.max(1e-4);
             }
-            if self.y_new.iter().any(|v| !v.is_finite()) {
+            if !all_finite(&self.y_new) {
                 return Err(Outcome::NonFinite { t_s: self.t });
             }
 
@@ -938,6 +931,58 @@ pub fn dense_eval_fixed<const D: usize>(coef: &[f64], s: f64) -> [f64; D] {
 }
 
 crate::simd::avx2_dispatch! {
+    /// The squared scaled errors `(e_i / (atol + rtol max(|y_i|, |y_new_i|)))^2` of the error
+    /// vectors `e5` and (if not empty) `e3`, in place (Hairer's error norm, before the sums).
+    fn scaled_squares(e5: &mut [f64], e3: &mut [f64], y: &[f64], y_new: &[f64], atol: f64, rtol: f64)
+        = scaled_squares_portable;
+}
+
+/// [`scaled_squares`]' body: branch-free loops over zipped slices, which the compiler
+/// vectorises (divisions included).
+#[inline(always)]
+fn scaled_squares_portable(
+    e5: &mut [f64],
+    e3: &mut [f64],
+    y: &[f64],
+    y_new: &[f64],
+    atol: f64,
+    rtol: f64,
+) {
+    let n = e5.len();
+    let (y, y_new) = (&y[..n], &y_new[..n]);
+    let inv = |a: f64, b: f64| 1.0 / (atol + rtol * a.abs().max(b.abs()));
+    if e3.is_empty() {
+        for ((e, a), b) in e5.iter_mut().zip(y).zip(y_new) {
+            *e = (*e * inv(*a, *b)).powi(2);
+        }
+    } else {
+        let e3 = &mut e3[..n];
+        for (((e, f), a), b) in e5.iter_mut().zip(e3.iter_mut()).zip(y).zip(y_new) {
+            let s = inv(*a, *b);
+            *e = (*e * s).powi(2);
+            *f = (*f * s).powi(2);
+        }
+    }
+}
+
+crate::simd::avx2_dispatch! {
+    /// True if no component of `v` is infinite or NaN.
+    fn all_finite(v: &[f64]) -> bool = all_finite_portable;
+}
+
+/// [`all_finite`]'s body: the exponent field of every component compared with all ones, in a
+/// branch-free loop the compiler vectorises.
+#[inline(always)]
+fn all_finite_portable(v: &[f64]) -> bool {
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    let mut bad = 0u64;
+    for x in v {
+        bad |= u64::from(x.to_bits() & EXPONENT == EXPONENT);
+    }
+    bad == 0
+}
+
+crate::simd::avx2_dispatch! {
     /// `out = base + h * sum_j c_j k_j` over the nonzero `c_j` (`base` absent: zero), with `k`
     /// the stage matrix of vectors of length `dim`.
     fn lincomb(out: &mut [f64], base: Option<&[f64]>, h: f64, c: &[f64], k: &[f64], dim: usize)
@@ -1064,6 +1109,39 @@ mod tests {
         let mut x = [0.0; 6];
         dense_eval(&coef, 6, 0.61, &mut x);
         assert_eq!(x, dense_eval_fixed::<6>(&coef, 0.61));
+    }
+
+    /// The error-norm kernel equals the scalar formula bit for bit (AVX2 copy or not), with
+    /// and without the second estimate; the finiteness check sees every infinity and NaN.
+    #[test]
+    fn error_kernels_match_the_scalar_formulas() {
+        let (atol, rtol) = (1e-7, 1e-10);
+        for dim in [6, 190, 384] {
+            let (y, y_new, e) = (uniform(dim, 1), uniform(dim, 2), uniform(dim, 3));
+            let want: Vec<f64> = (0..dim)
+                .map(|i| (e[i] * (1.0 / (atol + rtol * y[i].abs().max(y_new[i].abs())))).powi(2))
+                .collect();
+            let (mut e5, mut e3) = (e.clone(), e.clone());
+            scaled_squares(&mut e5, &mut e3, &y, &y_new, atol, rtol);
+            let mut alone = e.clone();
+            scaled_squares(&mut alone, &mut [], &y, &y_new, atol, rtol);
+            for got in [&e5, &e3, &alone] {
+                assert!(got
+                    .iter()
+                    .zip(&want)
+                    .all(|(p, q)| p.to_bits() == q.to_bits()));
+            }
+            let mut v = uniform(dim, 4);
+            assert!(all_finite(&v) && all_finite_portable(&v));
+            for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+                for at in [0, dim / 2, dim - 1] {
+                    let keep = v[at];
+                    v[at] = bad;
+                    assert!(!all_finite(&v) && !all_finite_portable(&v), "{bad} at {at}");
+                    v[at] = keep;
+                }
+            }
+        }
     }
 
     /// The largest position and velocity error of the second-order Hermite output over one step
