@@ -163,5 +163,6 @@ pub fn settings(method: Method, rtol: f64, atol: f64, period_s: f64) -> Propagat
         block_size: 32,
         dense_output: DenseOutput::Method,
         window_samples: 60,
+        deputy_stepper: Default::default(),
     }
 }

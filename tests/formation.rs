@@ -478,6 +478,7 @@ fn pco_states_feed_propagate_inertial() {
         block_size: 32,
         dense_output: DenseOutput::Method,
         window_samples: 60,
+        deputy_stepper: Default::default(),
     };
     let times: Vec<f64> = (0..=40).map(|k| f64::from(k) * period / 20.0).collect();
     let mut traj = Trajectory::default();

@@ -16,7 +16,8 @@ use swarm_core::constants::MU_EARTH_M3_S2;
 use swarm_core::dynamics::DragVelocity;
 use swarm_core::integrate::{DenseOutput, Method};
 use swarm_core::propagation::{
-    propagate_inertial, propagate_swarm, sample_times, PropagationSettings, Trajectory,
+    propagate_inertial, propagate_swarm, sample_times, DeputyStepper, PropagationSettings,
+    Trajectory,
 };
 use swarm_tests::*;
 
@@ -43,6 +44,17 @@ fn disagreement_with(
     atmosphere: Atmosphere,
     relative: &dyn Fn(f64) -> PropagationSettings,
 ) -> (f64, f64) {
+    try_disagreement_with(chief, model, velocity, atmosphere, relative).unwrap()
+}
+
+/// [`disagreement_with`], the relative propagation's error as text.
+fn try_disagreement_with(
+    chief: [f64; 6],
+    model: &str,
+    velocity: DragVelocity,
+    atmosphere: Atmosphere,
+    relative: &dyn Fn(f64) -> PropagationSettings,
+) -> Result<(f64, f64), String> {
     let a = -MU_EARTH_M3_S2
         / (2.0
             * (0.5 * (chief[1].powi(2) + (chief[2] / chief[0]).powi(2))
@@ -53,7 +65,7 @@ fn disagreement_with(
     let p = problem_with(chief, model, velocity, atmosphere, deputies, true);
     let times = sample_times(period, 10.0, 60);
     let mut rel = Trajectory::default();
-    propagate_swarm(&p, &relative(period), &times, &mut rel).unwrap();
+    propagate_swarm(&p, &relative(period), &times, &mut rel).map_err(|e| e.to_string())?;
     let mut truth = Trajectory::default();
     propagate_inertial(
         &p,
@@ -71,7 +83,7 @@ fn disagreement_with(
             dv = dv.max((d[3] * d[3] + d[4] * d[4] + d[5] * d[5]).sqrt());
         }
     }
-    (dp, dv)
+    Ok((dp, dv))
 }
 
 fn cases() -> [(&'static str, [f64; 6]); 3] {
@@ -141,6 +153,55 @@ fn scenario_settings_match_inertial_truth() {
         assert!(dp < 1e-3, "{label}: position {dp} m");
         assert!(dv < 1e-5, "{label}: velocity {dv} m/s");
     }
+}
+
+/// The fixed-step Adams PECE deputy stepper of `examples/nominal.toml` (order 10) with the
+/// nominal scenario's tolerances (which bound its error estimate and the Runge-Kutta start-up),
+/// J2 and J2 + drag, against the truth, at the steps per sample the scenario rule picks: one
+/// (h = T / 60) for the circular chiefs, two for the e = 0.01 chief, whose perigee rate takes
+/// h omega past 3/4 of the stability limit. Measured: 3.9e-6 to 2.1e-5 m and 4e-10 to 1e-9 m/s
+/// (circular, one step), 4.5e-6 and 3.7e-5 m (eccentric, two steps; J2 and J2 + drag). The assertions are the models' own (1e-4 m,
+/// 1e-8 m/s). At one step per sample the J2 + drag run about the eccentric chief stops with the
+/// error estimate 8x the tolerance (the density's steep altitude profile): that guard is
+/// asserted too.
+#[test]
+fn adams_stepper_matches_inertial_truth() {
+    let adams = |steps_per_sample: usize| {
+        move |period: f64| PropagationSettings {
+            block_size: 64,
+            chief_tol: 1e-13,
+            deputy_stepper: DeputyStepper::AdamsPece {
+                order: 10,
+                steps_per_sample,
+            },
+            ..settings(Method::Dop853, 1e-10, 1e-7, period)
+        }
+    };
+    for model in ["j2", "j2_drag"] {
+        for (label, chief) in cases() {
+            let circular = !label.contains("e 0.01");
+            let (dp, dv) = disagreement_with(
+                chief,
+                model,
+                DragVelocity::Exact,
+                Atmosphere::default(),
+                &adams(if circular { 1 } else { 2 }),
+            );
+            println!("adams {model:8} {label}: position {dp:.2e} m, velocity {dv:.2e} m/s");
+            assert!(dp < POSITION_TOL_M, "{model} {label}: position {dp} m");
+            assert!(dv < VELOCITY_TOL_M_S, "{model} {label}: velocity {dv} m/s");
+        }
+    }
+    let (_, eccentric) = cases()[1];
+    let err = try_disagreement_with(
+        eccentric,
+        "j2_drag",
+        DragVelocity::Exact,
+        Atmosphere::default(),
+        &adams(1),
+    )
+    .unwrap_err();
+    assert!(err.contains("estimated local error"), "{err}");
 }
 
 /// Morgan Eq. 70 as printed (no `- w_e x l` in the deputy's atmosphere-relative velocity) is

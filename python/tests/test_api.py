@@ -30,7 +30,7 @@ def test_scenario_constructors_agree() -> None:
 
 def test_dense_output_choice_reaches_the_summary_and_moves_samples_only_slightly() -> None:
     base = swarmrs.Scenario.from_toml(short_nominal()).replace(
-        output__orbits=2.0, swarm__deputies=20
+        output__orbits=2.0, swarm__deputies=20, integrator__deputy_stepper="method"
     )
     hermite = swarmrs.run(base, keep_trajectories=True)
     method = swarmrs.run(base.replace(integrator__dense_output="method"), keep_trajectories=True)
@@ -205,3 +205,22 @@ def test_results_compare_by_identity_and_hash() -> None:
         swarmrs.FormationScenario.load(EXAMPLES / "vadali_fig1.toml").replace(output__orbits=0.5)
     )
     assert operator.eq(f, f) and hash(f) == hash(f)
+
+
+def test_adams_deputy_stepper_reaches_the_summary_and_agrees_with_dop853() -> None:
+    base = swarmrs.Scenario.from_toml(short_nominal()).replace(
+        output__orbits=2.0, swarm__deputies=20
+    )
+    adams = swarmrs.run(base, keep_trajectories=True)
+    rk = swarmrs.run(base.replace(integrator__deputy_stepper="method"), keep_trajectories=True)
+    assert adams.summary["deputy_stepper"] == "adams_pece"
+    assert adams.summary["adams_order"] == 10
+    assert adams.summary["adams_steps_per_sample"] == 1
+    assert rk.summary["deputy_stepper"] == "method"
+    assert rk.summary["adams_order"] is None
+    assert adams.states is not None and rk.states is not None
+    # Both within about 1e-4 m of the truth over 2 orbits (tests/relative_vs_inertial.rs).
+    gap = float(np.abs(adams.states[..., :3] - rk.states[..., :3]).max())
+    assert 0.0 < gap < 1e-3
+    with pytest.raises(swarmrs.ScenarioError, match="integrator.adams_order"):
+        swarmrs.run(base.replace(integrator__adams_order=3))

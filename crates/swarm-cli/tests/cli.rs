@@ -350,6 +350,16 @@ fn run_and_sweep_errors_name_the_key() {
         ("sigma_m = 500.0", "sigma_m = -5.0", "swarm.sigma_m"),
         ("deputies = 500", "deputies = 0", "swarm.deputies"),
         ("[swarm]", "[swarmm]", "swarmm"),
+        (
+            "adams_order = 10",
+            "adams_order = 3",
+            "integrator.adams_order",
+        ),
+        (
+            "deputy_stepper = \"adams_pece\"",
+            "deputy_stepper = \"adams\"",
+            "integrator.deputy_stepper",
+        ),
     ];
     for (old, new, key) in cases {
         assert!(base.contains(old), "{old}");

@@ -56,6 +56,7 @@ fn bench(c: &mut Criterion) {
         block_size: 32,
         dense_output: DenseOutput::Method,
         window_samples: 60,
+        deputy_stepper: Default::default(),
     };
     let times = sample_times(period, 5.0, 60);
     let mut g = c.benchmark_group("swarm");

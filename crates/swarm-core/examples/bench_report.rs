@@ -101,6 +101,7 @@ fn settings(method: Method, rtol: f64) -> PropagationSettings {
         block_size: 32,
         dense_output: DenseOutput::Method,
         window_samples: 60,
+        deputy_stepper: Default::default(),
     }
 }
 

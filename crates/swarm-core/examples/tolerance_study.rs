@@ -7,12 +7,14 @@
 //!
 //! Propagates the scenario's swarm (its first `deputies` deputies, default 50) at rtol from
 //! 1e-8 to 1e-12 (atol = 1e3 x rtol) and compares every sample with a reference run at
-//! rtol 1e-13: the largest position difference over the run and the drift rate.
+//! rtol 1e-13: the largest position difference over the run and the drift rate. Then the same
+//! comparison for the scenario's own settings with each deputy stepper (DOP853 with error
+//! control, fixed-step Adams PECE of several orders and steps per sample).
 
 use std::time::Instant;
 use swarm_core::experiment::{initial_swarm, prepare_run, swarm_problem};
 use swarm_core::metrics::{DriftAccumulator, DriftConvention};
-use swarm_core::propagation::{propagate_swarm, Trajectory};
+use swarm_core::propagation::{propagate_swarm, DeputyStepper, PropagationSettings, Trajectory};
 use swarm_core::scenario::parse_scenario;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -30,20 +32,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut problem = swarm_problem(&scenario, &common, &initial);
     problem.deputies0.truncate(n);
     problem.deputy_half_cd_a_over_m_m2_kg.truncate(n);
-    let run = |rtol: f64| -> Result<(Trajectory, f64, f64), Box<dyn std::error::Error>> {
+    let run_with =
+        |s: &PropagationSettings| -> Result<(Trajectory, f64, f64), Box<dyn std::error::Error>> {
+            let mut t = Trajectory::default();
+            let start = Instant::now();
+            let r = propagate_swarm(&problem, s, &common.times, &mut t)?;
+            let wall = start.elapsed().as_secs_f64();
+            Ok((
+                t,
+                wall,
+                r.deputies.accepted as f64 / (r.blocks as f64 * scenario.output.orbits),
+            ))
+        };
+    let run = |rtol: f64| {
         let mut s = common.settings.clone();
         s.rtol = rtol;
         s.atol = rtol * 1e3;
         s.chief_tol = std::env::var("CHIEF_TOL").map_or(rtol, |v| v.parse().unwrap());
-        let mut t = Trajectory::default();
-        let start = Instant::now();
-        let r = propagate_swarm(&problem, &s, &common.times, &mut t)?;
-        let wall = start.elapsed().as_secs_f64();
-        Ok((
-            t,
-            wall,
-            r.deputies.accepted as f64 / (r.blocks as f64 * scenario.output.orbits),
-        ))
+        s.deputy_stepper = DeputyStepper::Method;
+        run_with(&s)
     };
     let drift_rate = |t: &Trajectory| {
         let mut d = DriftAccumulator::new(n, common.period_s);
@@ -61,8 +68,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "| rtol | block steps/orbit | wall [s] | max position error [m] | drift rate [m/orbit] |"
     );
     println!("|---|---|---|---|---|");
-    for rtol in [1e-8, 1e-9, 1e-10, 1e-11, 1e-12] {
-        let (t, wall, steps) = run(rtol)?;
+    let worst_error = |t: &Trajectory| {
         let mut worst: f64 = 0.0;
         for k in 0..t.t_s.len() {
             for j in 0..n {
@@ -72,8 +78,40 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 );
             }
         }
+        worst
+    };
+    for rtol in [1e-8, 1e-9, 1e-10, 1e-11, 1e-12] {
+        let (t, wall, steps) = run(rtol)?;
         println!(
-            "| {rtol:.0e} | {steps:.1} | {wall:.3} | {worst:.2e} | {:.6} |",
+            "| {rtol:.0e} | {steps:.1} | {wall:.3} | {:.2e} | {:.6} |",
+            worst_error(&t),
+            drift_rate(&t)
+        );
+    }
+    let s = &common.settings;
+    println!(
+        "\nThe scenario's settings (rtol {:.0e}, atol {:.0e}, chief {:.0e}) with each deputy stepper:",
+        s.rtol, s.atol, s.chief_tol
+    );
+    println!("| deputy stepper | block steps/orbit | wall [s] | max position error [m] | drift rate [m/orbit] |");
+    println!("|---|---|---|---|---|");
+    let mut steppers = vec![("dop853".to_string(), DeputyStepper::Method)];
+    for (order, steps_per_sample) in [(8, 1), (9, 1), (10, 1), (9, 2)] {
+        steppers.push((
+            format!("adams_pece order {order}, {steps_per_sample} step(s)/sample"),
+            DeputyStepper::AdamsPece {
+                order,
+                steps_per_sample,
+            },
+        ));
+    }
+    for (label, stepper) in steppers {
+        let mut settings = s.clone();
+        settings.deputy_stepper = stepper;
+        let (t, wall, steps) = run_with(&settings)?;
+        println!(
+            "| {label} | {steps:.1} | {wall:.3} | {:.2e} | {:.6} |",
+            worst_error(&t),
             drift_rate(&t)
         );
     }

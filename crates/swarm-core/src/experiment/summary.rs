@@ -11,6 +11,7 @@ use super::{delta_v_value, drift_convention, InitialSwarm};
 use crate::metrics::{
     BurnAccumulator, CollisionAccumulator, CollisionCheck, DriftAccumulator, DriftConvention,
 };
+use crate::propagation::DeputyStepper;
 use crate::scenario::{CollisionCheckName, Common, MetricsConfig, Scenario, ScheduleName};
 use serde::Serialize;
 
@@ -39,6 +40,12 @@ pub struct Summary {
     pub dense_output: String,
     /// Deputies per integration block (`integrator.block_size`).
     pub block_size: usize,
+    /// How the deputies step (`integrator.deputy_stepper`: `method` or `adams_pece`).
+    pub deputy_stepper: String,
+    /// Order of `adams_pece` (absent with `method`).
+    pub adams_order: Option<usize>,
+    /// Steps of `adams_pece` per sample interval, as used (absent with `method`).
+    pub adams_steps_per_sample: Option<usize>,
     /// Deployment seed.
     pub seed: u64,
     /// Deployment standard deviation [m].
@@ -267,6 +274,20 @@ impl Summary {
             atol: scenario.integrator.atol,
             dense_output: scenario.integrator.dense_output.name().to_string(),
             block_size: scenario.integrator.block_size,
+            deputy_stepper: match common.settings.deputy_stepper {
+                DeputyStepper::Method => "method".into(),
+                DeputyStepper::AdamsPece { .. } => "adams_pece".into(),
+            },
+            adams_order: match common.settings.deputy_stepper {
+                DeputyStepper::Method => None,
+                DeputyStepper::AdamsPece { order, .. } => Some(order),
+            },
+            adams_steps_per_sample: match common.settings.deputy_stepper {
+                DeputyStepper::Method => None,
+                DeputyStepper::AdamsPece {
+                    steps_per_sample, ..
+                } => Some(steps_per_sample),
+            },
             seed: swarm.seed,
             sigma_m: swarm.sigma_m,
             spacing: match swarm.spacing {

@@ -14,6 +14,7 @@
 //! 2nd ed., Springer 1993, Sections II.4-II.6, and Hairer's Fortran codes `dopri5.f` and
 //! `dop853.f` (the coefficients, the error norms and the controller follow those codes).
 
+pub mod adams;
 mod coefficients;
 pub mod controller;
 pub mod event;
@@ -22,6 +23,7 @@ pub mod outcome;
 pub mod solver;
 pub mod tableau;
 
+pub use adams::{AdamsPece, AdamsStepper};
 pub use controller::Controller;
 pub use event::{brent_root, Direction, Event};
 pub use options::{DenseOutput, ErrorNorm, IntegratorOptions, Method, OptionsError, Tolerance};

@@ -933,7 +933,7 @@ pub fn dense_eval_fixed<const D: usize>(coef: &[f64], s: f64) -> [f64; D] {
 crate::simd::avx2_dispatch! {
     /// The squared scaled errors `(e_i / (atol + rtol max(|y_i|, |y_new_i|)))^2` of the error
     /// vectors `e5` and (if not empty) `e3`, in place (Hairer's error norm, before the sums).
-    fn scaled_squares(e5: &mut [f64], e3: &mut [f64], y: &[f64], y_new: &[f64], atol: f64, rtol: f64)
+    pub(crate) fn scaled_squares(e5: &mut [f64], e3: &mut [f64], y: &[f64], y_new: &[f64], atol: f64, rtol: f64)
         = scaled_squares_portable;
 }
 
@@ -985,7 +985,7 @@ fn all_finite_portable(v: &[f64]) -> bool {
 crate::simd::avx2_dispatch! {
     /// `out = base + h * sum_j c_j k_j` over the nonzero `c_j` (`base` absent: zero), with `k`
     /// the stage matrix of vectors of length `dim`.
-    fn lincomb(out: &mut [f64], base: Option<&[f64]>, h: f64, c: &[f64], k: &[f64], dim: usize)
+    pub(crate) fn lincomb(out: &mut [f64], base: Option<&[f64]>, h: f64, c: &[f64], k: &[f64], dim: usize)
         = lincomb_portable;
 }
 

@@ -9,7 +9,7 @@ pub mod trajectory;
 pub use ephemeris::{ChiefEphemeris, ChiefPropagator, SegmentHint};
 pub use inertial::propagate_inertial;
 pub use swarm::{
-    propagate_swarm, sample_times, DeputyDynamics, PropagationError, PropagationReport,
-    PropagationSettings, SampleSink, SampleWindow, SinkError, SwarmProblem,
+    propagate_swarm, sample_times, DeputyDynamics, DeputyStepper, PropagationError,
+    PropagationReport, PropagationSettings, SampleSink, SampleWindow, SinkError, SwarmProblem,
 };
 pub use trajectory::Trajectory;

@@ -22,8 +22,8 @@ use super::ephemeris::{ChiefEphemeris, ChiefPropagator, SegmentHint};
 use crate::dynamics::{ChiefDynamics, DynamicsError, Hcw, RelativeModel};
 use crate::guidance::{burn_velocity, Burn, BurnClock, ManeuverPlan};
 use crate::integrate::{
-    DenseOutput, ErrorNorm, Integrator, IntegratorOptions, Method, OdeSystem, OptionsError,
-    Outcome, Stats, Tolerance,
+    AdamsPece, AdamsStepper, DenseOutput, ErrorNorm, Integrator, IntegratorOptions, Method,
+    OdeSystem, OptionsError, Outcome, Stats, Tolerance,
 };
 use rayon::prelude::*;
 
@@ -61,6 +61,27 @@ pub struct PropagationSettings {
     /// Samples per output window (memory: two buffers of window x n x 6 values, one being
     /// integrated while the sink reads the other).
     pub window_samples: usize,
+    /// How the deputy blocks step (the chief always uses `method`).
+    pub deputy_stepper: DeputyStepper,
+}
+
+/// How the deputy blocks are integrated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum DeputyStepper {
+    /// `method` with error control on every deputy; samples from dense output.
+    #[default]
+    Method,
+    /// Fixed-step Adams-Bashforth-Moulton PECE ([`crate::integrate::adams`]) on the sample grid:
+    /// `steps_per_sample` equal steps between samples, started by `method` over the first
+    /// `order - 1` steps. Needs uniformly spaced samples from t = 0 (a shorter last interval is
+    /// integrated by `method`) and no re-burns. The run fails if Milne's estimate of a step's
+    /// local error exceeds the tolerance.
+    AdamsPece {
+        /// Order, `adams::MIN_ORDER..=adams::MAX_ORDER`.
+        order: usize,
+        /// Steps per sample interval, >= 1.
+        steps_per_sample: usize,
+    },
 }
 
 /// A swarm to propagate.
@@ -309,6 +330,24 @@ struct BlockRun {
     burns: Vec<Burn>,
     /// The block's state at a burn.
     scratch: Vec<f64>,
+    /// The fixed-step stepper, with [`DeputyStepper::AdamsPece`].
+    adams: Option<AdamsBlock>,
+}
+
+/// A block's Adams integration: the stepper and where on the grid it is.
+struct AdamsBlock {
+    stepper: AdamsStepper,
+    /// The stepper's state is at substep `substep` of the interval from sample `sample`.
+    sample: usize,
+    substep: usize,
+    steps_per_sample: usize,
+    /// Steps taken by the stepper (each two evaluations).
+    steps: u64,
+    /// A derivative, for the start-up points.
+    f: Vec<f64>,
+    /// Tolerances of the error estimate.
+    atol: f64,
+    rtol: f64,
 }
 
 /// Sample times `k dt` for `k = 0..` up to and including `t_end`, with `t_end` itself last:
@@ -421,6 +460,10 @@ fn integrate_block(run: &mut BlockRun, out: &mut [f64], eph: &ChiefEphemeris, w:
     if run.failure.is_some() {
         return;
     }
+    if run.adams.is_some() {
+        integrate_block_adams(run, out, eph, w);
+        return;
+    }
     let Some(integ) = run.integrator.take() else {
         return;
     };
@@ -483,6 +526,136 @@ fn integrate_block(run: &mut BlockRun, out: &mut [f64], eph: &ChiefEphemeris, w:
         }
     }
     run.integrator = Some(att.map_system(|a| a.data));
+}
+
+/// [`integrate_block`] with [`DeputyStepper::AdamsPece`]: steps the block along the sample
+/// grid, writing each sample from the stepper's state. The first `order - 1` grid points and a
+/// shorter last interval come from the block's Runge-Kutta integrator.
+fn integrate_block_adams(
+    run: &mut BlockRun,
+    out: &mut [f64],
+    eph: &ChiefEphemeris,
+    w: &WindowSpan<'_>,
+) {
+    let (times, s0, s1) = (w.times, w.s0, w.s1);
+    let (Some(integ), Some(ab)) = (run.integrator.take(), run.adams.as_mut()) else {
+        return;
+    };
+    let mut att = integ.map_system(|d| AttachedBlock {
+        data: d,
+        chief: eph,
+    });
+    let d = 6 * run.n;
+    let (atol, rtol) = (ab.atol, ab.rtol);
+    let dt = times.get(1).map_or(0.0, |t1| t1 - times[0]);
+    let h = dt / ab.steps_per_sample as f64;
+    let fail = |e: String| Some(e);
+    let mut failure = None;
+    while run.next_sample < s1 {
+        let (k, i) = (ab.sample, ab.substep);
+        if i == 0 && k == run.next_sample {
+            let o = (k - s0) * d;
+            out[o..o + d].copy_from_slice(ab.stepper.y());
+            run.next_sample += 1;
+            continue;
+        }
+        let (t_new, next) = if i + 1 == ab.steps_per_sample {
+            (times[k + 1], (k + 1, 0))
+        } else {
+            (times[k] + (i + 1) as f64 * h, (k, i + 1))
+        };
+        let uniform = uniform_interval(times, k, dt);
+        if !ab.stepper.is_started() || !uniform {
+            // Start-up (or the shorter last interval): the Runge-Kutta integrator, landing on
+            // the grid point, from the stepper's state if the stepper has moved on.
+            if ab.stepper.is_started() {
+                let t = times[k] + i as f64 * h;
+                let y = ab.stepper.y().to_vec();
+                if let Err(o) = att.reset(t, &y) {
+                    failure = fail(o.to_string());
+                    break;
+                }
+            }
+            while att.t() < t_new {
+                if let Err(o) = att.step(t_new) {
+                    failure = fail(o.to_string());
+                    break;
+                }
+            }
+            if failure.is_some() {
+                break;
+            }
+            if let Err(e) = deputy_rhs(&att.system().data, eph, t_new, att.y(), &mut ab.f) {
+                failure = fail(e.to_string());
+                break;
+            }
+            ab.stepper.push(att.y(), &ab.f);
+        } else {
+            let data = &att.system().data;
+            let mut rhs = |t: f64, y: &[f64], dy: &mut [f64]| deputy_rhs(data, eph, t, y, dy);
+            match ab.stepper.step(t_new, h, atol, rtol, 6, &mut rhs) {
+                Ok(err) if err <= 1.0 => {}
+                Ok(err) => {
+                    failure = fail(format!(
+                        "the Adams step to t = {t_new} s has an estimated local error of {err:.3} \
+                         times the tolerance: raise integrator.adams_steps_per_sample (now {}) \
+                         or use integrator.deputy_stepper = \"method\"",
+                        ab.steps_per_sample
+                    ));
+                    break;
+                }
+                Err(e) => {
+                    failure = fail(e.to_string());
+                    break;
+                }
+            }
+            ab.steps += 1;
+        }
+        (ab.sample, ab.substep) = next;
+    }
+    run.failure = failure;
+    run.integrator = Some(att.map_system(|a| a.data));
+}
+
+/// True if the interval from sample `k` to `k + 1` has the grid's length `dt`, to 1e-9 of it
+/// plus the rounding of the times themselves (`k dt` is rounded to about 1e-16 of itself).
+fn uniform_interval(times: &[f64], k: usize, dt: f64) -> bool {
+    ((times[k + 1] - times[k]) - dt).abs() <= 1e-9 * dt + 1e-15 * times[k + 1].abs()
+}
+
+/// Checks that [`DeputyStepper::AdamsPece`] can run on `times` without re-burns.
+fn check_adams(
+    order: usize,
+    steps_per_sample: usize,
+    times: &[f64],
+    plan: Option<&ManeuverPlan>,
+) -> Result<AdamsPece, PropagationError> {
+    let method = AdamsPece::new(order).map_err(PropagationError::Problem)?;
+    if steps_per_sample == 0 {
+        return Err(PropagationError::Problem(
+            "adams steps_per_sample must be >= 1".into(),
+        ));
+    }
+    if plan.is_some() {
+        return Err(PropagationError::Problem(
+            "the Adams deputy stepper cannot apply re-burns: use the Runge-Kutta method".into(),
+        ));
+    }
+    let dt = times.get(1).map_or(0.0, |t1| t1 - times[0]);
+    let n = times.len();
+    let uniform = n >= 2
+        && times[0] == 0.0
+        && dt > 0.0
+        && (0..n.saturating_sub(2)).all(|k| uniform_interval(times, k, dt))
+        && times[n - 1] - times[n - 2] <= dt * (1.0 + 1e-9) + 1e-15 * times[n - 1].abs();
+    if !uniform {
+        return Err(PropagationError::Problem(
+            "the Adams deputy stepper needs samples uniformly spaced from t = 0 (the last \
+             interval may be shorter)"
+                .into(),
+        ));
+    }
+    Ok(method)
 }
 
 /// Propagates the swarm over `times` (sorted, starting at 0 or later), streaming samples to
@@ -574,8 +747,25 @@ pub fn propagate_swarm_with_burns(
     };
     scan_burns(&eph, &mut burn_times)?;
 
+    let adams = match settings.deputy_stepper {
+        DeputyStepper::Method => None,
+        DeputyStepper::AdamsPece {
+            order,
+            steps_per_sample,
+        } => Some((
+            check_adams(order, steps_per_sample, times, plan)?,
+            steps_per_sample,
+        )),
+    };
+
     // Blocks.
-    let opts = block_options(settings);
+    let mut opts = block_options(settings);
+    if adams.is_some() {
+        // The Runge-Kutta start-up feeds the Adams history: 1000x tighter than the run, so that
+        // its errors do not show in the first steps' error estimates (a few extra steps, once).
+        opts.rtol = Tolerance::Scalar((settings.rtol * 1e-3).max(1e-15));
+        opts.atol = Tolerance::Scalar(settings.atol * 1e-3);
+    }
     let mut blocks: Vec<BlockRun> = Vec::new();
     let mut first = 0;
     while first < n {
@@ -598,6 +788,7 @@ pub fn propagate_swarm_with_burns(
             next_burn: 0,
             burns: Vec::new(),
             scratch: Vec::with_capacity(6 * nb),
+            adams: None,
         };
         let integ = Integrator::new(data, settings.method, opts.clone())?;
         let mut i = integ.map_system(|d| AttachedBlock {
@@ -606,6 +797,23 @@ pub fn propagate_swarm_with_burns(
         });
         if let Err(o) = i.reset(t0, &y0) {
             run.failure = Some(o.to_string());
+        }
+        if let Some((method, steps_per_sample)) = &adams {
+            let mut ab = AdamsBlock {
+                stepper: AdamsStepper::new(method.clone(), 6 * nb),
+                sample: 0,
+                substep: 0,
+                steps_per_sample: *steps_per_sample,
+                steps: 0,
+                f: vec![0.0; 6 * nb],
+                atol: settings.atol,
+                rtol: settings.rtol,
+            };
+            match deputy_rhs(&i.system().data, &eph, t0, &y0, &mut ab.f) {
+                Ok(()) => ab.stepper.push(&y0, &ab.f),
+                Err(e) => run.failure = Some(e.to_string()),
+            }
+            run.adams = Some(ab);
         }
         run.integrator = Some(i.map_system(|a| a.data));
         if let Some(f) = &run.failure {
@@ -749,6 +957,15 @@ pub fn propagate_swarm_with_burns(
     for r in &blocks {
         if let Some(i) = &r.integrator {
             report.deputies += i.stats();
+        }
+        if let Some(ab) = &r.adams {
+            report.deputies += Stats {
+                steps: ab.steps,
+                accepted: ab.steps,
+                rejected: 0,
+                rhs_evaluations: 2 * ab.steps,
+                dense_evaluations: 0,
+            };
         }
     }
     Ok(report)

@@ -4,7 +4,7 @@ use super::error::ScenarioError;
 use crate::atmosphere::Atmosphere;
 use crate::constants::R_EARTH_M;
 use crate::dynamics::DragVelocity;
-use crate::integrate::{DenseOutput, Method};
+use crate::integrate::{adams, DenseOutput, Method};
 use serde::{Deserialize, Serialize};
 
 /// Chief altitude used when neither `altitude_km` nor `semi_major_axis_km` is given (the paper's
@@ -640,6 +640,31 @@ pub struct IntegratorConfig {
     /// `second_order_hermite`; `method` for the method's own, DOP853's 7th-order polynomial).
     #[serde(default = "default_dense_output")]
     pub dense_output: DenseOutput,
+    /// How the deputies step (default `method`: `method` with error control and dense output;
+    /// `adams_pece`: fixed-step Adams-Bashforth-Moulton on the sample grid, docs/MODELS.md).
+    #[serde(default)]
+    pub deputy_stepper: DeputyStepperName,
+    /// Order of `adams_pece` (default 10; allowed 5 to 11).
+    #[serde(default = "default_adams_order")]
+    pub adams_order: usize,
+    /// Steps of `adams_pece` per sample interval (default: the fewest that keep the step within
+    /// 3/4 of the method's stability limit at the chief's perigee rate).
+    pub adams_steps_per_sample: Option<usize>,
+}
+
+/// `integrator.deputy_stepper`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DeputyStepperName {
+    /// `integrator.method` with error control.
+    #[default]
+    Method,
+    /// Fixed-step Adams-Bashforth-Moulton PECE.
+    AdamsPece,
+}
+
+fn default_adams_order() -> usize {
+    10
 }
 
 fn default_method() -> Method {
@@ -669,6 +694,9 @@ impl Default for IntegratorConfig {
             h_max_s: None,
             block_size: default_block_size(),
             dense_output: default_dense_output(),
+            deputy_stepper: DeputyStepperName::default(),
+            adams_order: default_adams_order(),
+            adams_steps_per_sample: None,
         }
     }
 }
@@ -698,6 +726,24 @@ impl IntegratorConfig {
                 "integrator.block_size",
                 format!("= {} is out of range (allowed: 1 to 4096)", self.block_size),
             ));
+        }
+        let (lo, hi) = (adams::MIN_ORDER, adams::MAX_ORDER);
+        if !(lo..=hi).contains(&self.adams_order) {
+            return Err(ScenarioError::new(
+                "integrator.adams_order",
+                format!(
+                    "= {} is out of range (allowed: {lo} to {hi})",
+                    self.adams_order
+                ),
+            ));
+        }
+        if let Some(m) = self.adams_steps_per_sample {
+            if m == 0 || m > 1000 {
+                return Err(ScenarioError::new(
+                    "integrator.adams_steps_per_sample",
+                    format!("= {m} is out of range (allowed: 1 to 1000)"),
+                ));
+            }
         }
         Ok(())
     }

@@ -46,8 +46,10 @@ use crate::dynamics::{
     ChiefDynamics, Drag, DragProperties, Gravity, GravityField, RelativeDrag, RelativeModel,
 };
 use crate::frames::{elements_to_hybrid, ClassicalElements};
-use crate::integrate::Method;
-use crate::propagation::{sample_times, DeputyDynamics, PropagationSettings, SwarmProblem};
+use crate::integrate::{adams, Method};
+use crate::propagation::{
+    sample_times, DeputyDynamics, DeputyStepper, PropagationSettings, SwarmProblem,
+};
 use std::f64::consts::TAU;
 
 /// Parses and validates a scenario from TOML text.
@@ -117,6 +119,21 @@ impl Scenario {
         }
         if let Some(g) = &self.guidance {
             g.validate()?;
+        }
+        if self.integrator.deputy_stepper == DeputyStepperName::AdamsPece {
+            let why = if self.maneuvers.is_some() {
+                Some("cannot apply the re-burns of [maneuvers] (its history would span a burn)")
+            } else if self.dynamics.formulation == Formulation::Inertial {
+                Some("applies to dynamics.formulation = \"relative\" only")
+            } else {
+                None
+            };
+            if let Some(why) = why {
+                return Err(ScenarioError::new(
+                    "integrator.deputy_stepper",
+                    format!("= \"adams_pece\" {why} (allowed here: \"method\")"),
+                ));
+            }
         }
         if let Some(m) = &self.maneuvers {
             m.validate()?;
@@ -271,6 +288,7 @@ impl Scenario {
             block_size: i.block_size,
             dense_output: i.dense_output,
             window_samples: window_samples(self.output.samples_per_orbit, n_deputies),
+            deputy_stepper: self.deputy_stepper(period_s)?,
         };
         if settings.method == Method::Rk4 && settings.fixed_step_s > settings.h_max_s {
             return Err(ScenarioError::new(
@@ -291,6 +309,42 @@ impl Scenario {
             times,
             period_s,
             formulation: self.dynamics.formulation,
+        })
+    }
+
+    /// The deputy stepper of `[integrator]`. For `adams_pece`, the steps per sample interval are
+    /// checked against (or, by default, chosen from) the stability limit of the order: the step
+    /// times the chief's angular rate at perigee, the fastest rate of the relative motion, stays
+    /// within 3/4 of [`adams::stability_limit`] (the margin covers the J2 and drag terms).
+    fn deputy_stepper(&self, period_s: f64) -> Result<DeputyStepper, ScenarioError> {
+        let i = &self.integrator;
+        if i.deputy_stepper == DeputyStepperName::Method {
+            return Ok(DeputyStepper::Method);
+        }
+        let el = self.chief_elements();
+        let r_p = el.a_m * (1.0 - el.e);
+        let rate_rad_s = (MU_EARTH_M3_S2 * el.a_m * (1.0 - el.e * el.e)).sqrt() / (r_p * r_p);
+        let dt_s = period_s / f64::from(self.output.samples_per_orbit);
+        let h_max_s = 0.75 * adams::stability_limit(i.adams_order) / rate_rad_s;
+        let fewest = (dt_s / h_max_s).ceil().max(1.0) as usize;
+        let steps_per_sample = match i.adams_steps_per_sample {
+            None => fewest,
+            Some(m) if m >= fewest => m,
+            Some(m) => {
+                return Err(ScenarioError::new(
+                    "integrator.adams_steps_per_sample",
+                    format!(
+                        "= {m} gives steps of {:.1} s, beyond the stable {h_max_s:.1} s of order {} \
+                         at this orbit's perigee rate (allowed: >= {fewest})",
+                        dt_s / m as f64,
+                        i.adams_order
+                    ),
+                ));
+            }
+        };
+        Ok(DeputyStepper::AdamsPece {
+            order: i.adams_order,
+            steps_per_sample,
         })
     }
 

@@ -284,3 +284,83 @@ fn bad_maneuver_tables_name_the_key() {
     let p = parse_scenario(&format!("{MINIMAL}\n[maneuvers]\n")).unwrap();
     assert_eq!(p.prepare().unwrap_err().key, "maneuvers");
 }
+
+/// `integrator.deputy_stepper = "adams_pece"`: steps per sample chosen from the stability limit
+/// (one for the circular nominal chief at 60 samples per orbit, more for an eccentric one or
+/// coarser samples), a too-small explicit value and every bad key rejected by name.
+#[test]
+fn adams_settings_are_chosen_and_checked() {
+    let adams = |extra: &str| {
+        MINIMAL.replace(
+            "atol = 1e-9",
+            &format!("atol = 1e-9\ndeputy_stepper = \"adams_pece\"\n{extra}"),
+        )
+    };
+    let stepper = |text: &str| {
+        parse_scenario(text)
+            .and_then(|s| s.prepare())
+            .map(|p| p.settings.deputy_stepper)
+    };
+    assert_eq!(
+        stepper(&adams("")).unwrap(),
+        DeputyStepper::AdamsPece {
+            order: 10,
+            steps_per_sample: 1
+        }
+    );
+    assert_eq!(stepper(MINIMAL).unwrap(), DeputyStepper::Method);
+    // h omega = 2 pi / 20 = 0.31 needs 3 steps of order 10 (limit 0.144, 3/4 of it 0.108).
+    let coarse = adams("").replace("samples_per_orbit = 60", "samples_per_orbit = 20");
+    assert_eq!(
+        stepper(&coarse).unwrap(),
+        DeputyStepper::AdamsPece {
+            order: 10,
+            steps_per_sample: 3
+        }
+    );
+    // e = 0.05: perigee rate 1.11 n, h omega 0.116.
+    let eccentric = adams("").replace("eccentricity = 0.0", "eccentricity = 0.05");
+    match stepper(&eccentric).unwrap() {
+        DeputyStepper::AdamsPece {
+            steps_per_sample, ..
+        } => assert_eq!(steps_per_sample, 2),
+        other => panic!("{other:?}"),
+    }
+    let e = stepper(&eccentric.replace(
+        "deputy_stepper",
+        "adams_steps_per_sample = 1\ndeputy_stepper",
+    ))
+    .unwrap_err();
+    assert_eq!(e.key, "integrator.adams_steps_per_sample");
+    assert!(e.to_string().contains(">= 2"), "{e}");
+    for (text, key) in [
+        (adams("adams_order = 4"), "integrator.adams_order"),
+        (adams("adams_order = 12"), "integrator.adams_order"),
+        (
+            adams("adams_steps_per_sample = 0"),
+            "integrator.adams_steps_per_sample",
+        ),
+        (
+            MINIMAL.replace("atol = 1e-9", "atol = 1e-9\ndeputy_stepper = \"adams\""),
+            "integrator.deputy_stepper",
+        ),
+        (
+            adams("").replace(
+                "model = \"j2\"",
+                "model = \"j2\"\nformulation = \"inertial\"",
+            ),
+            "integrator.deputy_stepper",
+        ),
+    ] {
+        let e = stepper(&text).unwrap_err();
+        assert!(e.key.starts_with(key), "expected key {key:?}, got {e}");
+        assert!(!e.to_string().contains('\n'), "multi-line error: {e}");
+    }
+    let reburns = swarm_run(
+        "j2",
+        "[integrator]\ndeputy_stepper = \"adams_pece\"\n[maneuvers]\nlaw = \"eq41\"\n",
+    );
+    let e = stepper(&reburns).unwrap_err();
+    assert_eq!(e.key, "integrator.deputy_stepper");
+    assert!(e.to_string().contains("maneuvers"), "{e}");
+}
