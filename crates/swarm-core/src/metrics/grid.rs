@@ -193,6 +193,8 @@ pub struct SweepScratch {
     tmp: Vec<u64>,
     /// The points in sweep order with their indices, so that the sweep reads memory in order.
     sorted: Vec<([f64; 3], usize)>,
+    /// Their coordinates along the sweep axis, contiguous for the sweep's stopping test.
+    along: Vec<f64>,
 }
 
 /// Sorts `a` by its bits 32 to 47 (LSD radix, 2 passes of 8 bits), using `tmp`.
@@ -234,10 +236,12 @@ pub fn sweep_pairs_within(
         return;
     }
     let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    // Plain comparisons (the positions are finite: the propagator checks every state), which
+    // compile to packed minima and maxima.
     for p in points {
         for d in 0..3 {
-            lo[d] = lo[d].min(p[d]);
-            hi[d] = hi[d].max(p[d]);
+            lo[d] = if p[d] < lo[d] { p[d] } else { lo[d] };
+            hi[d] = if p[d] > hi[d] { p[d] } else { hi[d] };
         }
     }
     let axis = (0..3)
@@ -262,17 +266,21 @@ pub fn sweep_pairs_within(
         let i = (k & 0xffff_ffff) as usize;
         (points[i], i)
     }));
-    let sorted = &scratch.sorted;
+    scratch.along.clear();
+    scratch
+        .along
+        .extend(scratch.sorted.iter().map(|(p, _)| p[axis]));
+    let (sorted, along) = (&scratch.sorted, &scratch.along);
     let r2 = radius * radius;
     // Keys equal to within one quantum may be out of coordinate order: stop only beyond it.
     let reach = radius + 2.0 * quantum;
     for a in 0..n {
         let (pa, ia) = (&sorted[a].0, sorted[a].1);
-        for (pb, ib) in &sorted[a + 1..] {
+        let stop = along[a] + reach;
+        // Candidates: the following points up to the first beyond `reach` along the axis.
+        let count = along[a + 1..].iter().take_while(|&&v| v <= stop).count();
+        for (pb, ib) in &sorted[a + 1..a + 1 + count] {
             let ib = *ib;
-            if pb[axis] - pa[axis] > reach {
-                break;
-            }
             let d2 = (pa[0] - pb[0]).powi(2) + (pa[1] - pb[1]).powi(2) + (pa[2] - pb[2]).powi(2);
             if d2 <= r2 {
                 f(ia.min(ib), ia.max(ib), d2);
