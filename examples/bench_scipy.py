@@ -74,7 +74,13 @@ def propagate_scenario(
     base = swarmrs.Scenario.load(ROOT / "examples" / "nominal.toml").to_dict()
     for key in ("swarm", "guidance", "metrics"):
         base.pop(key)
-    base["integrator"].update(rtol=rtol, atol=atol, chief_tol=min(rtol, 1e-13), dense_output=dense)
+    base["integrator"].update(
+        rtol=rtol,
+        atol=atol,
+        chief_tol=min(rtol, 1e-13),
+        dense_output=dense,
+        deputy_stepper="method",
+    )
     base["output"]["orbits"] = orbits
     base["deputy"] = [{"position_m": list(s[:3]), "velocity_m_s": list(s[3:])} for s in states]
     return swarmrs.Scenario.from_dict(base)
