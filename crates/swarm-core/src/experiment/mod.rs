@@ -180,7 +180,7 @@ impl SampleSink for MetricsSink<'_, '_> {
         let start = Instant::now();
         for k in 0..w.len() {
             let t = w.t_s[k];
-            self.drift.add_sample(t, w.deputies_at(k).map(|s| s[1]));
+            self.drift.add_sample_states(t, w.blocks_at(k));
             self.drift_curve
                 .push(self.drift.mean_drift_m(self.drift_convention));
         }

@@ -71,6 +71,40 @@ impl DriftAccumulator {
         }
     }
 
+    /// [`DriftAccumulator::add_sample`] from the deputies' LVLH states `[x, y, z, x', y', z']`,
+    /// given as consecutive runs (a window's blocks, [`crate::propagation::SampleWindow::blocks_at`])
+    /// in deputy order: the same result, in loops over contiguous slices.
+    pub fn add_sample_states<'s>(&mut self, t_s: f64, runs: impl Iterator<Item = &'s [f64]>) {
+        let first_orbit = t_s <= self.first_orbit_end_s * (1.0 + 1e-12);
+        let mut j = 0;
+        for run in runs {
+            let m = run.len() / 6;
+            let abs_all = &mut self.max_abs_all[j..j + m];
+            let all = &mut self.max_all[j..j + m];
+            for ((s, a), b) in run
+                .chunks_exact(6)
+                .zip(abs_all.iter_mut())
+                .zip(all.iter_mut())
+            {
+                *a = a.max(s[1].abs());
+                *b = b.max(s[1]);
+            }
+            if first_orbit {
+                let abs_first = &mut self.max_abs_first[j..j + m];
+                let first = &mut self.max_first[j..j + m];
+                for ((s, a), b) in run
+                    .chunks_exact(6)
+                    .zip(abs_first.iter_mut())
+                    .zip(first.iter_mut())
+                {
+                    *a = a.max(s[1].abs());
+                    *b = b.max(s[1]);
+                }
+            }
+            j += m;
+        }
+    }
+
     /// `D_j` of every deputy [m] in `convention`.
     pub fn drifts_m(&self, convention: DriftConvention) -> Vec<f64> {
         let (all, first) = match convention {
@@ -151,6 +185,19 @@ mod tests {
             all.add_sample(t, ys.iter().copied());
         }
         assert_eq!(one, all);
+        // From states in runs of 4, 4, ... deputies.
+        let mut runs = DriftAccumulator::new(n, period);
+        for k in 0..50 {
+            let t = f64::from(k) * 0.5;
+            let states: Vec<f64> = (0..n)
+                .flat_map(|j| {
+                    let y = (j as f64 + 1.0) * (0.3 * t + j as f64).sin() * (1.0 + 0.01 * t);
+                    [0.0, y, 0.0, 0.0, 0.0, 0.0]
+                })
+                .collect();
+            runs.add_sample_states(t, states.chunks(24));
+        }
+        assert_eq!(one, runs);
         for c in [DriftConvention::AbsoluteY, DriftConvention::SignedY] {
             let d = all.drifts_m(c);
             let plain = d.iter().sum::<f64>() / n as f64;

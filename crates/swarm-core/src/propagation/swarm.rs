@@ -187,6 +187,19 @@ impl<'a> SampleWindow<'a> {
             states[off..off + nb * 6].chunks_exact(6)
         })
     }
+
+    /// The states of every deputy at sample `k` as one slice per block (`[deputy][6]`), in
+    /// deputy order.
+    pub fn blocks_at(&self, k: usize) -> impl Iterator<Item = &'a [f64]> + 'a {
+        let w = self.t_s.len();
+        let (bs, n, states) = (self.block_size, self.n_deputies, self.states);
+        (0..n.div_ceil(bs)).map(move |b| {
+            let first = b * bs;
+            let nb = bs.min(n - first);
+            let off = w * 6 * first + k * nb * 6;
+            &states[off..off + nb * 6]
+        })
+    }
 }
 
 /// Error of a sink (CLI file output, metrics), carried through the propagator.
