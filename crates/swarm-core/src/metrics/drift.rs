@@ -79,27 +79,17 @@ impl DriftAccumulator {
         let mut j = 0;
         for run in runs {
             let m = run.len() / 6;
-            let abs_all = &mut self.max_abs_all[j..j + m];
-            let all = &mut self.max_all[j..j + m];
-            for ((s, a), b) in run
-                .chunks_exact(6)
-                .zip(abs_all.iter_mut())
-                .zip(all.iter_mut())
-            {
-                *a = a.max(s[1].abs());
-                *b = b.max(s[1]);
-            }
+            fold_max_y(
+                run,
+                &mut self.max_abs_all[j..j + m],
+                &mut self.max_all[j..j + m],
+            );
             if first_orbit {
-                let abs_first = &mut self.max_abs_first[j..j + m];
-                let first = &mut self.max_first[j..j + m];
-                for ((s, a), b) in run
-                    .chunks_exact(6)
-                    .zip(abs_first.iter_mut())
-                    .zip(first.iter_mut())
-                {
-                    *a = a.max(s[1].abs());
-                    *b = b.max(s[1]);
-                }
+                fold_max_y(
+                    run,
+                    &mut self.max_abs_first[j..j + m],
+                    &mut self.max_first[j..j + m],
+                );
             }
             j += m;
         }
@@ -137,6 +127,15 @@ impl DriftAccumulator {
             }
         }
         (part.iter().sum::<f64>() + tail) / all.len().max(1) as f64
+    }
+}
+
+/// Running maxima of `|y|` and `y` over the states `[x, y, z, x', y', z']` of `states`, one
+/// state per element of `max_abs` and `max`.
+fn fold_max_y(states: &[f64], max_abs: &mut [f64], max: &mut [f64]) {
+    for ((s, a), b) in states.chunks_exact(6).zip(max_abs).zip(max) {
+        *a = a.max(s[1].abs());
+        *b = b.max(s[1]);
     }
 }
 

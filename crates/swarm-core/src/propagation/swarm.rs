@@ -178,14 +178,7 @@ impl<'a> SampleWindow<'a> {
     /// The states of every deputy at sample `k`, in deputy order, without per-deputy index
     /// arithmetic (block by block).
     pub fn deputies_at(&self, k: usize) -> impl Iterator<Item = &'a [f64]> + 'a {
-        let w = self.t_s.len();
-        let (bs, n, states) = (self.block_size, self.n_deputies, self.states);
-        (0..n.div_ceil(bs)).flat_map(move |b| {
-            let first = b * bs;
-            let nb = bs.min(n - first);
-            let off = w * 6 * first + k * nb * 6;
-            states[off..off + nb * 6].chunks_exact(6)
-        })
+        self.blocks_at(k).flat_map(|b| b.chunks_exact(6))
     }
 
     /// The states of every deputy at sample `k` as one slice per block (`[deputy][6]`), in
@@ -562,8 +555,7 @@ fn integrate_block_adams(
     let (atol, rtol) = (ab.atol, ab.rtol);
     let dt = times.get(1).map_or(0.0, |t1| t1 - times[0]);
     let h = dt / ab.steps_per_sample as f64;
-    let fail = |e: String| Some(e);
-    let mut failure = None;
+    let mut failure: Option<String> = None;
     while run.next_sample < s1 {
         let (k, i) = (ab.sample, ab.substep);
         if i == 0 && k == run.next_sample {
@@ -583,15 +575,16 @@ fn integrate_block_adams(
             // the grid point, from the stepper's state if the stepper has moved on.
             if ab.stepper.is_started() {
                 let t = times[k] + i as f64 * h;
-                let y = ab.stepper.y().to_vec();
-                if let Err(o) = att.reset(t, &y) {
-                    failure = fail(o.to_string());
+                run.scratch.clear();
+                run.scratch.extend_from_slice(ab.stepper.y());
+                if let Err(o) = att.reset(t, &run.scratch) {
+                    failure = Some(o.to_string());
                     break;
                 }
             }
             while att.t() < t_new {
                 if let Err(o) = att.step(t_new) {
-                    failure = fail(o.to_string());
+                    failure = Some(o.to_string());
                     break;
                 }
             }
@@ -599,7 +592,7 @@ fn integrate_block_adams(
                 break;
             }
             if let Err(e) = deputy_rhs(&att.system().data, eph, t_new, att.y(), &mut ab.f) {
-                failure = fail(e.to_string());
+                failure = Some(e.to_string());
                 break;
             }
             ab.stepper.push(att.y(), &ab.f);
@@ -609,7 +602,7 @@ fn integrate_block_adams(
             match ab.stepper.step(t_new, h, atol, rtol, 6, &mut rhs) {
                 Ok(err) if err <= 1.0 => {}
                 Ok(err) => {
-                    failure = fail(format!(
+                    failure = Some(format!(
                         "the Adams step to t = {t_new} s has an estimated local error of {err:.3} \
                          times the tolerance: raise integrator.adams_steps_per_sample (now {}) \
                          or use integrator.deputy_stepper = \"method\"",
@@ -618,7 +611,7 @@ fn integrate_block_adams(
                     break;
                 }
                 Err(e) => {
-                    failure = fail(e.to_string());
+                    failure = Some(e.to_string());
                     break;
                 }
             }
