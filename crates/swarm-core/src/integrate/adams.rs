@@ -256,17 +256,19 @@ impl AdamsStepper {
             *p = m * (n - *p);
         }
         scaled_squares(&mut self.y_pred, &mut [], &self.y, &self.y_new, atol, rtol);
-        let mut worst: f64 = 0.0;
+        // The largest group sum, then one square root: the same number as the largest RMS,
+        // since division by `group` and the square root are monotone.
+        let (mut worst, mut nan) = (0.0f64, false);
         for g in self.y_pred.chunks_exact(group) {
-            let e = (g.iter().sum::<f64>() / group as f64).sqrt();
-            if e.is_nan() || e > worst {
-                worst = e;
-                if e.is_nan() {
-                    break;
-                }
-            }
+            let sum: f64 = g.iter().sum();
+            nan |= sum.is_nan();
+            worst = if sum > worst { sum } else { worst };
         }
-        worst
+        if nan {
+            f64::NAN
+        } else {
+            (worst / group as f64).sqrt()
+        }
     }
 }
 

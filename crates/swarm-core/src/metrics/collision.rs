@@ -155,7 +155,9 @@ impl CollisionAccumulator {
         }
         let positions_of = |k: usize, out: &mut Vec<[f64; 3]>| {
             out.clear();
-            out.extend(w.deputies_at(k).map(|s| [s[0], s[1], s[2]]));
+            for block in w.blocks_at(k) {
+                out.extend(block.chunks_exact(6).map(|s| [s[0], s[1], s[2]]));
+            }
         };
 
         // The search radius for the closest approach: the closest seen so far (exact for the
