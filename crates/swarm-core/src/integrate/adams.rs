@@ -18,7 +18,7 @@
 //! oscillation of angular rate `omega` for which the parasitic roots stay inside the unit
 //! circle, and callers size the step from it.
 
-use super::solver::{lincomb, scaled_squares};
+use super::solver::scaled_squares;
 
 /// Lowest supported order.
 pub const MIN_ORDER: usize = 5;
@@ -223,18 +223,28 @@ impl AdamsStepper {
     ) -> Result<f64, E> {
         assert!(self.is_started(), "AdamsStepper::step before start-up");
         let (k, d) = (self.method.order, self.dim);
-        let mut c = [0.0; MAX_ORDER + 1];
-        for (a, beta) in self.method.predictor().iter().enumerate() {
-            c[self.row(a)] = *beta;
+        // One pass over the history for the predictor and the corrector's history part.
+        let (mut cp, mut cc) = ([0.0; MAX_ORDER], [0.0; MAX_ORDER]);
+        for a in 0..k {
+            cp[self.row(a)] = h * self.method.predictor[a];
+            if a + 1 < k {
+                cc[self.row(a)] = h * self.method.corrector[a + 1];
+            }
         }
-        lincomb(&mut self.y_pred, Some(&self.y), h, &c[..k], &self.rows, d);
-        rhs(t_new, &self.y_pred, &mut self.rows[k * d..(k + 1) * d])?;
-        let mut c = [0.0; MAX_ORDER + 1];
-        c[k] = self.method.corrector[0];
-        for a in 0..k - 1 {
-            c[self.row(a)] = self.method.corrector[a + 1];
+        let (hist, fp) = self.rows.split_at_mut(k * d);
+        predict_and_partially_correct(
+            &mut self.y_pred,
+            &mut self.y_new,
+            &self.y,
+            &cp[..k],
+            &cc[..k],
+            hist,
+        );
+        rhs(t_new, &self.y_pred, fp)?;
+        let c0 = h * self.method.corrector[0];
+        for (c, f) in self.y_new.iter_mut().zip(fp.iter()) {
+            *c += c0 * f;
         }
-        lincomb(&mut self.y_new, Some(&self.y), h, &c[..=k], &self.rows, d);
         let err = self.error_norm(atol, rtol, group);
         // The oldest derivative's row takes f_{n+1}.
         let oldest = self.row(k - 1);
@@ -272,6 +282,72 @@ impl AdamsStepper {
     }
 }
 
+crate::simd::avx2_dispatch! {
+    /// `p = y + sum_j a_j f_j` and `c = y + sum_j b_j f_j` over the rows `f_j` of `rows`
+    /// (vectors of the length of `y`), reading each row once: four rows per pass.
+    fn predict_and_partially_correct(p: &mut [f64], c: &mut [f64], y: &[f64], a: &[f64], b: &[f64], rows: &[f64])
+        = predict_and_partially_correct_portable;
+}
+
+/// [`predict_and_partially_correct`]'s body, in loops the compiler vectorises.
+#[inline(always)]
+fn predict_and_partially_correct_portable(
+    p: &mut [f64],
+    c: &mut [f64],
+    y: &[f64],
+    a: &[f64],
+    b: &[f64],
+    rows: &[f64],
+) {
+    let d = y.len();
+    let (p, c) = (&mut p[..d], &mut c[..d]);
+    p.copy_from_slice(y);
+    c.copy_from_slice(y);
+    let row = |j: usize| &rows[j * d..(j + 1) * d];
+    let mut j = 0;
+    while j < a.len() {
+        match a.len() - j {
+            1 => {
+                let f0 = row(j);
+                for i in 0..d {
+                    p[i] += a[j] * f0[i];
+                    c[i] += b[j] * f0[i];
+                }
+                j += 1;
+            }
+            2 => {
+                let (f0, f1) = (row(j), row(j + 1));
+                let (a0, a1, b0, b1) = (a[j], a[j + 1], b[j], b[j + 1]);
+                for i in 0..d {
+                    p[i] += a0 * f0[i] + a1 * f1[i];
+                    c[i] += b0 * f0[i] + b1 * f1[i];
+                }
+                j += 2;
+            }
+            3 => {
+                let (f0, f1, f2) = (row(j), row(j + 1), row(j + 2));
+                let (a0, a1, a2) = (a[j], a[j + 1], a[j + 2]);
+                let (b0, b1, b2) = (b[j], b[j + 1], b[j + 2]);
+                for i in 0..d {
+                    p[i] += a0 * f0[i] + a1 * f1[i] + a2 * f2[i];
+                    c[i] += b0 * f0[i] + b1 * f1[i] + b2 * f2[i];
+                }
+                j += 3;
+            }
+            _ => {
+                let (f0, f1, f2, f3) = (row(j), row(j + 1), row(j + 2), row(j + 3));
+                let (a0, a1, a2, a3) = (a[j], a[j + 1], a[j + 2], a[j + 3]);
+                let (b0, b1, b2, b3) = (b[j], b[j + 1], b[j + 2], b[j + 3]);
+                for i in 0..d {
+                    p[i] += a0 * f0[i] + a1 * f1[i] + a2 * f2[i] + a3 * f3[i];
+                    c[i] += b0 * f0[i] + b1 * f1[i] + b2 * f2[i] + b3 * f3[i];
+                }
+                j += 4;
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -302,6 +378,31 @@ mod tests {
         }
         assert!(AdamsPece::new(MIN_ORDER - 1).is_err());
         assert!(AdamsPece::new(MAX_ORDER + 1).is_err());
+    }
+
+    /// The fused predictor kernel: its AVX2 copy equals the baseline one bit for bit, and both
+    /// equal the plain sums to rounding, for 1 to 11 rows.
+    #[test]
+    fn fused_kernel_copies_agree() {
+        let d = 190;
+        let u = |i: usize| ((i * 7919 + 13) % 1000) as f64 / 500.0 - 1.0;
+        let rows: Vec<f64> = (0..11 * d).map(u).collect();
+        let y: Vec<f64> = (0..d).map(|i| u(i + 5)).collect();
+        for k in 1..=11 {
+            let a: Vec<f64> = (0..k).map(|j| u(3 * j + 1)).collect();
+            let b: Vec<f64> = (0..k).map(|j| u(5 * j + 2)).collect();
+            let (mut p1, mut c1, mut p2, mut c2) =
+                (vec![0.0; d], vec![0.0; d], vec![0.0; d], vec![0.0; d]);
+            predict_and_partially_correct(&mut p1, &mut c1, &y, &a, &b, &rows);
+            predict_and_partially_correct_portable(&mut p2, &mut c2, &y, &a, &b, &rows);
+            assert!(p1.iter().zip(&p2).all(|(x, z)| x.to_bits() == z.to_bits()));
+            assert!(c1.iter().zip(&c2).all(|(x, z)| x.to_bits() == z.to_bits()));
+            for i in 0..d {
+                let plain_p = y[i] + (0..k).map(|j| a[j] * rows[j * d + i]).sum::<f64>();
+                let plain_c = y[i] + (0..k).map(|j| b[j] * rows[j * d + i]).sum::<f64>();
+                assert!((p1[i] - plain_p).abs() < 1e-14 && (c1[i] - plain_c).abs() < 1e-14);
+            }
+        }
     }
 
     /// Integrates the rotation `y' = omega J y` (the harmonic oscillator) with step `h` over
