@@ -191,9 +191,8 @@ const HALF_SHELL_3D: [[i64; 3]; 13] = [
 pub struct SweepScratch {
     keys: Vec<u64>,
     tmp: Vec<u64>,
-    /// The points in sweep order with their indices, so that the sweep reads memory in order.
-    sorted: Vec<([f64; 3], usize)>,
-    /// Their coordinates along the sweep axis, contiguous for the sweep's stopping test.
+    /// The points' coordinates along the sweep axis in sweep order, contiguous for the
+    /// sweep's stopping test (the points themselves are read only for candidates).
     along: Vec<f64>,
 }
 
@@ -201,12 +200,14 @@ pub struct SweepScratch {
 fn radix_sort_key16(a: &mut Vec<u64>, tmp: &mut Vec<u64>) {
     tmp.clear();
     tmp.resize(a.len(), 0);
-    for pass in 0..2 {
+    // Both passes' histograms in one read.
+    let mut counts = [[0usize; 257]; 2];
+    for v in a.iter() {
+        counts[0][((v >> 32) & 0xff) as usize + 1] += 1;
+        counts[1][((v >> 40) & 0xff) as usize + 1] += 1;
+    }
+    for (pass, count) in counts.iter_mut().enumerate() {
         let shift = 32 + 8 * pass;
-        let mut count = [0usize; 257];
-        for v in a.iter() {
-            count[((v >> shift) & 0xff) as usize + 1] += 1;
-        }
         for b in 0..256 {
             count[b + 1] += count[b];
         }
@@ -261,26 +262,28 @@ pub fn sweep_pairs_within(
         (u64::from(q) << 32) | i as u64
     }));
     radix_sort_key16(&mut scratch.keys, &mut scratch.tmp);
-    scratch.sorted.clear();
-    scratch.sorted.extend(scratch.keys.iter().map(|k| {
-        let i = (k & 0xffff_ffff) as usize;
-        (points[i], i)
-    }));
+    let keys = &scratch.keys;
+    let index = |a: usize| (keys[a] & 0xffff_ffff) as usize;
     scratch.along.clear();
     scratch
         .along
-        .extend(scratch.sorted.iter().map(|(p, _)| p[axis]));
-    let (sorted, along) = (&scratch.sorted, &scratch.along);
+        .extend((0..n).map(|a| points[index(a)][axis]));
+    let along = &scratch.along;
     let r2 = radius * radius;
     // Keys equal to within one quantum may be out of coordinate order: stop only beyond it.
     let reach = radius + 2.0 * quantum;
     for a in 0..n {
-        let (pa, ia) = (&sorted[a].0, sorted[a].1);
         let stop = along[a] + reach;
         // Candidates: the following points up to the first beyond `reach` along the axis.
         let count = along[a + 1..].iter().take_while(|&&v| v <= stop).count();
-        for (pb, ib) in &sorted[a + 1..a + 1 + count] {
-            let ib = *ib;
+        if count == 0 {
+            continue;
+        }
+        let ia = index(a);
+        let pa = &points[ia];
+        for b in a + 1..a + 1 + count {
+            let ib = index(b);
+            let pb = &points[ib];
             let d2 = (pa[0] - pb[0]).powi(2) + (pa[1] - pb[1]).powi(2) + (pa[2] - pb[2]).powi(2);
             if d2 <= r2 {
                 f(ia.min(ib), ia.max(ib), d2);
