@@ -18,8 +18,6 @@
 //! oscillation of angular rate `omega` for which the parasitic roots stay inside the unit
 //! circle, and callers size the step from it.
 
-use super::solver::scaled_squares;
-
 /// Lowest supported order.
 pub const MIN_ORDER: usize = 5;
 /// Highest supported order.
@@ -259,26 +257,51 @@ impl AdamsStepper {
     }
 
     /// Milne's estimate of the step from `y` to `y_new` (predictor in `y_pred`, overwritten),
-    /// scaled: the squared scaled components in a vectorised pass, then the groups' RMS.
+    /// scaled.
     fn error_norm(&mut self, atol: f64, rtol: f64, group: usize) -> f64 {
         let m = self.method.milne;
-        for (p, n) in self.y_pred.iter_mut().zip(&self.y_new) {
-            *p = m * (n - *p);
-        }
-        scaled_squares(&mut self.y_pred, &mut [], &self.y, &self.y_new, atol, rtol);
-        // The largest group sum, then one square root: the same number as the largest RMS,
-        // since division by `group` and the square root are monotone.
-        let (mut worst, mut nan) = (0.0f64, false);
-        for g in self.y_pred.chunks_exact(group) {
-            let sum: f64 = g.iter().sum();
-            nan |= sum.is_nan();
-            worst = if sum > worst { sum } else { worst };
-        }
-        if nan {
-            f64::NAN
-        } else {
-            (worst / group as f64).sqrt()
-        }
+        milne_norm(&mut self.y_pred, &self.y, &self.y_new, m, atol, rtol, group)
+    }
+}
+
+crate::simd::avx2_dispatch! {
+    /// Milne's local error estimate `m (y_new - y_pred)` scaled by
+    /// `atol + rtol max(|y|, |y_new|)`: the largest RMS over consecutive groups of `group`
+    /// components (NaN if any is NaN). `y_pred` is overwritten with the squared scaled errors.
+    fn milne_norm(y_pred: &mut [f64], y: &[f64], y_new: &[f64], m: f64, atol: f64, rtol: f64, group: usize) -> f64
+        = milne_norm_portable;
+}
+
+/// [`milne_norm`]'s body: one vectorised pass for the squared scaled errors, then the largest
+/// group sum and one square root (the same number as the largest RMS: division by `group` and
+/// the square root are monotone).
+#[inline(always)]
+fn milne_norm_portable(
+    y_pred: &mut [f64],
+    y: &[f64],
+    y_new: &[f64],
+    m: f64,
+    atol: f64,
+    rtol: f64,
+    group: usize,
+) -> f64 {
+    let n = y_pred.len();
+    let (y, y_new) = (&y[..n], &y_new[..n]);
+    for ((p, a), b) in y_pred.iter_mut().zip(y).zip(y_new) {
+        let e = m * (b - *p);
+        let inv = 1.0 / (atol + rtol * a.abs().max(b.abs()));
+        *p = (e * inv).powi(2);
+    }
+    let (mut worst, mut nan) = (0.0f64, false);
+    for g in y_pred.chunks_exact(group) {
+        let sum: f64 = g.iter().sum();
+        nan |= sum.is_nan();
+        worst = if sum > worst { sum } else { worst };
+    }
+    if nan {
+        f64::NAN
+    } else {
+        (worst / group as f64).sqrt()
     }
 }
 

@@ -265,9 +265,7 @@ pub fn sweep_pairs_within(
     let keys = &scratch.keys;
     let index = |a: usize| (keys[a] & 0xffff_ffff) as usize;
     scratch.along.clear();
-    scratch
-        .along
-        .extend((0..n).map(|a| points[index(a)][axis]));
+    scratch.along.extend((0..n).map(|a| points[index(a)][axis]));
     let along = &scratch.along;
     let r2 = radius * radius;
     // Keys equal to within one quantum may be out of coordinate order: stop only beyond it.
