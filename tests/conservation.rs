@@ -123,7 +123,7 @@ fn eci_case(gravity: Gravity, e: f64) -> (Vec<f64>, Stats) {
             + (h[1] / norm(&h) - h0[1] / h0n).powi(2))
         .sqrt();
         vec![
-            (body.energy(y) - e0).abs() / e0.abs(),
+            (body.energy(&std::array::from_fn(|k| y[k])) - e0).abs() / e0.abs(),
             norm(&dh) / h0n,
             (h[2] - h0[2]).abs() / h0[2].abs(),
             plane,

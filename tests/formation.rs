@@ -62,7 +62,12 @@ fn truth_eci(states: &[CartesianState], times: &[f64]) -> Vec<Vec<CartesianState
     let mut next = 0;
     let t_end = times[times.len() - 1];
     let outcome = integ.advance(t_end, t_end, times, &mut next, &[], &mut |k, _, y| {
-        out[k] = y.chunks_exact(6).map(CartesianState::from_slice).collect();
+        out[k] = y
+            .as_chunks::<6>()
+            .0
+            .iter()
+            .map(CartesianState::from_array)
+            .collect();
     });
     assert!(outcome.is_ok(), "{outcome}");
     out

@@ -8,6 +8,10 @@
 //! Units are SI throughout (m, s, rad, kg) and appear in every public name that carries a
 //! dimension (`_m`, `_m_s`, `_rad`, `_s`); see docs/UNITS.md.
 //!
+//! The models an on-board computer needs (constants, frames, atmosphere, dynamics, guidance
+//! laws, the re-burn decision) live in the `no_std` crate `swarm-model` and are re-exported
+//! here under their old paths.
+//!
 //! Layout:
 //! - [`constants`]: Earth constants with sources;
 //! - [`experiment`]: the swarm experiment end to end (deploy, burn, propagate, measure);
@@ -22,18 +26,16 @@
 //! - [`scenario`]: scenario files (TOML) and their validation;
 //! - [`tracking`]: J2-invariant reference orbits and the tracking controller (Section V.C).
 
-pub mod atmosphere;
-pub mod constants;
+pub use swarm_model::{atmosphere, constants, frames, simd};
+
 pub mod control;
 pub mod deploy;
 pub mod dynamics;
 pub mod experiment;
 pub mod formation;
-pub mod frames;
 pub mod guidance;
 pub mod integrate;
 pub mod metrics;
 pub mod propagation;
 pub mod scenario;
-pub mod simd;
 pub mod tracking;

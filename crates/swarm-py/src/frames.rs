@@ -73,7 +73,7 @@ pub fn eci_to_classical<'py>(
     let r = rows("states", &states, 6, false)?;
     let out = quick(py, || {
         flat6(r.iter().map(|s| {
-            let e = eci_to_elements(&CartesianState::from_slice(s), MU_EARTH_M3_S2);
+            let e = eci_to_elements(&state(s), MU_EARTH_M3_S2);
             [e.a_m, e.e, e.inc_rad, e.raan_rad, e.argp_rad, e.nu_rad]
         }))
     })?;
@@ -88,9 +88,7 @@ pub fn eci_to_hybrid<'py>(
     states: PyReadonlyArrayDyn<'py, f64>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let r = rows("states", &states, 6, false)?;
-    let out = quick(py, || {
-        flat6(r.iter().map(|s| to_hybrid(&CartesianState::from_slice(s))))
-    })?;
+    let out = quick(py, || flat6(r.iter().map(|s| to_hybrid(&state(s)))))?;
     array(py, out, &[r.len(), 6])
 }
 
@@ -121,7 +119,7 @@ pub fn hybrid_to_eci<'py>(
 /// The chief's ECI state, LVLH-to-ECI rotation and frame angular velocity (Morgan Eqs. 51-53)
 /// under `model`.
 fn chief_frame(chief: &[f64], model: &str) -> PyResult<Frame> {
-    let c = CartesianState::from_slice(chief);
+    let c = state(chief);
     let x = to_hybrid(&c);
     let f = ChiefDynamics {
         field: gravity(model)?,
@@ -160,10 +158,7 @@ pub fn eci_to_lvlh<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let (d, (cs, rot, omega)) = chief_and_deputies(&chief, &deputies, model)?;
     let out = quick(py, || {
-        flat6(
-            d.iter()
-                .map(|s| to_lvlh(&cs, &rot, &omega, &CartesianState::from_slice(s))),
-        )
+        flat6(d.iter().map(|s| to_lvlh(&cs, &rot, &omega, &state(s))))
     })?;
     array(py, out, &[d.len(), 6])
 }
@@ -184,4 +179,9 @@ pub fn lvlh_to_eci<'py>(
         }))
     })?;
     array(py, out, &[d.len(), 6])
+}
+
+/// An ECI state from a row of six values (rows are checked for their width).
+fn state(row: &[f64]) -> CartesianState {
+    CartesianState::from_array(&std::array::from_fn(|k| row[k]))
 }

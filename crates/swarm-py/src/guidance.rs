@@ -40,7 +40,15 @@ pub fn burn<'py>(
     keplerian_energy_frame: &str,
     tan_theta0_limit: f64,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-    let law: GuidanceLaw = law.parse().map_err(|e: String| argument("law", e))?;
+    let law = GuidanceLaw::from_name(law).ok_or_else(|| {
+        argument(
+            "law",
+            format!(
+                "unknown guidance law '{law}' (allowed: {})",
+                GuidanceLaw::ALLOWED_NAMES
+            ),
+        )
+    })?;
     let field = match model {
         "kepler" | "hcw" => GravityField::earth(Gravity::Kepler),
         "j2" => GravityField::earth(Gravity::J2),

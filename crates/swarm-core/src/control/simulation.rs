@@ -21,6 +21,7 @@ use super::fuel::{
 use super::lqr::{design_hcw_lqr, HcwLqr, LqrWeights};
 use super::model::ChiefRates;
 use super::reference::{ForcingPhase, ReferenceMotion};
+use crate::dynamics::array6;
 use crate::dynamics::{DynamicsError, InertialBodies};
 use crate::formation::pco::{gravity_field, pco_formation, LvlhFrame, PcoFormation};
 use crate::formation::{ElementsError, J2Model, OrbitElements, PcoDesign, PcoError, RateMatching};
@@ -439,7 +440,7 @@ impl FormationSimulation {
             if record && !progress(t / self.duration_s) {
                 return Err(SimulationError::Cancelled { t_s: t });
             }
-            let chief = CartesianState::from_slice(&y[..6]);
+            let chief = CartesianState::from_array(&array6(&y[..6]));
             if let Some(ctl) = controller.as_mut() {
                 let refresh = k % refresh_every == 0;
                 let states = &y[6..];
@@ -595,7 +596,7 @@ struct Controller {
 
 /// Deputy `j`'s ECI state in the deputies' part of the truth state vector.
 fn deputy_state(states: &[f64], j: usize) -> CartesianState {
-    CartesianState::from_slice(&states[6 * j..6 * j + 6])
+    CartesianState::from_array(&array6(&states[6 * j..6 * j + 6]))
 }
 
 /// One deputy's part of the loop: its filter state, the control it holds until the next

@@ -1,48 +1,60 @@
-//! Equations of motion, each usable on its own as an [`crate::integrate::OdeSystem`]:
+//! Equations of motion: the models of `swarm-model` ([`swarm_model::dynamics`], re-exported
+//! here under their old paths) as [`crate::integrate::OdeSystem`]s, and the many-body inertial
+//! truth model:
 //! - [`chief`]: the chief in hybrid elements with J2 and drag (Morgan et al. App. A);
 //! - [`relative`]: nonlinear relative motion of deputies (Keplerian, J2, J2 + drag; App. B);
 //! - [`hcw`]: the HCW equations and their closed form (Eq. 4);
 //! - [`inertial`]: the ECI truth model (two-body + J2 + rotating-atmosphere drag);
 //! - [`gravity`], [`drag`]: the force models they share.
 
-pub mod chief;
-pub mod drag;
-pub mod gravity;
-pub mod hcw;
 pub mod inertial;
-pub mod relative;
 
-pub use chief::{ChiefDynamics, ChiefFrame};
-pub use drag::{Drag, DragProperties};
-pub use gravity::{Gravity, GravityField};
-pub use hcw::{hcw_closed_form, Hcw};
 pub use inertial::InertialBodies;
-pub use relative::{DragVelocity, RelativeDrag, RelativeModel};
+pub use swarm_model::dynamics::{
+    chief, drag, gravity, hcw, hcw_closed_form, relative, ChiefDynamics, ChiefFrame, Drag,
+    DragProperties, DragVelocity, DynamicsError, Gravity, GravityField, Hcw, RelativeDrag,
+    RelativeModel,
+};
 
-/// A failure of a dynamics model at some state.
-#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
-pub enum DynamicsError {
-    /// A spacecraft is below the Earth's surface (drag models need an altitude >= 0).
-    #[error("a spacecraft is below the surface (altitude {altitude_m} m)")]
-    BelowSurface {
-        /// Altitude [m].
-        altitude_m: f64,
-    },
-    /// The chief's hybrid state is degenerate (r <= 0 or h <= 0).
-    #[error("degenerate chief state (r = {r_m} m, h = {h_m2_s} m^2/s)")]
-    Degenerate {
-        /// Geocentric distance [m].
-        r_m: f64,
-        /// Angular momentum [m^2/s].
-        h_m2_s: f64,
-    },
-    /// A state vector of the wrong dimension was passed.
-    #[error("state vector of the wrong dimension")]
-    Dimension,
-    /// The chief ephemeris does not cover the requested time.
-    #[error("chief ephemeris does not cover t = {t_s} s")]
-    OutsideEphemeris {
-        /// Requested time [s].
-        t_s: f64,
-    },
+use crate::integrate::OdeSystem;
+use core::convert::Infallible;
+
+impl OdeSystem for ChiefDynamics {
+    type Error = DynamicsError;
+
+    fn dim(&self) -> usize {
+        6
+    }
+
+    #[inline]
+    fn rhs(&self, _t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), DynamicsError> {
+        let x: &[f64; 6] = y.try_into().map_err(|_| DynamicsError::Dimension)?;
+        let f = self.frame(x)?;
+        dydt.copy_from_slice(&f.xdot);
+        Ok(())
+    }
+}
+
+impl OdeSystem for Hcw {
+    type Error = Infallible;
+
+    fn dim(&self) -> usize {
+        6 * self.n_deputies
+    }
+
+    fn rhs(&self, _t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), Infallible> {
+        for (s, d) in y.as_chunks::<6>().0.iter().zip(dydt.chunks_exact_mut(6)) {
+            let a = self.acceleration(s);
+            d[..3].copy_from_slice(&s[3..]);
+            d[3..].copy_from_slice(&a);
+        }
+        Ok(())
+    }
+}
+
+/// The first six values of `s` as an array (a state `[x, y, z, x', y', z']`); `s` holds at least
+/// six by construction at every call site (chunks of six, or a state vector's leading part).
+#[inline(always)]
+pub(crate) fn array6(s: &[f64]) -> [f64; 6] {
+    std::array::from_fn(|k| s[k])
 }

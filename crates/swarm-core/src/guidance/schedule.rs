@@ -10,7 +10,7 @@
 use super::{GuidanceLaw, GuidanceOptions};
 use crate::dynamics::GravityField;
 use crate::integrate::brent_root;
-use std::f64::consts::TAU;
+use swarm_model::guidance::reburn::{BurnLaw, CrossingTarget};
 
 /// Half-width of the bracket that locates a crossing of the chief's argument of latitude [s].
 /// The chief's theta' is about 1.1e-3 rad/s in LEO, so the burn lands within 1e-10 rad of the
@@ -49,6 +49,17 @@ pub struct ManeuverPlan {
     pub schedule: BurnSchedule,
 }
 
+impl ManeuverPlan {
+    /// The law the re-burns apply, with its options and field.
+    pub fn burn_law(&self) -> BurnLaw {
+        BurnLaw {
+            law: self.law,
+            options: self.options,
+            field: self.field,
+        }
+    }
+}
+
 /// One impulsive burn of one deputy.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Burn {
@@ -62,21 +73,12 @@ pub struct Burn {
     pub delta_v_m_s: [f64; 3],
 }
 
-/// The next crossing of one scheduled argument of latitude.
-#[derive(Clone, Debug)]
-struct Target {
-    /// Unwrapped argument of latitude of the next crossing [rad].
-    next_rad: f64,
-    /// Crossings of this target so far.
-    count: u64,
-}
-
 /// Finds a schedule's burn times on the chief's trajectory as it is integrated, one chief step
 /// at a time ([`BurnClock::scan_step`]), in increasing order.
 #[derive(Clone, Debug)]
 pub struct BurnClock {
     schedule: BurnSchedule,
-    targets: Vec<Target>,
+    targets: Vec<CrossingTarget>,
     /// The chief has been examined up to this time [s].
     scanned_s: f64,
     /// Interval schedule: index of the next burn.
@@ -91,17 +93,7 @@ impl BurnClock {
         let targets = match schedule {
             BurnSchedule::ArgumentOfLatitude { theta_rad, .. } => theta_rad
                 .iter()
-                .map(|&th| {
-                    // The first crossing strictly after theta0.
-                    let mut next = th + TAU * ((theta0_rad - th) / TAU).floor();
-                    while next <= theta0_rad {
-                        next += TAU;
-                    }
-                    Target {
-                        next_rad: next,
-                        count: 0,
-                    }
-                })
+                .map(|&th| CrossingTarget::first_after(th, theta0_rad))
                 .collect(),
             BurnSchedule::Interval { .. } => Vec::new(),
         };
@@ -179,10 +171,7 @@ impl BurnClock {
                     if let Some(e) = failure {
                         return Err(e);
                     }
-                    let tg = &mut self.targets[k];
-                    tg.count += 1;
-                    tg.next_rad += TAU;
-                    if tg.count.is_multiple_of(every) {
+                    if self.targets[k].pass(every) {
                         out.push(t);
                     }
                 }
@@ -196,6 +185,7 @@ impl BurnClock {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::TAU;
 
     /// theta(t) = theta0 + w t: crossings at (k pi - theta0) / w.
     #[test]

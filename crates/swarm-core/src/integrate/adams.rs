@@ -264,7 +264,7 @@ impl AdamsStepper {
     }
 }
 
-crate::simd::avx2_dispatch! {
+swarm_model::avx2_dispatch! {
     /// Milne's local error estimate `m (y_new - y_pred)` scaled by
     /// `atol + rtol max(|y|, |y_new|)`: the largest RMS over consecutive groups of `group`
     /// components (NaN if any is NaN). `y_pred` is overwritten with the squared scaled errors.
@@ -305,7 +305,7 @@ fn milne_norm_portable(
     }
 }
 
-crate::simd::avx2_dispatch! {
+swarm_model::avx2_dispatch! {
     /// `p = y + sum_j a_j f_j` and `c = y + sum_j b_j f_j` over the rows `f_j` of `rows`
     /// (vectors of the length of `y`), reading each row once: four rows per pass.
     fn predict_and_partially_correct(p: &mut [f64], c: &mut [f64], y: &[f64], a: &[f64], b: &[f64], rows: &[f64])

@@ -873,7 +873,7 @@ enum Slot {
     New,
 }
 
-crate::simd::avx2_dispatch! {
+swarm_model::avx2_dispatch! {
     /// Evaluates Hairer's nested dense-output polynomial
     /// `r1 + s (r2 + (1-s) (r3 + s (r4 + (1-s) (r5 + ...))))` at fraction `s` of the step, for
     /// coefficient vectors `coef` of length `dim` each.
@@ -930,7 +930,7 @@ pub fn dense_eval_fixed<const D: usize>(coef: &[f64], s: f64) -> [f64; D] {
     out
 }
 
-crate::simd::avx2_dispatch! {
+swarm_model::avx2_dispatch! {
     /// The squared scaled errors `(e_i / (atol + rtol max(|y_i|, |y_new_i|)))^2` of the error
     /// vectors `e5` and (if not empty) `e3`, in place (Hairer's error norm, before the sums).
     pub(crate) fn scaled_squares(e5: &mut [f64], e3: &mut [f64], y: &[f64], y_new: &[f64], atol: f64, rtol: f64)
@@ -965,7 +965,7 @@ fn scaled_squares_portable(
     }
 }
 
-crate::simd::avx2_dispatch! {
+swarm_model::avx2_dispatch! {
     /// True if no component of `v` is infinite or NaN.
     fn all_finite(v: &[f64]) -> bool = all_finite_portable;
 }
@@ -982,7 +982,7 @@ fn all_finite_portable(v: &[f64]) -> bool {
     bad == 0
 }
 
-crate::simd::avx2_dispatch! {
+swarm_model::avx2_dispatch! {
     /// `out = base + h * sum_j c_j k_j` over the nonzero `c_j` (`base` absent: zero), with `k`
     /// the stage matrix of vectors of length `dim`.
     pub(crate) fn lincomb(out: &mut [f64], base: Option<&[f64]>, h: f64, c: &[f64], k: &[f64], dim: usize)

@@ -7,6 +7,7 @@ use super::swarm::{
     DeputyDynamics, PropagationError, PropagationReport, PropagationSettings, SampleSink,
     SampleWindow, SwarmProblem,
 };
+use crate::dynamics::array6;
 use crate::dynamics::{Drag, InertialBodies};
 use crate::frames::{
     eci_to_hybrid, eci_to_lvlh, hybrid_to_eci, lvlh_to_eci, lvlh_to_eci_rotation, CartesianState,
@@ -110,7 +111,7 @@ pub fn propagate_inertial(
         chief_states.clear();
         let buf = &mut buffer[..w * n * 6];
         let mut on_sample = |idx: usize, _t: f64, y: &[f64]| {
-            let chief = CartesianState::from_slice(&y[..6]);
+            let chief = CartesianState::from_array(&array6(&y[..6]));
             let mut x = eci_to_hybrid(&chief);
             x[3] = unwrap(x[3], prev_angles.0);
             x[5] = unwrap(x[5], prev_angles.1);
@@ -127,7 +128,7 @@ pub fn propagate_inertial(
             let omega = Vector3::new(f.omega_x_rad_s, 0.0, f.omega_z_rad_s);
             let k = idx - s0;
             for j in 0..n {
-                let d = CartesianState::from_slice(&y[6 * (j + 1)..6 * (j + 2)]);
+                let d = CartesianState::from_array(&array6(&y[6 * (j + 1)..6 * (j + 2)]));
                 let rel = eci_to_lvlh(&chief, &c, &omega, &d);
                 buf[(k * n + j) * 6..(k * n + j + 1) * 6].copy_from_slice(&rel);
             }

@@ -19,6 +19,7 @@
 //!   the law to its deputies and continues from the new state.
 
 use super::ephemeris::{ChiefEphemeris, ChiefPropagator, SegmentHint};
+use crate::dynamics::array6;
 use crate::dynamics::{ChiefDynamics, DynamicsError, Hcw, RelativeModel};
 use crate::guidance::{burn_velocity, Burn, BurnClock, ManeuverPlan};
 use crate::integrate::{
@@ -303,7 +304,7 @@ fn deputy_rhs(
             };
             for (s, d) in y.chunks_exact(6).zip(dydt.chunks_exact_mut(6)) {
                 d[..3].copy_from_slice(&s[3..]);
-                d[3..].copy_from_slice(&hcw.acceleration(s));
+                d[3..].copy_from_slice(&hcw.acceleration(&array6(s)));
             }
         }
         DeputyDynamics::Nonlinear(m) => {

@@ -14,6 +14,7 @@
 use super::errors::{ErrorModel, ErrorStream};
 use super::impulsive::ImpulsiveLqr;
 use super::reference::{Reference, ReferenceError, ReferenceState};
+use crate::dynamics::array6;
 use crate::dynamics::{DynamicsError, RelativeModel};
 use crate::integrate::{Integrator, IntegratorOptions, Method, OdeSystem, Outcome};
 use crate::propagation::ChiefEphemeris;
@@ -36,7 +37,7 @@ impl OdeSystem for TruthDeputy<'_> {
     #[inline]
     fn rhs(&self, t: f64, y: &[f64], d: &mut [f64]) -> Result<(), DynamicsError> {
         let f = self.eph.frame_at(t)?;
-        let a = self.model.acceleration(&f, self.half_b_m2_kg, y)?;
+        let a = self.model.acceleration(&f, self.half_b_m2_kg, &array6(y))?;
         d[..3].copy_from_slice(&y[3..6]);
         d[3..].copy_from_slice(&a);
         Ok(())

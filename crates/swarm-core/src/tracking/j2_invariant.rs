@@ -29,6 +29,7 @@
 
 use super::fourier::FourierSeries3;
 use super::reference::{guided_state, ReferenceError};
+use crate::dynamics::array6;
 use crate::dynamics::{ChiefDynamics, DynamicsError, GravityField, RelativeModel};
 use crate::guidance::GuidanceLaw;
 use crate::integrate::{
@@ -208,7 +209,7 @@ impl OdeSystem for ChiefAndDeputy {
         let x: &[f64; 6] = y[..6].try_into().map_err(|_| DynamicsError::Dimension)?;
         let f = self.chief.frame(x)?;
         d[..6].copy_from_slice(&f.xdot);
-        let a = self.model.acceleration(&f, 0.0, &y[6..12])?;
+        let a = self.model.acceleration(&f, 0.0, &array6(&y[6..12]))?;
         d[6..9].copy_from_slice(&y[9..12]);
         d[9..12].copy_from_slice(&a);
         Ok(())

@@ -11,6 +11,7 @@
 
 use super::j2_invariant::{eqs_43_44_integrator, ReferenceSettings};
 use super::reference::{guided_state, theta_ddot_rad_s2, ReferenceError};
+use crate::dynamics::array6;
 use crate::dynamics::{ChiefDynamics, GravityField, RelativeModel};
 use crate::guidance::GuidanceLaw;
 use crate::integrate::event::brent_root;
@@ -138,7 +139,7 @@ impl J2NaturalReference {
         let (_, y) = self.state_at_theta(theta_rad)?;
         let x: [f64; 6] = std::array::from_fn(|k| y[k]);
         let f = self.chief.frame(&x)?;
-        let a = self.model.acceleration(&f, 0.0, &y[6..])?;
+        let a = self.model.acceleration(&f, 0.0, &array6(&y[6..]))?;
         let w = f.xdot[5];
         let wdot = theta_ddot_rad_s2(&self.chief, &f)?;
         let d1: [f64; 3] = std::array::from_fn(|i| y[9 + i] / w);
@@ -188,7 +189,7 @@ mod tests {
             let wdot = theta_ddot_rad_s2(&chief, &f).unwrap();
             let d = r.at_argument_of_latitude(th).unwrap();
             let s = ReferenceState::from_argument_of_latitude(&d, f.xdot[5], wdot);
-            let a = model.acceleration(&f, 0.0, &y[6..]).unwrap();
+            let a = model.acceleration(&f, 0.0, &array6(&y[6..])).unwrap();
             for i in 0..3 {
                 assert!((s.position_m[i] - y[6 + i]).abs() < 1e-9);
                 assert!((s.velocity_m_s[i] - y[9 + i]).abs() < 1e-12);

@@ -11,8 +11,9 @@
 //! frame, so conversions need the frame's angular velocity `(omega_x_rad_s, 0, omega_z_rad_s)` (Morgan
 //! Eqs. 51-53), which depends on the force model; see [`crate::dynamics::chief`].
 
+use crate::math;
+use core::f64::consts::TAU;
 use nalgebra::{Matrix3, Vector3};
-use std::f64::consts::TAU;
 
 /// Indices of the hybrid element vector `[r, v_x, h, Omega, i, theta]`.
 pub mod hybrid_index {
@@ -70,7 +71,7 @@ impl CartesianState {
     }
 
     /// From `[x, y, z, vx, vy, vz]`.
-    pub fn from_slice(s: &[f64]) -> Self {
+    pub fn from_array(s: &[f64; 6]) -> Self {
         CartesianState {
             r_m: Vector3::new(s[0], s[1], s[2]),
             v_m_s: Vector3::new(s[3], s[4], s[5]),
@@ -80,23 +81,23 @@ impl CartesianState {
 
 /// Rotation about axis 1 by `a` (frame rotation, as in Vallado's ROT1).
 fn rot1(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
+    let (s, c) = math::sin_cos(a);
     Matrix3::new(1.0, 0.0, 0.0, 0.0, c, s, 0.0, -s, c)
 }
 
 /// Rotation about axis 3 by `a` (frame rotation, as in Vallado's ROT3).
 fn rot3(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
+    let (s, c) = math::sin_cos(a);
     Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
 }
 
 /// Classical elements to ECI position and velocity for gravitational parameter `mu` [m^3/s^2].
 pub fn elements_to_eci(el: &ClassicalElements, mu: f64) -> CartesianState {
     let p = el.a_m * (1.0 - el.e * el.e);
-    let (sn, cn) = el.nu_rad.sin_cos();
+    let (sn, cn) = math::sin_cos(el.nu_rad);
     let r = p / (1.0 + el.e * cn);
     let r_pf = Vector3::new(r * cn, r * sn, 0.0);
-    let k = (mu / p).sqrt();
+    let k = math::sqrt(mu / p);
     let v_pf = Vector3::new(-k * sn, k * (el.e + cn), 0.0);
     let q = (rot3(el.argp_rad) * rot1(el.inc_rad) * rot3(el.raan_rad)).transpose();
     CartesianState {
@@ -117,27 +118,24 @@ pub fn eci_to_elements(s: &CartesianState, mu: f64) -> ClassicalElements {
     let e = e_vec.norm();
     let energy = 0.5 * v.norm_squared() - mu / rn;
     let a = -mu / (2.0 * energy);
-    let inc = (h.z / hn).clamp(-1.0, 1.0).acos();
+    let inc = math::acos((h.z / hn).clamp(-1.0, 1.0));
     let node = Vector3::new(-h.y, h.x, 0.0);
     let nn = node.norm();
     let equatorial = nn <= 1e-12 * hn;
     let raan = if equatorial {
         0.0
     } else {
-        node.y.atan2(node.x).rem_euclid(TAU)
+        math::rem_euclid(math::atan2(node.y, node.x), TAU)
     };
     let node_hat = if equatorial { Vector3::x() } else { node / nn };
     let h_hat = h / hn;
     let ahead = h_hat.cross(&node_hat);
-    let argl = r.dot(&ahead).atan2(r.dot(&node_hat)).rem_euclid(TAU);
+    let argl = math::rem_euclid(math::atan2(r.dot(&ahead), r.dot(&node_hat)), TAU);
     let (argp, nu) = if e <= 1e-12 {
         (0.0, argl)
     } else {
-        let argp = e_vec
-            .dot(&ahead)
-            .atan2(e_vec.dot(&node_hat))
-            .rem_euclid(TAU);
-        (argp, (argl - argp).rem_euclid(TAU))
+        let argp = math::rem_euclid(math::atan2(e_vec.dot(&ahead), e_vec.dot(&node_hat)), TAU);
+        (argp, math::rem_euclid(argl - argp, TAU))
     };
     ClassicalElements {
         a_m: a,
@@ -174,18 +172,18 @@ pub fn eci_to_hybrid(s: &CartesianState) -> [f64; 6] {
     let rn = r.norm();
     let h = r.cross(&v);
     let hn = h.norm();
-    let inc = (h.z / hn).clamp(-1.0, 1.0).acos();
+    let inc = math::acos((h.z / hn).clamp(-1.0, 1.0));
     let node = Vector3::new(-h.y, h.x, 0.0);
     let nn = node.norm();
     let equatorial = nn <= 1e-12 * hn;
     let raan = if equatorial {
         0.0
     } else {
-        node.y.atan2(node.x).rem_euclid(TAU)
+        math::rem_euclid(math::atan2(node.y, node.x), TAU)
     };
     let node_hat = if equatorial { Vector3::x() } else { node / nn };
     let ahead = (h / hn).cross(&node_hat);
-    let argl = r.dot(&ahead).atan2(r.dot(&node_hat)).rem_euclid(TAU);
+    let argl = math::rem_euclid(math::atan2(r.dot(&ahead), r.dot(&node_hat)), TAU);
     [rn, r.dot(&v) / rn, hn, raan, inc, argl]
 }
 

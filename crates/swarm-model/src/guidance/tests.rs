@@ -37,8 +37,25 @@ fn names_and_aliases_round_trip() {
             assert_eq!(a.parse::<GuidanceLaw>().unwrap(), law);
         }
     }
-    let e = "eq99".parse::<GuidanceLaw>().unwrap_err();
+    assert_eq!(
+        " J2-Energy Matching ".parse::<GuidanceLaw>().unwrap(),
+        GuidanceLaw::J2EnergyMatching
+    );
+    assert_eq!(
+        "EQ14".parse::<GuidanceLaw>(),
+        Ok(GuidanceLaw::HcwConcentricPro)
+    );
+    let e = "eq99".parse::<GuidanceLaw>().unwrap_err().to_string();
     assert!(e.contains("j2_energy_matching (eq41)"), "{e}");
+    // The list of allowed names is every law with its alias, in the paper's order.
+    let listed: Vec<String> = GuidanceLaw::ALL
+        .iter()
+        .map(|l| match l.equation_alias() {
+            Some(a) => format!("{} ({a})", l.name()),
+            None => l.name().to_string(),
+        })
+        .collect();
+    assert_eq!(GuidanceLaw::ALLOWED_NAMES, listed.join(", "));
 }
 
 /// Eq. 5 zeroes the secular term of y(t) in Eq. 4 (`-6 n x0 - 3 y0'`); Eq. 14 also zeroes the

@@ -9,7 +9,7 @@ use super::drag::Drag;
 use super::gravity::GravityField;
 use super::DynamicsError;
 use crate::constants::{OMEGA_EARTH_RAD_S, R_EARTH_M};
-use crate::integrate::OdeSystem;
+use crate::math;
 
 /// The chief's equations of motion.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -73,8 +73,8 @@ impl ChiefDynamics {
         }
         let k = self.field.k_j2_m5_s2;
         let mu = self.field.mu_m3_s2;
-        let (si, ci) = inc.sin_cos();
-        let (st, ct) = th.sin_cos();
+        let (si, ci) = math::sin_cos(inc);
+        let (st, ct) = math::sin_cos(th);
         let s2i = 2.0 * si * ci; // sin 2i
         let c2i = ci * ci - si * si; // cos 2i
         let s2t = 2.0 * st * ct; // sin 2theta
@@ -85,10 +85,9 @@ impl ChiefDynamics {
 
         // Velocity relative to the rotating atmosphere (Eq. 58) and drag factor C |V_a|.
         let v_atm_m_s = [vx, h / r - we * r * ci, we * r * ct * si];
-        let va = (v_atm_m_s[0] * v_atm_m_s[0]
-            + v_atm_m_s[1] * v_atm_m_s[1]
-            + v_atm_m_s[2] * v_atm_m_s[2])
-            .sqrt();
+        let va = math::sqrt(
+            v_atm_m_s[0] * v_atm_m_s[0] + v_atm_m_s[1] * v_atm_m_s[1] + v_atm_m_s[2] * v_atm_m_s[2],
+        );
         let (c_va, drho_dr_over_rho, b_rho) = match &self.drag {
             Some(d) => {
                 let alt = r - R_EARTH_M;
@@ -167,23 +166,7 @@ impl ChiefDynamics {
     pub fn energy(&self, x: &[f64; 6]) -> f64 {
         let [r, vx, h, _, inc, th] = *x;
         let v2 = vx * vx + (h / r) * (h / r);
-        0.5 * v2 + self.field.potential(r, r * inc.sin() * th.sin())
-    }
-}
-
-impl OdeSystem for ChiefDynamics {
-    type Error = DynamicsError;
-
-    fn dim(&self) -> usize {
-        6
-    }
-
-    #[inline]
-    fn rhs(&self, _t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), DynamicsError> {
-        let x: &[f64; 6] = y.try_into().map_err(|_| DynamicsError::Dimension)?;
-        let f = self.frame(x)?;
-        dydt.copy_from_slice(&f.xdot);
-        Ok(())
+        0.5 * v2 + self.field.potential(r, r * math::sin(inc) * math::sin(th))
     }
 }
 

@@ -17,11 +17,12 @@ use super::gravity::GravityField;
 use super::DynamicsError;
 use crate::atmosphere::Atmosphere;
 use crate::constants::{OMEGA_EARTH_RAD_S, R_EARTH_M};
-use serde::{Deserialize, Serialize};
+use crate::math;
 
 /// Which deputy velocity relative to the atmosphere the drag term uses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum DragVelocity {
     /// `V_aj = V_a + l' + w x l - w_e x l`: the deputy's inertial velocity minus the
     /// atmosphere's velocity at the deputy (the default).
@@ -62,12 +63,11 @@ impl RelativeModel {
         &self,
         f: &ChiefFrame,
         half_b: f64,
-        s: &[f64],
+        s: &[f64; 6],
     ) -> Result<[f64; 3], DynamicsError> {
-        let state = [s[0], s[1], s[2], s[3], s[4], s[5]];
-        let (mut a, rj) = self.conservative_acceleration(f, &state);
+        let (mut a, rj) = self.conservative_acceleration(f, s);
         if let Some(d) = &self.drag {
-            self.add_drag(d, f, half_b, &state, rj, &mut a)?;
+            self.add_drag(d, f, half_b, s, rj, &mut a)?;
         }
         Ok(a)
     }
@@ -242,7 +242,7 @@ impl RelativeModel {
             return Err(DynamicsError::BelowSurface { altitude_m: alt });
         }
         let (rho, _) = d.atmosphere.density(alt);
-        let vn = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        let vn = math::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
         let cj = half_b * rho * vn;
         for k in 0..3 {
             a[k] += -cj * v[k] + f.c_va * f.v_atm_m_s[k];
@@ -251,7 +251,7 @@ impl RelativeModel {
     }
 }
 
-crate::simd::avx2_dispatch! {
+crate::avx2_dispatch! {
     /// [`RelativeModel::block_derivative`] without drag, in AVX2 registers where the CPU has them.
     fn conservative_block(m: &RelativeModel, f: &ChiefFrame, y: &[f64], dydt: &mut [f64])
         = RelativeModel::conservative_block_portable;
@@ -264,7 +264,7 @@ fn deputy_distance(r: f64, x: f64, y: f64, z: f64) -> (f64, f64, f64) {
     let l2 = x * x + y * y + z * z;
     let dr2 = 2.0 * r * x + l2;
     let rj2 = r * r + dr2;
-    (dr2, rj2, rj2.sqrt())
+    (dr2, rj2, math::sqrt(rj2))
 }
 
 /// Deputies per SIMD group of [`RelativeModel::block_derivative`]: four f64 lanes fill an AVX2
@@ -359,7 +359,7 @@ mod tests {
             let mut d = vec![0.0; 6 * n];
             model.block_derivative(&f, &half_b, &y, &mut d).unwrap();
             for j in 0..n {
-                let s = &y[6 * j..6 * j + 6];
+                let s: &[f64; 6] = y[6 * j..6 * j + 6].try_into().unwrap();
                 let a = model.acceleration(&f, half_b[j], s).unwrap();
                 let want = [s[3], s[4], s[5], a[0], a[1], a[2]];
                 for c in 0..6 {

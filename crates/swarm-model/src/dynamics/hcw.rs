@@ -2,8 +2,7 @@
 //! `x'' = 3 n^2 x + 2 n y'`, `y'' = -2 n x'`, `z'' = -n^2 z`, and their closed-form solution
 //! (Morgan et al. Eq. 4, with `omega_z_rad_s = n`).
 
-use crate::integrate::OdeSystem;
-use std::convert::Infallible;
+use crate::math;
 
 /// The HCW equations for `n_deputies` deputies, state `[x, y, z, x', y', z']` per deputy.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -15,9 +14,9 @@ pub struct Hcw {
 }
 
 impl Hcw {
-    /// The HCW acceleration at relative state `s` [m, m/s].
+    /// The HCW acceleration [m/s^2] at relative state `s` [m, m/s].
     #[inline]
-    pub fn acceleration(&self, s: &[f64]) -> [f64; 3] {
+    pub fn acceleration(&self, s: &[f64; 6]) -> [f64; 3] {
         let n = self.n_rad_s;
         [
             3.0 * n * n * s[0] + 2.0 * n * s[4],
@@ -27,28 +26,11 @@ impl Hcw {
     }
 }
 
-impl OdeSystem for Hcw {
-    type Error = Infallible;
-
-    fn dim(&self) -> usize {
-        6 * self.n_deputies
-    }
-
-    fn rhs(&self, _t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), Infallible> {
-        for (s, d) in y.chunks_exact(6).zip(dydt.chunks_exact_mut(6)) {
-            let a = self.acceleration(s);
-            d[..3].copy_from_slice(&s[3..]);
-            d[3..].copy_from_slice(&a);
-        }
-        Ok(())
-    }
-}
-
 /// The HCW state at time `t_s` [s] from the state `s0` [m, m/s] at t = 0, for mean motion
 /// `n_rad_s` [rad/s] (Morgan Eq. 4).
 pub fn hcw_closed_form(n_rad_s: f64, s0: &[f64; 6], t_s: f64) -> [f64; 6] {
     let (n, t) = (n_rad_s, t_s);
-    let (s, c) = (n * t).sin_cos();
+    let (s, c) = math::sin_cos(n * t);
     let [x0, y0, z0, xd0, yd0, zd0] = *s0;
     [
         (4.0 - 3.0 * c) * x0 + s / n * xd0 + 2.0 * (1.0 - c) / n * yd0,
@@ -81,8 +63,8 @@ mod tests {
             let sp = hcw_closed_form(n, &s0, t + dt);
             let sm = hcw_closed_form(n, &s0, t - dt);
             let s = hcw_closed_form(n, &s0, t);
-            let mut d = [0.0; 6];
-            sys.rhs(t, &s, &mut d).unwrap();
+            let a = sys.acceleration(&s);
+            let d = [s[3], s[4], s[5], a[0], a[1], a[2]];
             for k in 0..6 {
                 let fd = (sp[k] - sm[k]) / (2.0 * dt);
                 assert!(

@@ -2,6 +2,7 @@
 //! energy-matching laws equalise, and what a test of them measures.
 
 use crate::dynamics::{ChiefFrame, GravityField};
+use crate::math;
 
 /// Specific energy `|V_j|^2 / 2 + U(r_j)` [m^2/s^2] of a deputy at LVLH position `p` [m] with
 /// velocity `v` [m/s] relative to the frame, its inertial velocity from Eq. 7 with the frame's
@@ -20,7 +21,7 @@ pub fn deputy_energy_m2_s2(
         v[2] + p[1] * wx,
     ];
     let rx = r + p[0];
-    let rj = (rx * rx + p[1] * p[1] + p[2] * p[2]).sqrt();
+    let rj = math::sqrt(rx * rx + p[1] * p[1] + p[2] * p[2]);
     let zj = rx * f.z_hat[0] + p[1] * f.z_hat[1] + p[2] * f.z_hat[2];
     0.5 * (vj[0] * vj[0] + vj[1] * vj[1] + vj[2] * vj[2]) + field.potential(rj, zj)
 }

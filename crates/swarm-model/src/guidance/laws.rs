@@ -2,6 +2,7 @@
 
 use super::GuidanceLaw;
 use crate::dynamics::{ChiefFrame, GravityField};
+use crate::math;
 use nalgebra::{Matrix3, Vector3};
 
 /// The velocity change of a burn [m/s], in both conventions: the Euclidean norm, and the sum of
@@ -28,7 +29,7 @@ impl DeltaV {
         ];
         DeltaV {
             vector_m_s: d,
-            euclidean_m_s: (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt(),
+            euclidean_m_s: math::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]),
             sum_abs_m_s: d[0].abs() + d[1].abs() + d[2].abs(),
         }
     }
@@ -57,19 +58,19 @@ pub fn gradient_frame(field: &GravityField, f: &ChiefFrame) -> GradientFrame {
         k_r4 * si * si * 2.0 * st * ct,
         k_r4 * 2.0 * si * ci * st,
     ];
-    let norm = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
+    let norm = math::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
     GradientFrame {
         grad_m_s2: g,
-        alpha_rad: (g[1] / g[0]).atan(),
-        beta_rad: (g[2] / (g[0] * g[0] + g[1] * g[1]).sqrt()).atan(),
-        omega_z2_rad_s: (norm / r).sqrt(),
+        alpha_rad: math::atan(g[1] / g[0]),
+        beta_rad: math::atan(g[2] / math::sqrt(g[0] * g[0] + g[1] * g[1])),
+        omega_z2_rad_s: math::sqrt(norm / r),
     }
 }
 
 /// The rotation LVLH -> gradient frame `R = R_beta R_alpha` (Eqs. 29-30).
 fn gradient_rotation(gf: &GradientFrame) -> Matrix3<f64> {
-    let (sa, ca) = gf.alpha_rad.sin_cos();
-    let (sb, cb) = gf.beta_rad.sin_cos();
+    let (sa, ca) = math::sin_cos(gf.alpha_rad);
+    let (sb, cb) = math::sin_cos(gf.beta_rad);
     let r_alpha = Matrix3::new(ca, sa, 0.0, -sa, ca, 0.0, 0.0, 0.0, 1.0);
     let r_beta = Matrix3::new(cb, 0.0, sb, 0.0, 1.0, 0.0, -sb, 0.0, cb);
     r_beta * r_alpha
@@ -92,7 +93,7 @@ pub fn linear_velocity(
 ) -> [f64; 3] {
     let tan_th = (f.sin_th / f.cos_th).clamp(-tan_theta0_limit, tan_theta0_limit);
     let r = f.x[0];
-    let n = (field.mu_m3_s2 / (r * r * r)).sqrt();
+    let n = math::sqrt(field.mu_m3_s2 / (r * r * r));
     let [x, y, z] = *p;
     match law {
         GuidanceLaw::None => [0.0; 3],
@@ -139,7 +140,7 @@ fn energy_matched(
     ];
     let u_chief = energy_field.potential(r, r * f.z_hat[0]);
     let rx = r + x;
-    let rj = (rx * rx + y * y + z * z).sqrt();
+    let rj = math::sqrt(rx * rx + y * y + z * z);
     let zj = rx * f.z_hat[0] + y * f.z_hat[1] + z * f.z_hat[2];
     let u_deputy = energy_field.potential(rj, zj);
     let v2 = v_chief[0] * v_chief[0] + v_chief[1] * v_chief[1];
@@ -148,9 +149,12 @@ fn energy_matched(
     if vr2.is_nan() || vr2 <= 0.0 {
         return None;
     }
-    let vl =
-        (v_lin_inertial[0].powi(2) + v_lin_inertial[1].powi(2) + v_lin_inertial[2].powi(2)).sqrt();
-    let ratio = vr2.sqrt() / vl;
+    let vl = math::sqrt(
+        math::powi(v_lin_inertial[0], 2)
+            + math::powi(v_lin_inertial[1], 2)
+            + math::powi(v_lin_inertial[2], 2),
+    );
+    let ratio = math::sqrt(vr2) / vl;
     Some([
         ratio * v_lin_inertial[0] - v_chief[0] - wl[0],
         ratio * v_lin_inertial[1] - v_chief[1] - wl[1],
@@ -160,8 +164,9 @@ fn energy_matched(
 
 /// The frame rotation the Keplerian energy laws (Eqs. 13 and 17) use to turn relative
 /// velocities into inertial ones.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum KeplerianEnergyFrame {
     /// `omega_x_rad_s = 0` in Eqs. 7, 11 and 16, as the paper prints them ("in the Keplerian dynamics,
     /// omega_x_rad_s = 0"): under J2 the deputy's energy then differs from the chief's by
@@ -175,7 +180,8 @@ pub enum KeplerianEnergyFrame {
 }
 
 /// Options of the guidance laws.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct GuidanceOptions {
     /// Frame rotation of Eqs. 13 and 17.
     pub keplerian_energy_frame: KeplerianEnergyFrame,

@@ -2,10 +2,10 @@
 //! an atmosphere that co-rotates with the Earth (Morgan et al. Eqs. 55-56, 64).
 
 use crate::atmosphere::Atmosphere;
-use serde::{Deserialize, Serialize};
 
 /// A spacecraft's drag properties.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DragProperties {
     /// Drag coefficient C_d [-].
     pub cd: f64,

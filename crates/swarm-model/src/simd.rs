@@ -1,4 +1,5 @@
-//! Run-time selection of AVX2 code for the propagator's hot kernels.
+//! Run-time selection of AVX2 code for the hot kernels (the relative block derivative here, the
+//! integrators' kernels in `swarm-core`).
 //!
 //! The build targets baseline x86-64 (SSE2), so one binary or wheel runs on every x86-64
 //! machine. Each kernel named with [`avx2_dispatch!`] is compiled twice, as baseline code and
@@ -6,17 +7,18 @@
 //! IEEE operations in the same order (AVX2 without FMA: Rust never contracts `a * b + c`), so a
 //! run gives bit-identical numbers whichever copy executes; the kernels' tests compare the two.
 //!
-//! This module is the crate's only `unsafe`: calling a `#[target_feature]` function is unsafe
-//! unless the CPU feature is known to be present, which the dispatch checks first.
+//! This macro is the only `unsafe` of the crates that use it: calling a `#[target_feature]`
+//! function is unsafe unless the CPU feature is known to be present, which the dispatch checks
+//! first. Detecting the feature needs `std`; without it the baseline copy always runs.
 
 /// True if the AVX2 copies of the kernels run on this CPU.
 #[must_use]
 pub fn avx2_available() -> bool {
-    #[cfg(target_arch = "x86_64")]
+    #[cfg(all(target_arch = "x86_64", feature = "std"))]
     {
         std::arch::is_x86_feature_detected!("avx2")
     }
-    #[cfg(not(target_arch = "x86_64"))]
+    #[cfg(not(all(target_arch = "x86_64", feature = "std")))]
     {
         false
     }
@@ -25,6 +27,7 @@ pub fn avx2_available() -> bool {
 /// Defines `fn $name(args) -> ret` that runs `$portable(args)` compiled with AVX2 when the CPU
 /// has it and as baseline code otherwise. `$portable` must be `#[inline(always)]` so that it is
 /// compiled inside each copy.
+#[macro_export]
 macro_rules! avx2_dispatch {
     ($(#[$meta:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? = $portable:path;) => {
         $(#[$meta])*
@@ -46,4 +49,3 @@ macro_rules! avx2_dispatch {
         }
     };
 }
-pub(crate) use avx2_dispatch;

@@ -7,11 +7,11 @@
 //! docs/MODELS.md; the relative-vs-inertial test fails by metres with the printed power).
 
 use crate::constants::{K_J2_M5_S2, MU_EARTH_M3_S2};
-use serde::{Deserialize, Serialize};
 
 /// The gravity field.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Gravity {
     /// Point mass.
     Kepler,
