@@ -79,7 +79,8 @@ impl RelativeModel {
     /// The gravity and frame terms are evaluated [`LANES`] deputies at a time in
     /// structure-of-arrays form, so that the compiler keeps them (square root and division
     /// included) in SIMD registers across deputies (AVX2 where the CPU has it). Drag, if on, is
-    /// then added deputy by deputy.
+    /// then added deputy by deputy. `y` and `dydt` hold `6 * half_b.len()` values; deputies
+    /// beyond the shortest of the three are left alone.
     ///
     /// # Errors
     /// [`DynamicsError::BelowSurface`] if drag is on and a deputy is below the surface.
@@ -91,8 +92,6 @@ impl RelativeModel {
         y: &[f64],
         dydt: &mut [f64],
     ) -> Result<(), DynamicsError> {
-        debug_assert_eq!(y.len(), 6 * half_b.len());
-        debug_assert_eq!(dydt.len(), y.len());
         conservative_block(self, f, y, dydt);
         if let Some(drag) = &self.drag {
             // Drag deputy by deputy, added to the vectorised rest as in `acceleration`.

@@ -91,7 +91,14 @@ pub fn linear_velocity(
     p: &[f64; 3],
     tan_theta0_limit: f64,
 ) -> [f64; 3] {
-    let tan_th = (f.sin_th / f.cos_th).clamp(-tan_theta0_limit, tan_theta0_limit);
+    // `f64::clamp`'s arithmetic without its assertion (a NaN limit leaves tan(theta0) as is).
+    let mut tan_th = f.sin_th / f.cos_th;
+    if tan_th < -tan_theta0_limit {
+        tan_th = -tan_theta0_limit;
+    }
+    if tan_th > tan_theta0_limit {
+        tan_th = tan_theta0_limit;
+    }
     let r = f.x[0];
     let n = math::sqrt(field.mu_m3_s2 / (r * r * r));
     let [x, y, z] = *p;

@@ -160,6 +160,38 @@ impl<const N: usize> ReburnSchedule<N> {
         })
     }
 
+    /// A schedule resumed from its targets (as [`ReburnSchedule::targets`] gave them), e.g.
+    /// kept by a caller across calls in its own storage.
+    ///
+    /// # Errors
+    /// No or more than `N` targets, a target whose next crossing is NaN, or `every = 0`.
+    pub fn from_targets(targets: &[CrossingTarget], every: u32) -> Result<Self, ScheduleError> {
+        if targets.is_empty() || targets.len() > N {
+            return Err(ScheduleError::Count {
+                given: targets.len(),
+                max: N,
+            });
+        }
+        if every == 0 {
+            return Err(ScheduleError::Every);
+        }
+        let mut all = [CrossingTarget {
+            next_rad: f64::INFINITY,
+            count: 0,
+        }; N];
+        for (index, (slot, t)) in all.iter_mut().zip(targets).enumerate() {
+            if t.next_rad.is_nan() {
+                return Err(ScheduleError::Theta { index });
+            }
+            *slot = *t;
+        }
+        Ok(ReburnSchedule {
+            targets: all,
+            len: targets.len(),
+            every: u64::from(every),
+        })
+    }
+
     /// The targets, one per scheduled argument of latitude.
     pub fn targets(&self) -> &[CrossingTarget] {
         self.targets.get(..self.len).unwrap_or(&[])
