@@ -88,9 +88,10 @@ fn without_drag_every_reburn_matches_the_chiefs_energy() {
     let mut sample_times = times.clone();
     sample_times.push(*common.times.last().unwrap());
     let mut t = Trajectory::default();
-    swarm_core::propagation::swarm::propagate_swarm_with_burns(
+    let mut reburns = swarm_core::guidance::Reburns::new(&plan, common.chief0[5]);
+    swarm_core::propagation::propagate_swarm_with_impulses(
         &problem,
-        Some(&plan),
+        Some(&mut reburns),
         &common.settings,
         &sample_times,
         &mut t,

@@ -11,11 +11,11 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use swarm_core::dynamics::hcw_closed_form;
 use swarm_core::metrics::CollisionAccumulator;
-use swarm_core::propagation::SampleWindow;
+use swarm_core::samples::Samples;
 
 const N_RAD_S: f64 = 1.1068e-3;
 
-fn window(n: usize, samples: usize) -> (Vec<f64>, Vec<[f64; 6]>, Vec<f64>) {
+fn window(n: usize, samples: usize) -> (Vec<f64>, Vec<f64>) {
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let normal = rand_distr::Normal::new(0.0, 500.0).unwrap();
     let s0: Vec<[f64; 6]> = (0..n)
@@ -33,7 +33,7 @@ fn window(n: usize, samples: usize) -> (Vec<f64>, Vec<[f64; 6]>, Vec<f64>) {
             flat.extend_from_slice(&hcw_closed_form(N_RAD_S, s, t));
         }
     }
-    (times, vec![[0.0; 6]; samples], flat)
+    (times, flat)
 }
 
 fn bench(c: &mut Criterion) {
@@ -50,15 +50,15 @@ fn bench(c: &mut Criterion) {
         Err(_) => vec![(500, 60), (5000, 60), (100_000, 6)],
     };
     for (n, samples) in sizes {
-        let (times, chief, flat) = window(n, samples);
+        let (times, flat) = window(n, samples);
         g.throughput(Throughput::Elements(samples as u64));
         for continuous in [false, true] {
             let name = if continuous { "continuous" } else { "sampled" };
             g.bench_with_input(BenchmarkId::new(name, n), &n, |b, &n| {
                 b.iter(|| {
-                    let w = SampleWindow::new(0, &times, &chief, &flat, n, n);
+                    let w = Samples::new(0, &times, &flat, n, n);
                     let mut acc = CollisionAccumulator::new(1.0, n, continuous);
-                    acc.on_window(&w);
+                    acc.add_samples(&w);
                     acc.final_fraction(swarm_core::metrics::CollisionCheck::Sampled)
                 })
             });

@@ -23,6 +23,8 @@
 //! - [`deploy`]: seeded deployments and the spacing condition (Eq. 42);
 //! - [`metrics`]: drift, collision fraction, closest approach (Section II);
 //! - [`propagation`]: the chief ephemeris and the parallel swarm propagator;
+//! - [`samples`]: plain sample data, the metrics' input;
+//! - [`error`]: the kinds of every error, for the front ends;
 //! - [`scenario`]: scenario files (TOML) and their validation;
 //! - [`tracking`]: J2-invariant reference orbits and the tracking controller (Section V.C).
 
@@ -31,11 +33,13 @@ pub use swarm_model::{atmosphere, constants, frames, simd};
 pub mod control;
 pub mod deploy;
 pub mod dynamics;
+pub mod error;
 pub mod experiment;
 pub mod formation;
 pub mod guidance;
 pub mod integrate;
 pub mod metrics;
 pub mod propagation;
+pub mod samples;
 pub mod scenario;
 pub mod tracking;

@@ -9,7 +9,7 @@ use pyo3::types::PyDict;
 use swarm_core::metrics::{
     CollisionAccumulator, CollisionCheck, DriftAccumulator, DriftConvention,
 };
-use swarm_core::propagation::SampleWindow;
+use swarm_core::samples::Samples;
 
 fn times(t: &PyReadonlyArrayDyn<'_, f64>, nt: usize) -> PyResult<Vec<f64>> {
     let (data, shape) = flat("t_s", t)?;
@@ -117,10 +117,9 @@ pub fn collisions<'py>(
                 None => states.extend_from_slice(&[0.0; 3]),
             }
         }
-        let chief = vec![[0.0; 6]; nt];
         let mut acc = CollisionAccumulator::new(collision_distance_m, n, continuous);
         if nt > 0 && n > 0 {
-            acc.on_window(&SampleWindow::new(0, &t, &chief, &states, n.max(1), n));
+            acc.add_samples(&Samples::contiguous(&t, &states, n));
         }
         acc
     })?;

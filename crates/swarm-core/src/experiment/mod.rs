@@ -17,10 +17,9 @@ use crate::metrics::{
     BurnAccumulator, CfPoint, CollisionAccumulator, CollisionCheck, DriftAccumulator,
     DriftConvention,
 };
-use crate::propagation::swarm::propagate_swarm_with_burns;
 use crate::propagation::{
-    propagate_inertial, PropagationError, PropagationReport, SampleSink, SampleWindow, SinkError,
-    SwarmProblem,
+    propagate_inertial, propagate_swarm_with_impulses, Body, Failure, ImpulseHook,
+    PropagationError, PropagationReport, SampleSink, SampleWindow, SinkError, SwarmProblem,
 };
 use crate::scenario::{
     CollisionCheckName, Common, DeltaVName, DriftName, Formulation, GuidanceConfig, MetricsConfig,
@@ -123,7 +122,7 @@ pub fn initial_swarm(scenario: &Scenario, common: &Common) -> Result<InitialSwar
     let frame = common
         .chief_dynamics
         .frame(&common.chief0)
-        .map_err(|e| PropagationError::Chief(e.to_string()))?;
+        .map_err(|e| PropagationError::from(Failure::of_dynamics(e, 0.0, Body::Chief)))?;
     let mut states = Vec::with_capacity(d.positions_m.len());
     let mut delta_v = Vec::with_capacity(d.positions_m.len());
     for (j, p) in d.positions_m.iter().enumerate() {
@@ -184,7 +183,7 @@ impl SampleSink for MetricsSink<'_, '_> {
             self.drift_curve
                 .push(self.drift.mean_drift_m(self.drift_convention));
         }
-        self.collisions.on_window(w);
+        self.collisions.add_samples(w);
         self.reburns.add(w.burns());
         self.metrics_s += start.elapsed().as_secs_f64();
         if let Some(f) = self.forward.as_deref_mut() {
@@ -243,11 +242,13 @@ pub fn run_experiment(
         drift_convention: drift_convention(&metrics_cfg),
         reburns: BurnAccumulator::new(n),
     };
-    let plan = scenario.maneuver_plan(&common);
+    let mut reburns = scenario
+        .maneuver_plan(&common)
+        .map(|p| crate::guidance::Reburns::new(&p, common.chief0[5]));
     let result = match common.formulation {
-        Formulation::Relative => propagate_swarm_with_burns(
+        Formulation::Relative => propagate_swarm_with_impulses(
             &problem,
-            plan.as_ref(),
+            reburns.as_mut().map(|r| r as &mut dyn ImpulseHook),
             &common.settings,
             &common.times,
             &mut sink,

@@ -8,9 +8,12 @@
 //! fixed interval of time.
 
 use super::{GuidanceLaw, GuidanceOptions};
-use crate::dynamics::GravityField;
+use crate::dynamics::{ChiefFrame, DynamicsError, GravityField};
 use crate::integrate::brent_root;
+use crate::propagation::{ChiefEphemeris, FailureKind, ImpulseHook};
 use swarm_model::guidance::reburn::{BurnLaw, CrossingTarget};
+
+pub use crate::propagation::Burn;
 
 /// Half-width of the bracket that locates a crossing of the chief's argument of latitude [s].
 /// The chief's theta' is about 1.1e-3 rad/s in LEO, so the burn lands within 1e-10 rad of the
@@ -58,19 +61,6 @@ impl ManeuverPlan {
             field: self.field,
         }
     }
-}
-
-/// One impulsive burn of one deputy.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Burn {
-    /// Time of the burn [s].
-    pub t_s: f64,
-    /// The deputy.
-    pub deputy: usize,
-    /// The chief's argument of latitude at the burn, in [0, 2 pi) [rad].
-    pub chief_theta_rad: f64,
-    /// The change of its LVLH velocity [m/s].
-    pub delta_v_m_s: [f64; 3],
 }
 
 /// Finds a schedule's burn times on the chief's trajectory as it is integrated, one chief step
@@ -179,6 +169,58 @@ impl BurnClock {
         }
         self.scanned_s = t1_s;
         Ok(())
+    }
+}
+
+/// The re-burns of a [`ManeuverPlan`] as the propagator's [`ImpulseHook`]: the plan's schedule
+/// located on the chief's trajectory by a [`BurnClock`], and its law applied at each burn.
+#[derive(Clone, Debug)]
+pub struct Reburns {
+    law: BurnLaw,
+    clock: BurnClock,
+}
+
+impl Reburns {
+    /// The re-burns of `plan` for a chief starting at the unwrapped argument of latitude
+    /// `theta0_rad`.
+    pub fn new(plan: &ManeuverPlan, theta0_rad: f64) -> Self {
+        Reburns {
+            law: plan.burn_law(),
+            clock: BurnClock::new(&plan.schedule, theta0_rad),
+        }
+    }
+}
+
+impl ImpulseHook for Reburns {
+    fn scan_chief_step(
+        &mut self,
+        t0_s: f64,
+        t1_s: f64,
+        chief: &ChiefEphemeris,
+        out: &mut Vec<f64>,
+    ) -> Result<(), DynamicsError> {
+        self.clock
+            .scan_step(t0_s, t1_s, |t| chief.state_at(t).map(|x| x[5]), out)
+    }
+
+    fn scanned_s(&self) -> f64 {
+        self.clock.scanned_s()
+    }
+
+    fn velocity_after(
+        &self,
+        _t_s: f64,
+        chief: &ChiefFrame,
+        _deputy: usize,
+        state: &[f64; 6],
+    ) -> Result<[f64; 3], FailureKind> {
+        self.law
+            .burn(chief, state)
+            .map(|b| b.velocity_m_s)
+            .map_err(|e| FailureKind::NoFiniteBurn {
+                law: e.law.name(),
+                position_m: e.position_m,
+            })
     }
 }
 

@@ -1,7 +1,7 @@
 //! Delta-V of the re-burns of a multi-burn run (Morgan et al., Section V.B), accumulated per
 //! deputy while the burns stream with the samples.
 
-use crate::guidance::Burn;
+use crate::propagation::Burn;
 
 /// Per-deputy totals of the re-burns (the initial burn is not included).
 #[derive(Clone, Debug, PartialEq)]

@@ -18,7 +18,7 @@
 //! so they do not depend on the thread count.
 
 use super::grid::{min_pair_distance, sweep_pairs_within, SweepScratch};
-use crate::propagation::SampleWindow;
+use crate::samples::Samples;
 use rayon::prelude::*;
 
 /// Which collision check decides the collision fraction.
@@ -147,8 +147,8 @@ impl CollisionAccumulator {
         self.continuous
     }
 
-    /// Consumes one window of samples.
-    pub fn on_window(&mut self, w: &SampleWindow<'_>) {
+    /// Consumes the next samples (in time order, continuing the previous ones).
+    pub fn add_samples(&mut self, w: &Samples<'_>) {
         let n = w.n_deputies();
         if n == 0 || w.is_empty() {
             return;
@@ -496,7 +496,7 @@ fn continuous_check(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::propagation::SampleWindow;
+    use crate::samples::Samples;
 
     /// Two deputies on straight lines that cross at 0.5 m separation halfway between samples
     /// 100 s apart, 50 m apart at both samples: the sampled check misses the pass, the
@@ -513,10 +513,9 @@ mod tests {
         let times = [0.0, 100.0];
         let s: Vec<[f64; 6]> = times.iter().flat_map(|&t| state(t)).collect();
         let flat: Vec<f64> = s.iter().flatten().copied().collect();
-        let chief = [[0.0; 6]; 2];
-        let w = SampleWindow::new(0, &times, &chief, &flat, 2, 2);
+        let w = Samples::new(0, &times, &flat, 2, 2);
         let mut acc = CollisionAccumulator::new(1.0, 2, true);
-        acc.on_window(&w);
+        acc.add_samples(&w);
         assert_eq!(acc.final_fraction(CollisionCheck::Sampled), 0.0);
         assert_eq!(acc.final_fraction(CollisionCheck::Continuous), 1.0);
         let c = acc.closest_continuous().unwrap();
@@ -558,10 +557,9 @@ mod tests {
             flat.extend_from_slice(&a);
             flat.extend_from_slice(&b);
         }
-        let chief = vec![[0.0; 6]; times.len()];
-        let w = SampleWindow::new(0, &times, &chief, &flat, 2, 2);
+        let w = Samples::new(0, &times, &flat, 2, 2);
         let mut acc = CollisionAccumulator::new(1.0, 2, true);
-        acc.on_window(&w);
+        acc.add_samples(&w);
         assert_eq!(acc.final_fraction(CollisionCheck::Sampled), 0.0);
         assert!(acc.closest_sampled().unwrap().distance_m > 40.0);
         assert_eq!(acc.final_fraction(CollisionCheck::Continuous), 1.0);
@@ -589,10 +587,9 @@ mod tests {
                 flat.extend_from_slice(&[p[0], p[1], p[2], 0.0, 0.0, 0.0]);
             }
         }
-        let chief = vec![[0.0; 6]; samples];
-        let w = SampleWindow::new(0, &times, &chief, &flat, 64, n);
+        let w = Samples::new(0, &times, &flat, 64, n);
         let mut acc = CollisionAccumulator::new(1.0, n, false);
-        acc.on_window(&w);
+        acc.add_samples(&w);
         let mut collided = vec![false; n];
         let mut best = f64::INFINITY;
         for k in 0..samples {

@@ -72,7 +72,7 @@ impl DriftAccumulator {
     }
 
     /// [`DriftAccumulator::add_sample`] from the deputies' LVLH states `[x, y, z, x', y', z']`,
-    /// given as consecutive runs (a window's blocks, [`crate::propagation::SampleWindow::blocks_at`])
+    /// given as consecutive runs (a window's blocks, [`crate::samples::Samples::blocks_at`])
     /// in deputy order: the same result, in loops over contiguous slices.
     pub fn add_sample_states<'s>(&mut self, t_s: f64, runs: impl Iterator<Item = &'s [f64]>) {
         let first_orbit = t_s <= self.first_orbit_end_s * (1.0 + 1e-12);

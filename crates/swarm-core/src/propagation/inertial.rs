@@ -3,10 +3,10 @@
 //! converted to the chief's hybrid elements and the deputies' LVLH states. It is the independent
 //! truth against which the relative models are validated, and a propagation mode of its own.
 
-use super::swarm::{
-    DeputyDynamics, PropagationError, PropagationReport, PropagationSettings, SampleSink,
-    SampleWindow, SwarmProblem,
-};
+use super::failure::{Body, Failure, PropagationError};
+use super::problem::{check_problem, DeputyDynamics, PropagationSettings, SwarmProblem};
+use super::swarm::PropagationReport;
+use super::window::{SampleSink, SampleWindow};
 use crate::dynamics::array6;
 use crate::dynamics::{Drag, InertialBodies};
 use crate::frames::{
@@ -26,7 +26,7 @@ pub fn initial_eci_states(problem: &SwarmProblem) -> Result<Vec<f64>, Propagatio
     let f = problem
         .chief_dynamics
         .frame(&x0)
-        .map_err(|e| PropagationError::Chief(e.to_string()))?;
+        .map_err(|e| Failure::of_dynamics(e, 0.0, Body::Chief))?;
     let c = lvlh_to_eci_rotation(x0[3], x0[4], x0[5]);
     let omega = Vector3::new(f.omega_x_rad_s, 0.0, f.omega_z_rad_s);
     let mut y = Vec::with_capacity(6 * (problem.deputies0.len() + 1));
@@ -77,7 +77,7 @@ pub fn propagate_inertial(
     times: &[f64],
     sink: &mut dyn SampleSink,
 ) -> Result<PropagationReport, PropagationError> {
-    let n = super::swarm::check_problem(problem, times)?;
+    let n = check_problem(problem, times)?;
     let t_final = times[times.len() - 1];
     let system = inertial_system(problem)?;
     let y0 = initial_eci_states(problem)?;
@@ -90,12 +90,14 @@ pub fn propagate_inertial(
     }
     let dynamics = problem.chief_dynamics;
     let mut integ = Integrator::new(system, settings.method, opts)?;
-    let fail =
-        |o: crate::integrate::Outcome<crate::dynamics::DynamicsError>| PropagationError::Deputies {
-            first: 0,
-            end: n,
-            outcome: o.to_string(),
-        };
+    let body = Body::Deputies {
+        first: 0,
+        end: n,
+        deputy: None,
+    };
+    let fail = |o: crate::integrate::Outcome<crate::dynamics::DynamicsError>| {
+        PropagationError::from(Failure::of_outcome(&o, body))
+    };
     integ.reset(0.0, &y0).map_err(fail)?;
 
     let w_max = settings.window_samples.max(1);
@@ -104,13 +106,13 @@ pub fn propagate_inertial(
     let mut prev_angles = (problem.chief0[3], problem.chief0[5]);
     let mut next = 0;
     let mut s0 = 0;
-    let mut conversion_error: Option<String> = None;
+    let mut conversion_error: Option<Failure> = None;
     while s0 < times.len() {
         let s1 = (s0 + w_max).min(times.len());
         let w = s1 - s0;
         chief_states.clear();
         let buf = &mut buffer[..w * n * 6];
-        let mut on_sample = |idx: usize, _t: f64, y: &[f64]| {
+        let mut on_sample = |idx: usize, t: f64, y: &[f64]| {
             let chief = CartesianState::from_array(&array6(&y[..6]));
             let mut x = eci_to_hybrid(&chief);
             x[3] = unwrap(x[3], prev_angles.0);
@@ -120,7 +122,7 @@ pub fn propagate_inertial(
             let f = match dynamics.frame(&x) {
                 Ok(f) => f,
                 Err(e) => {
-                    conversion_error.get_or_insert(e.to_string());
+                    conversion_error.get_or_insert(Failure::of_dynamics(e, t, Body::Chief));
                     return;
                 }
             };
@@ -145,7 +147,7 @@ pub fn propagate_inertial(
             return Err(fail(outcome));
         }
         if let Some(e) = conversion_error.take() {
-            return Err(PropagationError::Chief(e));
+            return Err(e.into());
         }
         let window = SampleWindow::new(s0, &times[s0..s1], &chief_states, buf, n, n);
         sink.on_window(&window).map_err(PropagationError::Sink)?;

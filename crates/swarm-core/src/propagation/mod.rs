@@ -1,15 +1,29 @@
-//! Propagation of a chief and its deputies: the chief ephemeris ([`ephemeris`]), the parallel
-//! relative-motion propagator ([`swarm`]) and the inertial truth propagation ([`inertial`]).
+//! Propagation of a chief and its deputies:
+//! - [`problem`]: what a run is given (chief, dynamics, deputies, settings, sample times);
+//! - [`ephemeris`] and [`chief_track`]: the chief, integrated once and ahead of the deputies;
+//! - [`swarm`] and its blocks: the parallel relative-motion propagator;
+//! - [`impulse`]: the hook through which re-burns reach the propagator;
+//! - [`window`]: the sample windows streamed to sinks, [`trajectory`] one that keeps them all;
+//! - [`failure`]: why a propagation stopped, as values;
+//! - [`inertial`]: the inertial truth propagation.
 
+mod block;
+pub mod chief_track;
 pub mod ephemeris;
+pub mod failure;
+pub mod impulse;
 pub mod inertial;
+pub mod problem;
 pub mod swarm;
 pub mod trajectory;
+pub mod window;
 
+pub use chief_track::{run_settings, ChiefTrack};
 pub use ephemeris::{ChiefEphemeris, ChiefPropagator, SegmentHint};
+pub use failure::{Body, Failure, FailureKind, PropagationError, SinkError};
+pub use impulse::{Burn, ImpulseHook};
 pub use inertial::propagate_inertial;
-pub use swarm::{
-    propagate_swarm, sample_times, DeputyDynamics, DeputyStepper, PropagationError,
-    PropagationReport, PropagationSettings, SampleSink, SampleWindow, SinkError, SwarmProblem,
-};
+pub use problem::{sample_times, DeputyDynamics, DeputyStepper, PropagationSettings, SwarmProblem};
+pub use swarm::{propagate_swarm, propagate_swarm_with_impulses, PropagationReport};
 pub use trajectory::Trajectory;
+pub use window::{SampleSink, SampleWindow};

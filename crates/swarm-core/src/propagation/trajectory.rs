@@ -1,7 +1,8 @@
 //! A [`SampleSink`] that keeps every sample in memory (for tests, notebooks and small runs).
 
-use super::swarm::{SampleSink, SampleWindow, SinkError};
-use crate::guidance::Burn;
+use super::failure::SinkError;
+use super::impulse::Burn;
+use super::window::{SampleSink, SampleWindow};
 
 /// All samples of a run: times, chief hybrid elements and deputy LVLH states, and the re-burns
 /// of a multi-burn run.
