@@ -16,10 +16,12 @@
 //! `tests/flight_loop.rs` pins the agreement.
 
 use std::error::Error;
-use swarm_core::experiment::{initial_swarm, prepare_run, run_experiment, swarm_problem};
-use swarm_core::guidance::Reburns;
+use swarm_core::experiment::{initial_swarm, run, swarm_problem};
+use swarm_core::guidance::BurnSchedule;
+use swarm_core::plan::RunPlan;
 use swarm_core::propagation::{
-    propagate_swarm_with_impulses, run_settings, Burn, ChiefTrack, Trajectory,
+    propagate_swarm_with_impulses, run_settings, Burn, ChiefTrack, DeputyDynamics, SwarmProblem,
+    Trajectory,
 };
 use swarm_core::scenario::{parse_scenario, Scenario};
 // The on-board side: swarm-model only.
@@ -196,8 +198,10 @@ impl OnBoard {
 
 /// The engine's run of a scenario, and the feed of its chief.
 pub struct Ground {
-    /// The scenario.
-    pub scenario: Scenario,
+    /// The engine's plan of the scenario.
+    pub plan: RunPlan,
+    /// The propagation problem (the deputies after their initial burn).
+    pub problem: SwarmProblem,
     /// Every re-burn of the engine (burns.csv).
     pub burns: Vec<Burn>,
     track: ChiefTrack,
@@ -208,17 +212,17 @@ impl Ground {
     ///
     /// # Errors
     /// The scenario is invalid or the run fails.
-    pub fn new(scenario: Scenario) -> Result<Self, Box<dyn Error>> {
+    pub fn new(scenario: &Scenario) -> Result<Self, Box<dyn Error>> {
+        let plan = RunPlan::new(scenario)?;
         let mut trajectory = Trajectory::default();
-        run_experiment(&scenario, Some(&mut trajectory), &mut |_| true)?;
-        let common = prepare_run(&scenario)?;
-        let initial = initial_swarm(&scenario, &common)?;
-        let problem = swarm_problem(&scenario, &common, &initial);
-        let t_final = common.times.last().copied().unwrap_or(0.0);
-        let settings = run_settings(&common.settings, t_final)?;
+        run(&plan, Some(&mut trajectory), &mut |_| true)?;
+        let problem = swarm_problem(&plan, &initial_swarm(&plan)?);
+        let t_final = plan.shared.t_end_s();
+        let settings = run_settings(&plan.shared.settings, t_final)?;
         let track = ChiefTrack::start(&problem, &settings, t_final)?;
         Ok(Ground {
-            scenario,
+            plan,
+            problem,
             burns: trajectory.burns,
             track,
         })
@@ -242,21 +246,14 @@ impl Ground {
         &self,
         times: &[f64],
     ) -> Result<(Vec<CartesianState>, Trajectory), Box<dyn Error>> {
-        let common = prepare_run(&self.scenario)?;
-        let initial = initial_swarm(&self.scenario, &common)?;
-        let problem = swarm_problem(&self.scenario, &common, &initial);
-        let plan = self
-            .scenario
-            .maneuver_plan(&common)
-            .ok_or("no [maneuvers]")?;
-        let mut reburns = Reburns::new(&plan, common.chief0[5]);
+        let mut reburns = self.plan.reburn_hook().ok_or("no [maneuvers]")?;
         let mut sample_times = times.to_vec();
-        sample_times.push(common.times.last().copied().unwrap_or(0.0));
+        sample_times.push(self.plan.shared.t_end_s());
         let mut t = Trajectory::default();
         propagate_swarm_with_impulses(
-            &problem,
+            &self.problem,
             Some(&mut reburns),
-            &common.settings,
+            &self.plan.shared.settings,
             &sample_times,
             &mut t,
         )?;
@@ -269,36 +266,22 @@ impl Ground {
     /// # Errors
     /// The scenario has no `[maneuvers]`, or a schedule the loop cannot hold.
     pub fn on_board(&self, j: usize) -> Result<OnBoard, Box<dyn Error>> {
-        let common = prepare_run(&self.scenario)?;
-        let initial = initial_swarm(&self.scenario, &common)?;
-        let problem = swarm_problem(&self.scenario, &common, &initial);
-        let plan = self
-            .scenario
-            .maneuver_plan(&common)
-            .ok_or("no [maneuvers]")?;
-        let thetas = match &plan.schedule {
-            swarm_core::guidance::BurnSchedule::ArgumentOfLatitude { theta_rad, every } => {
-                (theta_rad.clone(), *every)
-            }
-            swarm_core::guidance::BurnSchedule::Interval { .. } => {
-                return Err("the loop schedules by argument of latitude only".into())
-            }
+        let reburns = self.plan.reburns.as_ref().ok_or("no [maneuvers]")?;
+        let BurnSchedule::ArgumentOfLatitude { theta_rad, every } = &reburns.plan.schedule else {
+            return Err("the loop schedules by argument of latitude only".into());
         };
-        let relative = match problem.deputy_dynamics {
-            swarm_core::propagation::DeputyDynamics::Nonlinear(m) => m,
-            swarm_core::propagation::DeputyDynamics::Hcw { .. } => {
-                return Err("the loop needs a nonlinear model".into())
-            }
+        let DeputyDynamics::Nonlinear(relative) = self.problem.deputy_dynamics else {
+            return Err("the loop needs a nonlinear model".into());
         };
-        let schedule = ReburnSchedule::new(&thetas.0, thetas.1, common.chief0[5])?;
+        let theta0 = self.plan.shared.chief0[5];
         Ok(OnBoard::new(
-            problem.chief_dynamics,
+            self.problem.chief_dynamics,
             relative,
-            problem.deputy_half_cd_a_over_m_m2_kg[j],
-            plan.burn_law(),
-            schedule,
-            common.chief0[5],
-            problem.deputies0[j],
+            self.problem.deputy_half_cd_a_over_m_m2_kg[j],
+            reburns.plan.burn_law(),
+            ReburnSchedule::new(theta_rad, *every, theta0)?,
+            theta0,
+            self.problem.deputies0[j],
         ))
     }
 }
@@ -313,8 +296,7 @@ pub fn fly(
     substeps: usize,
 ) -> Result<Vec<OnBoardBurn>, Box<dyn Error>> {
     let mut board = ground.on_board(j)?;
-    let period = ground.scenario.period_s();
-    let t_end = ground.scenario.output.orbits * period;
+    let t_end = ground.plan.shared.t_end_s();
     let ticks = (t_end / TICK_S).floor() as usize;
     let mut burns = Vec::new();
     for k in 0..ticks {
@@ -408,7 +390,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     };
     let mut scenario = parse_scenario(&std::fs::read_to_string(&path)?)?;
     scenario.output.orbits = orbits;
-    let mut ground = Ground::new(scenario)?;
+    let mut ground = Ground::new(&scenario)?;
     let substeps: usize = std::env::var("FLIGHT_SUBSTEPS").map_or(Ok(4), |s| s.parse())?;
     let (rows, mismatched) = compare(&mut ground, &deputies, substeps)?;
     println!(

@@ -35,7 +35,7 @@ fn the_loop_makes_the_engines_reburns() {
     let text = std::fs::read_to_string(root.join("examples/multiburn.toml")).unwrap();
     let mut scenario = parse_scenario(&text).unwrap();
     scenario.output.orbits = 5.0;
-    let mut ground = Ground::new(scenario).unwrap();
+    let mut ground = Ground::new(&scenario).unwrap();
     let deputies = [0, 7, 123];
     let (rows, mismatched) = compare(&mut ground, &deputies, 4).unwrap();
     assert_eq!(mismatched, 0, "the loop made a different number of burns");

@@ -81,14 +81,14 @@ fn without_drag_every_reburn_matches_the_chiefs_energy() {
     let mut times: Vec<f64> = first.burns.iter().map(|b| b.t_s).collect();
     times.dedup();
     assert_eq!(times.len(), 4);
-    let common = swarm_core::experiment::prepare_run(&s).unwrap();
-    let initial = swarm_core::experiment::initial_swarm(&s, &common).unwrap();
-    let problem = swarm_core::experiment::swarm_problem(&s, &common, &initial);
-    let plan = s.maneuver_plan(&common).unwrap();
+    let plan = swarm_core::plan::RunPlan::new(&s).unwrap();
+    let common = &plan.shared;
+    let initial = swarm_core::experiment::initial_swarm(&plan).unwrap();
+    let problem = swarm_core::experiment::swarm_problem(&plan, &initial);
     let mut sample_times = times.clone();
     sample_times.push(*common.times.last().unwrap());
     let mut t = Trajectory::default();
-    let mut reburns = swarm_core::guidance::Reburns::new(&plan, common.chief0[5]);
+    let mut reburns = plan.reburn_hook().unwrap();
     swarm_core::propagation::propagate_swarm_with_impulses(
         &problem,
         Some(&mut reburns),

@@ -10,18 +10,20 @@ use std::time::Instant;
 use swarm_core::propagation::{
     propagate_inertial, propagate_swarm, PropagationReport, SampleSink, SampleWindow, SinkError,
 };
-use swarm_core::scenario::{parse_scenario, Formulation, Scenario};
+use swarm_core::plan::PropagatePlan;
+use swarm_core::propagation::Formulation;
+use swarm_core::scenario::{deserialize_toml, Scenario};
 
 /// Header of states.csv (part of the external contract).
 pub const STATES_HEADER: &str = "t_s,deputy,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s";
 /// Header of chief.csv (part of the external contract).
 pub const CHIEF_HEADER: &str = "t_s,r_m,vx_m_s,h_m2_s,raan_rad,inc_rad,argl_rad";
 
-/// Reads and validates a scenario file.
+/// Reads a scenario file (its values are checked once, by the plan built from it).
 pub fn load_scenario(path: &Path) -> Result<Scenario, CliError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::Input(format!("cannot read {}: {e}", path.display())))?;
-    parse_scenario(&text).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
+    deserialize_toml(&text).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
 }
 
 /// Creates the output directory.
@@ -72,8 +74,7 @@ impl SampleSink for CsvSink {
 /// Runs the command.
 pub fn run(args: &PropagateArgs) -> Result<(), CliError> {
     let scenario = load_scenario(&args.scenario)?;
-    let prepared = scenario
-        .prepare()
+    let plan = PropagatePlan::new(&scenario)
         .map_err(|e| CliError::Input(format!("{}: {e}", args.scenario.display())))?;
     prepare_out_dir(&args.out)?;
     let io_err =
@@ -81,10 +82,10 @@ pub fn run(args: &PropagateArgs) -> Result<(), CliError> {
     let mut sink = CsvSink::create(&args.out).map_err(io_err)?;
 
     let start = Instant::now();
-    let p = &prepared;
-    let result = match p.formulation {
-        Formulation::Relative => propagate_swarm(&p.problem, &p.settings, &p.times, &mut sink),
-        Formulation::Inertial => propagate_inertial(&p.problem, &p.settings, &p.times, &mut sink),
+    let p = &plan;
+    let result = match p.formulation() {
+        Formulation::Relative => propagate_swarm(&p.problem, p.settings(), p.times(), &mut sink),
+        Formulation::Inertial => propagate_inertial(&p.problem, p.settings(), p.times(), &mut sink),
     };
     let wall = start.elapsed().as_secs_f64();
     let report = match result {
@@ -100,14 +101,14 @@ pub fn run(args: &PropagateArgs) -> Result<(), CliError> {
     };
     let states = sink.states.finish().map_err(io_err)?;
     sink.chief.finish().map_err(io_err)?;
-    let json = report_json(&scenario, p.times.len(), p.period_s, wall, &report);
+    let json = report_json(&scenario, p.times().len(), p.period_s(), wall, &report);
     write_whole(&args.out, "report.json", json.as_bytes()).map_err(io_err)?;
     if !args.quiet {
         eprintln!(
             "propagated {} deputies over {} orbits ({} samples, {} model, {}) in {wall:.3} s -> {}",
             scenario.deputies.len(),
             scenario.output.orbits,
-            p.times.len(),
+            p.times().len(),
             scenario.dynamics.model.name(),
             scenario.integrator.method,
             states.display()

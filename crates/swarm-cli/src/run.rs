@@ -6,9 +6,9 @@ use crate::output::{write_row, write_whole, PendingFile};
 use crate::propagate::{load_scenario, prepare_out_dir, CsvSink};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use swarm_core::experiment::{delta_v_value, prepare_run, run_experiment, RunError, RunOutput};
+use swarm_core::experiment::{run as run_plan, RunError, RunOutput};
+use swarm_core::plan::RunPlan;
 use swarm_core::propagation::{SampleSink, SampleWindow, SinkError};
-use swarm_core::scenario::Scenario;
 
 /// Header of collision_fraction.csv (part of the external contract): CF under the scenario's
 /// check; with the continuous check a last column adds the sampled CF (the paper's definition).
@@ -89,8 +89,8 @@ pub fn cli_error(path: &Path, e: RunError) -> CliError {
 /// Runs the command.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let scenario = load_scenario(&args.scenario)?;
-    // Validate everything that can be validated before writing anything.
-    prepare_run(&scenario).map_err(|e| cli_error(&args.scenario, e))?;
+    // Validate everything that can be validated before writing anything: once.
+    let plan = RunPlan::new(&scenario).map_err(|e| cli_error(&args.scenario, e.into()))?;
     prepare_out_dir(&args.out)?;
     let io_err =
         |e: std::io::Error| CliError::Runtime(format!("writing {}: {e}", args.out.display()));
@@ -100,7 +100,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         } else {
             None
         },
-        burns: match scenario.maneuvers {
+        burns: match plan.reburns {
             Some(_) => {
                 let mut f = PendingFile::create(&args.out, "burns.csv").map_err(io_err)?;
                 writeln!(f.w(), "{BURNS_HEADER}").map_err(io_err)?;
@@ -109,13 +109,13 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             None => None,
         },
     };
-    let result = run_experiment(&scenario, Some(&mut files), &mut |_| true);
+    let result = run_plan(&plan, Some(&mut files), &mut |_| true);
     let output = match result {
         Ok(o) => o,
         Err(RunError::Incomplete { error, partial }) => {
             // Keep every finished result: the metrics so far and the samples written so far.
             files.abandon();
-            write_outputs(&args.out, &scenario, &partial).map_err(io_err)?;
+            write_outputs(&args.out, &plan, &partial).map_err(io_err)?;
             return Err(CliError::Runtime(format!(
                 "run failed after {:.3} orbits: {error}; the metrics up to then are in {}",
                 partial.summary.completed_orbits,
@@ -139,7 +139,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         write_deployment(&args.out, &output).map_err(io_err)?;
     }
     files.finish().map_err(io_err)?;
-    write_outputs(&args.out, &scenario, &output).map_err(io_err)?;
+    write_outputs(&args.out, &plan, &output).map_err(io_err)?;
     if !args.quiet {
         let s = &output.summary;
         eprintln!(
@@ -160,10 +160,10 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
 }
 
 /// Writes a run's collision_fraction.csv, deputies.csv and summary.json into `dir`.
-pub fn write_outputs(dir: &Path, scenario: &Scenario, o: &RunOutput) -> std::io::Result<()> {
+pub fn write_outputs(dir: &Path, plan: &RunPlan, o: &RunOutput) -> std::io::Result<()> {
     write_collision_fraction(dir, o)?;
     write_drift(dir, o)?;
-    write_deputies(dir, scenario, o)?;
+    write_deputies(dir, plan, o)?;
     write_whole(dir, "summary.json", (o.summary.to_json() + "\n").as_bytes()).map(|_| ())
 }
 
@@ -207,8 +207,8 @@ fn write_deployment(dir: &Path, o: &RunOutput) -> std::io::Result<()> {
     f.finish().map(|_| ())
 }
 
-fn write_deputies(dir: &Path, scenario: &Scenario, o: &RunOutput) -> std::io::Result<()> {
-    let metrics = scenario.metrics.clone().unwrap_or_default();
+fn write_deputies(dir: &Path, plan: &RunPlan, o: &RunOutput) -> std::io::Result<()> {
+    let convention = plan.metrics.delta_v;
     let mut f = PendingFile::create(dir, "deputies.csv")?;
     writeln!(f.w(), "{DEPUTIES_HEADER}")?;
     for (j, p) in o.initial.deployment_m.iter().enumerate() {
@@ -219,11 +219,8 @@ fn write_deputies(dir: &Path, scenario: &Scenario, o: &RunOutput) -> std::io::Re
         } else {
             String::new()
         };
-        let initial = delta_v_value(&metrics, dv);
-        let reburn = match metrics.delta_v {
-            swarm_core::scenario::DeltaVName::SumAbs => o.reburns.sum_abs_m_s()[j],
-            swarm_core::scenario::DeltaVName::Euclidean => o.reburns.euclidean_m_s()[j],
-        };
+        let initial = convention.of(dv);
+        let reburn = o.reburns.delta_v_m_s(convention)[j];
         writeln!(
             f.w(),
             "{j},{},{},{},{},{},{},{initial},{},{first},{},{reburn},{},{}",

@@ -8,7 +8,8 @@ use crate::propagate::prepare_out_dir;
 use crate::run::{cli_error, write_outputs};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::{IsTerminal, Write};
-use swarm_core::experiment::{prepare_run, run_experiment};
+use swarm_core::experiment::run as run_plan;
+use swarm_core::plan::RunPlan;
 use swarm_core::scenario::parse_sweep;
 use swarm_core::scenario::sweep::value_text;
 
@@ -22,12 +23,13 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         .map_err(|e| CliError::Input(format!("cannot read {}: {e}", args.sweep.display())))?;
     let sweep = parse_sweep(&text)
         .map_err(|e| CliError::Input(format!("{}: {e}", args.sweep.display())))?;
-    // Every point is checked before anything runs or is written.
+    // Every point is planned (and so checked) before anything runs or is written.
+    let mut plans = Vec::with_capacity(sweep.points.len());
     for p in &sweep.points {
-        prepare_run(&p.scenario).map_err(|e| {
-            let (CliError::Input(m) | CliError::Runtime(m)) = cli_error(&args.sweep, e);
+        plans.push(RunPlan::new(&p.scenario).map_err(|e| {
+            let (CliError::Input(m) | CliError::Runtime(m)) = cli_error(&args.sweep, e.into());
             CliError::Input(format!("{m} (sweep point {})", p.index))
-        })?;
+        })?);
     }
     prepare_out_dir(&args.out)?;
     let io_err =
@@ -47,7 +49,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     } else {
         None
     };
-    for p in &sweep.points {
+    for (p, plan) in sweep.points.iter().zip(&plans) {
         let label: Vec<String> = sweep
             .keys
             .iter()
@@ -59,7 +61,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         }
         let dir = args.out.join(format!("point_{:04}", p.index));
         prepare_out_dir(&dir)?;
-        let output = match run_experiment(&p.scenario, None, &mut |_| true) {
+        let output = match run_plan(plan, None, &mut |_| true) {
             Ok(o) => o,
             Err(e) => {
                 let _ = table.w().flush();
@@ -73,7 +75,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
                 )));
             }
         };
-        write_outputs(&dir, &p.scenario, &output).map_err(io_err)?;
+        write_outputs(&dir, plan, &output).map_err(io_err)?;
         let s = &output.summary;
         let values: Vec<String> = p.values.iter().map(value_text).collect();
         writeln!(

@@ -53,13 +53,13 @@ fn propagate_writes_the_contract_files_and_matches_the_library() {
     assert!(!out.join("states.csv.partial").exists());
 
     let scenario = parse_scenario(&std::fs::read_to_string(&scenario_path).unwrap()).unwrap();
-    let p = scenario.prepare().unwrap();
+    let p = swarm_core::plan::PropagatePlan::new(&scenario).unwrap();
     let n = scenario.deputies.len();
-    assert_eq!(states.len(), p.times.len() * n);
-    assert_eq!(chief.len(), p.times.len());
+    assert_eq!(states.len(), p.times().len() * n);
+    assert_eq!(chief.len(), p.times().len());
     // t_s from 0, both ends included; deputies numbered from 0 in file order.
     assert_eq!(states[0][0], 0.0);
-    assert_eq!(states.last().unwrap()[0], *p.times.last().unwrap());
+    assert_eq!(states.last().unwrap()[0], *p.times().last().unwrap());
     for (j, d) in scenario.deputies.iter().enumerate() {
         assert_eq!(states[j][1], j as f64);
         assert_eq!(&states[j][2..5], &d.position_m[..]);
@@ -67,7 +67,7 @@ fn propagate_writes_the_contract_files_and_matches_the_library() {
     }
     // The CLI's numbers are the library's, to the last digit.
     let mut traj = Trajectory::default();
-    propagate_swarm(&p.problem, &p.settings, &p.times, &mut traj).unwrap();
+    propagate_swarm(&p.problem, p.settings(), p.times(), &mut traj).unwrap();
     for (row_index, row) in states.iter().enumerate() {
         let (k, j) = (row_index / n, row_index % n);
         assert_eq!(row[0], traj.t_s[k]);

@@ -8,7 +8,8 @@
 //! samples discarded, and prints wall times and the metrics' share.
 
 use std::time::Instant;
-use swarm_core::experiment::{initial_swarm, prepare_run, run_experiment, swarm_problem};
+use swarm_core::experiment::{initial_swarm, run, swarm_problem};
+use swarm_core::plan::RunPlan;
 use swarm_core::propagation::{propagate_swarm, SampleSink, SampleWindow, SinkError};
 use swarm_core::scenario::parse_scenario;
 
@@ -28,18 +29,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(o) = args.next() {
         scenario.output.orbits = o.parse()?;
     }
+    let plan = RunPlan::new(&scenario)?;
     let threads = rayon::current_num_threads();
     let mut best = (f64::INFINITY, 0.0);
     for _ in 0..3 {
-        let out = run_experiment(&scenario, None, &mut |_| true)?;
+        let out = run(&plan, None, &mut |_| true)?;
         if out.summary.wall_time_s < best.0 {
             best = (out.summary.wall_time_s, out.summary.metrics_time_s);
         }
     }
-    let common = prepare_run(&scenario)?;
-    let initial = initial_swarm(&scenario, &common)?;
+    let common = &plan.shared;
+    let initial = initial_swarm(&plan)?;
     let n = initial.states.len();
-    let problem = swarm_problem(&scenario, &common, &initial);
+    let problem = swarm_problem(&plan, &initial);
     let mut prop = f64::INFINITY;
     let mut report = None;
     for _ in 0..3 {

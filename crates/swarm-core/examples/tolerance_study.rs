@@ -12,7 +12,8 @@
 //! control, fixed-step Adams PECE of several orders and steps per sample).
 
 use std::time::Instant;
-use swarm_core::experiment::{initial_swarm, prepare_run, swarm_problem};
+use swarm_core::experiment::{initial_swarm, swarm_problem};
+use swarm_core::plan::RunPlan;
 use swarm_core::metrics::{DriftAccumulator, DriftConvention};
 use swarm_core::propagation::{propagate_swarm, DeputyStepper, PropagationSettings, Trajectory};
 use swarm_core::scenario::parse_scenario;
@@ -27,9 +28,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(o) = args.next() {
         scenario.output.orbits = o.parse()?;
     }
-    let common = prepare_run(&scenario)?;
-    let initial = initial_swarm(&scenario, &common)?;
-    let mut problem = swarm_problem(&scenario, &common, &initial);
+    let plan = RunPlan::new(&scenario)?;
+    let common = &plan.shared;
+    let initial = initial_swarm(&plan)?;
+    let mut problem = swarm_problem(&plan, &initial);
     problem.deputies0.truncate(n);
     problem.deputy_half_cd_a_over_m_m2_kg.truncate(n);
     let run_with =

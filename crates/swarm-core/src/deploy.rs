@@ -12,10 +12,12 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha20Rng;
 use rand_distr::{Distribution, StandardNormal};
 
-/// How deputies are placed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// How deputies are placed (`swarm.spacing`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Spacing {
     /// Independent N(0, sigma) draws (the paper's deployment).
+    #[default]
     Random,
     /// N(0, sigma) draws, redrawing deputies that violate Eq. 42 until no pair does.
     Eq42,

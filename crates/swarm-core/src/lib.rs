@@ -25,7 +25,9 @@
 //! - [`propagation`]: the chief ephemeris and the parallel swarm propagator;
 //! - [`samples`]: plain sample data, the metrics' input;
 //! - [`error`]: the kinds of every error, for the front ends;
-//! - [`scenario`]: scenario files (TOML) and their validation;
+//! - [`scenario`]: scenario files (TOML) and their validation (the file layer);
+//! - [`plan`]: what the engine makes of a scenario, built once (the values used);
+//! - [`instrument`]: counts of once-per-run steps, for tests;
 //! - [`tracking`]: J2-invariant reference orbits and the tracking controller (Section V.C).
 
 pub use swarm_model::{atmosphere, constants, frames, simd};
@@ -37,8 +39,10 @@ pub mod error;
 pub mod experiment;
 pub mod formation;
 pub mod guidance;
+pub mod instrument;
 pub mod integrate;
 pub mod metrics;
+pub mod plan;
 pub mod propagation;
 pub mod samples;
 pub mod scenario;

@@ -8,12 +8,13 @@ use crate::scenario::NativeScenario;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::atomic::Ordering;
-use swarm_core::experiment::{delta_v_value, run_experiment, RunError, RunOutput};
+use swarm_core::experiment::{run as run_plan, RunError, RunOutput};
 use swarm_core::guidance::Burn;
 use swarm_core::propagation::{
     propagate_inertial, propagate_swarm, SampleSink, SampleWindow, SinkError, Trajectory,
 };
-use swarm_core::scenario::{DeltaVName, Formulation, MetricsConfig};
+use swarm_core::metrics::DeltaVConvention;
+use swarm_core::propagation::Formulation;
 
 /// What a run streams besides its metrics: the re-burns (always) and every sample (on request).
 struct Streamed {
@@ -35,23 +36,14 @@ fn output_dict<'py>(
     py: Python<'py>,
     o: RunOutput,
     streamed: Streamed,
-    metrics: &MetricsConfig,
+    convention: DeltaVConvention,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let n = o.initial.states.len();
     // The deputies.csv columns: the initial burn and the re-burns in the `[metrics] delta_v`
     // convention, their sum, the re-burn count and the drag parameter.
-    let initial: Vec<f64> = o
-        .initial
-        .delta_v
-        .iter()
-        .map(|dv| delta_v_value(metrics, dv))
-        .collect();
-    let reburn = match metrics.delta_v {
-        DeltaVName::SumAbs => o.reburns.sum_abs_m_s(),
-        DeltaVName::Euclidean => o.reburns.euclidean_m_s(),
-    }
-    .to_vec();
+    let initial: Vec<f64> = o.initial.delta_v.iter().map(|dv| convention.of(dv)).collect();
+    let reburn = o.reburns.delta_v_m_s(convention).to_vec();
     let total = initial.iter().zip(&reburn).map(|(a, b)| a + b).collect();
     d.set_item("initial_delta_v_m_s", array(py, initial, &[n])?)?;
     d.set_item("reburn_delta_v_m_s", array(py, reburn, &[n])?)?;
@@ -196,23 +188,23 @@ pub fn run<'py>(
     scenario: &NativeScenario,
     keep_trajectories: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let s = scenario.inner.clone();
-    let metrics = s.metrics.clone().unwrap_or_default();
+    let plan = scenario.run_plan().map_err(|e| errors::scenario(py, &e))?;
+    let convention = plan.metrics.delta_v;
     let result = detached(py, move |cancel| {
         let mut streamed = Streamed {
             burns: Vec::new(),
             trajectory: keep_trajectories.then(Trajectory::default),
         };
         let mut progress = |_: f64| !cancel.load(Ordering::SeqCst);
-        let r = run_experiment(&s, Some(&mut streamed), &mut progress);
+        let r = run_plan(&plan, Some(&mut streamed), &mut progress);
         (r, streamed)
     })?;
     match result {
-        (Ok(o), streamed) => output_dict(py, o, streamed, &metrics),
+        (Ok(o), streamed) => output_dict(py, o, streamed, convention),
         (Err(RunError::Incomplete { error, partial }), streamed) => {
             // The metrics up to the failure travel with the exception as `.partial`.
             let err = errors::swarm_error(py, "IntegrationError", error.to_string());
-            let partial = output_dict(py, *partial, streamed, &metrics)?;
+            let partial = output_dict(py, *partial, streamed, convention)?;
             err.value(py).setattr("partial", partial)?;
             Err(err)
         }
@@ -225,8 +217,7 @@ pub fn run<'py>(
 #[pyfunction]
 pub fn propagate<'py>(py: Python<'py>, scenario: &NativeScenario) -> PyResult<Bound<'py, PyDict>> {
     let prepared = scenario
-        .inner
-        .prepare()
+        .propagate_plan()
         .map_err(|e| errors::scenario(py, &e))?;
     let result = detached(py, move |cancel| {
         struct Cancellable<'c> {
@@ -246,10 +237,10 @@ pub fn propagate<'py>(py: Python<'py>, scenario: &NativeScenario) -> PyResult<Bo
             cancel,
         };
         let p = &prepared;
-        let r = match p.formulation {
-            Formulation::Relative => propagate_swarm(&p.problem, &p.settings, &p.times, &mut sink),
+        let r = match p.formulation() {
+            Formulation::Relative => propagate_swarm(&p.problem, p.settings(), p.times(), &mut sink),
             Formulation::Inertial => {
-                propagate_inertial(&p.problem, &p.settings, &p.times, &mut sink)
+                propagate_inertial(&p.problem, p.settings(), p.times(), &mut sink)
             }
         };
         (r, sink.t)

@@ -3,13 +3,58 @@
 use crate::errors;
 use pyo3::prelude::*;
 use serde::Serialize;
-use swarm_core::scenario::{parse_scenario, parse_sweep, sweep::value_text, Scenario};
+use std::sync::Arc;
+use swarm_core::plan::{PropagatePlan, RunPlan};
+use swarm_core::scenario::{deserialize_toml, parse_sweep, sweep::value_text, Scenario, ScenarioError};
 
-/// A validated scenario (the `swarmrs.Scenario` Python class wraps one).
+/// What the engine makes of a scenario, built once when it is loaded.
+#[derive(Clone)]
+pub(crate) enum Plan {
+    /// A deployed swarm (`[swarm]`).
+    Run(Arc<RunPlan>),
+    /// Given deputies (`[[deputy]]`).
+    Propagate(Arc<PropagatePlan>),
+    /// Neither: valid tables, nothing to run yet.
+    Tables,
+}
+
+/// A validated scenario and its plan (the `swarmrs.Scenario` Python class wraps one).
 #[pyclass(module = "swarmrs._swarmrs", name = "NativeScenario", frozen)]
 #[derive(Clone)]
 pub struct NativeScenario {
     pub(crate) inner: Scenario,
+    pub(crate) plan: Plan,
+}
+
+impl NativeScenario {
+    /// Validates `inner` once, planning it if it is a `run` or a `propagate` scenario.
+    pub(crate) fn new(inner: Scenario) -> Result<Self, ScenarioError> {
+        let plan = if !inner.deputies.is_empty() {
+            Plan::Propagate(Arc::new(PropagatePlan::new(&inner)?))
+        } else if inner.swarm.is_some() {
+            Plan::Run(Arc::new(RunPlan::new(&inner)?))
+        } else {
+            inner.validate()?;
+            Plan::Tables
+        };
+        Ok(NativeScenario { inner, plan })
+    }
+
+    /// The run plan, or the error a run of these tables gives.
+    pub(crate) fn run_plan(&self) -> Result<Arc<RunPlan>, ScenarioError> {
+        match &self.plan {
+            Plan::Run(p) => Ok(p.clone()),
+            _ => RunPlan::new(&self.inner).map(Arc::new),
+        }
+    }
+
+    /// The propagation plan, or the error a propagation of these tables gives.
+    pub(crate) fn propagate_plan(&self) -> Result<Arc<PropagatePlan>, ScenarioError> {
+        match &self.plan {
+            Plan::Propagate(p) => Ok(p.clone()),
+            _ => PropagatePlan::new(&self.inner).map(Arc::new),
+        }
+    }
 }
 
 #[pymethods]
@@ -17,8 +62,8 @@ impl NativeScenario {
     /// Parses and validates TOML text.
     #[staticmethod]
     fn from_toml(py: Python<'_>, text: &str) -> PyResult<Self> {
-        parse_scenario(text)
-            .map(|inner| NativeScenario { inner })
+        deserialize_toml(text)
+            .and_then(NativeScenario::new)
             .map_err(|e| errors::scenario(py, &e))
     }
 

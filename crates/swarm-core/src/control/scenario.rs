@@ -47,7 +47,8 @@ use crate::constants::R_EARTH_M;
 use crate::formation::brouwer::{check_brouwer_domain, J2Model};
 use crate::formation::pco::MAX_CHIEF_ECCENTRICITY;
 use crate::formation::{OrbitElements, PcoDesign, RateMatching};
-use crate::scenario::{deserialize_toml, in_range, ScenarioError};
+use crate::scenario::check::in_range;
+use crate::scenario::{deserialize_toml, ScenarioError};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 

@@ -5,11 +5,14 @@
 //! - [`relative`]: nonlinear relative motion of deputies (Keplerian, J2, J2 + drag; App. B);
 //! - [`hcw`]: the HCW equations and their closed form (Eq. 4);
 //! - [`inertial`]: the ECI truth model (two-body + J2 + rotating-atmosphere drag);
-//! - [`gravity`], [`drag`]: the force models they share.
+//! - [`gravity`], [`drag`]: the force models they share;
+//! - [`model`]: the models a scenario chooses between.
 
 pub mod inertial;
+pub mod model;
 
 pub use inertial::InertialBodies;
+pub use model::Model;
 pub use swarm_model::dynamics::{
     chief, drag, gravity, hcw, hcw_closed_form, relative, ChiefDynamics, ChiefFrame, Drag,
     DragProperties, DragVelocity, DynamicsError, Gravity, GravityField, Hcw, RelativeDrag,

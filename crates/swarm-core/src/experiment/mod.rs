@@ -11,20 +11,18 @@ mod summary;
 
 pub use summary::{ManeuverSummary, Summary};
 
-use crate::deploy::{deploy, DeployError, Spacing};
-use crate::guidance::{burn_velocity, DeltaV, GuidanceLaw};
+use crate::deploy::{deploy, DeployError};
+use crate::error::ErrorKind;
+use crate::guidance::{BurnLaw, DeltaV, GuidanceLaw};
 use crate::metrics::{
-    BurnAccumulator, CfPoint, CollisionAccumulator, CollisionCheck, DriftAccumulator,
-    DriftConvention,
+    BurnAccumulator, CfPoint, CollisionAccumulator, DriftAccumulator, DriftConvention,
 };
+use crate::plan::RunPlan;
 use crate::propagation::{
-    propagate_inertial, propagate_swarm_with_impulses, Body, Failure, ImpulseHook,
+    propagate_inertial, propagate_swarm_with_impulses, Body, Failure, Formulation, ImpulseHook,
     PropagationError, PropagationReport, SampleSink, SampleWindow, SinkError, SwarmProblem,
 };
-use crate::scenario::{
-    CollisionCheckName, Common, DeltaVName, DriftName, Formulation, GuidanceConfig, MetricsConfig,
-    Scenario, ScenarioError, SpacingName,
-};
+use crate::scenario::{Scenario, ScenarioError};
 use std::time::Instant;
 
 /// Why a run failed.
@@ -61,6 +59,28 @@ pub enum RunError {
     /// Cancelled by the progress callback.
     #[error("cancelled")]
     Cancelled,
+}
+
+impl RunError {
+    /// The class of the error: input errors (the scenario, the deployment, the initial burn)
+    /// or the failure of the run.
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            RunError::Scenario(_) | RunError::Deploy(_) | RunError::Guidance { .. } => {
+                ErrorKind::Input
+            }
+            RunError::Propagation(e) | RunError::Incomplete { error: e, .. } => e.kind(),
+            RunError::Cancelled => ErrorKind::Cancelled,
+        }
+    }
+
+    /// The integration failure (what, when, which spacecraft), if the run failed in one.
+    pub fn failure(&self) -> Option<&Failure> {
+        match self {
+            RunError::Propagation(e) | RunError::Incomplete { error: e, .. } => e.failure(),
+            _ => None,
+        }
+    }
 }
 
 /// The initial state of a deployed swarm: positions before the burn, states after it, and the
@@ -101,40 +121,36 @@ pub struct RunOutput {
     pub report: PropagationReport,
 }
 
-/// Deploys the swarm of `scenario` and applies the initial burn of its guidance law.
+/// Deploys the swarm of `plan` and applies the initial burn of its guidance law.
 ///
 /// # Errors
-/// An invalid scenario, an impossible Eq. 42 spacing, or a law without solution.
-pub fn initial_swarm(scenario: &Scenario, common: &Common) -> Result<InitialSwarm, RunError> {
-    let swarm = scenario.swarm.clone().unwrap_or_default();
-    let guidance = scenario.guidance.clone().unwrap_or_default();
-    let law = guidance.law;
-    let x = scenario
-        .metrics
-        .clone()
-        .unwrap_or_default()
-        .collision_distance_m;
-    let spacing = match swarm.spacing {
-        SpacingName::Random => Spacing::Random,
-        SpacingName::Eq42 => Spacing::Eq42,
-    };
-    let d = deploy(swarm.deputies, swarm.sigma_m, swarm.seed, spacing, x)?;
-    let frame = common
+/// An impossible Eq. 42 spacing, or a law without solution.
+pub fn initial_swarm(plan: &RunPlan) -> Result<InitialSwarm, RunError> {
+    let swarm = &plan.swarm;
+    let x = plan.metrics.collision_distance_m;
+    let d = deploy(swarm.deputies, swarm.sigma_m, swarm.seed, swarm.spacing, x)?;
+    let shared = &plan.shared;
+    let frame = shared
         .chief_dynamics
-        .frame(&common.chief0)
+        .frame(&shared.chief0)
         .map_err(|e| PropagationError::from(Failure::of_dynamics(e, 0.0, Body::Chief)))?;
+    let burn = BurnLaw {
+        law: plan.law,
+        options: plan.guidance_options,
+        field: shared.field,
+    };
     let mut states = Vec::with_capacity(d.positions_m.len());
     let mut delta_v = Vec::with_capacity(d.positions_m.len());
     for (j, p) in d.positions_m.iter().enumerate() {
-        let before = [0.0; 3];
-        let v = burn_velocity(law, &common.field, &frame, p, &before, &guidance.options()).ok_or(
-            RunError::Guidance {
-                law,
+        let b = burn
+            .burn(&frame, &[p[0], p[1], p[2], 0.0, 0.0, 0.0])
+            .map_err(|_| RunError::Guidance {
+                law: plan.law,
                 deputy: j,
                 position_m: *p,
-            },
-        )?;
-        delta_v.push(DeltaV::between(&before, &v));
+            })?;
+        let v = b.velocity_m_s;
+        delta_v.push(b.delta_v);
         states.push([p[0], p[1], p[2], v[0], v[1], v[2]]);
     }
     Ok(InitialSwarm {
@@ -145,15 +161,15 @@ pub fn initial_swarm(scenario: &Scenario, common: &Common) -> Result<InitialSwar
     })
 }
 
-/// The propagation problem of a deployed swarm: the chief and dynamics of `common`, the
-/// post-burn states of `initial`, every deputy with the `[drag]` table's properties.
-pub fn swarm_problem(scenario: &Scenario, common: &Common, initial: &InitialSwarm) -> SwarmProblem {
+/// The propagation problem of a deployed swarm: the chief and dynamics of `plan`, the
+/// post-burn states of `initial`, every deputy with its planned drag.
+pub fn swarm_problem(plan: &RunPlan, initial: &InitialSwarm) -> SwarmProblem {
     SwarmProblem {
-        chief0: common.chief0,
-        chief_dynamics: common.chief_dynamics,
-        deputy_dynamics: common.deputy_dynamics,
+        chief0: plan.shared.chief0,
+        chief_dynamics: plan.shared.chief_dynamics,
+        deputy_dynamics: plan.shared.deputy_dynamics,
         deputies0: initial.states.clone(),
-        deputy_half_cd_a_over_m_m2_kg: scenario.swarm_deputy_half_b(),
+        deputy_half_cd_a_over_m_m2_kg: plan.deputy_half_cd_a_over_m_m2_kg.clone(),
     }
 }
 
@@ -211,9 +227,7 @@ impl std::fmt::Display for CancelledError {
 }
 impl std::error::Error for CancelledError {}
 
-/// Runs the experiment of `scenario`. Samples go to `forward` as well, if given (e.g. the CLI's
-/// `--keep-trajectories` writer); `progress(fraction_done)` is called after every window and
-/// cancels the run by returning false.
+/// Runs the experiment of `scenario`: [`RunPlan::new`] (which validates it) and [`run`].
 ///
 /// # Errors
 /// See [`RunError`].
@@ -222,39 +236,51 @@ pub fn run_experiment(
     forward: Option<&mut dyn SampleSink>,
     progress: &mut (dyn FnMut(f64) -> bool + Send),
 ) -> Result<RunOutput, RunError> {
+    run(&RunPlan::new(scenario)?, forward, progress)
+}
+
+/// Runs the experiment of `plan`. Samples go to `forward` as well, if given (e.g. the CLI's
+/// `--keep-trajectories` writer); `progress(fraction_done)` is called after every window and
+/// cancels the run by returning false.
+///
+/// # Errors
+/// See [`RunError`].
+pub fn run(
+    plan: &RunPlan,
+    forward: Option<&mut dyn SampleSink>,
+    progress: &mut (dyn FnMut(f64) -> bool + Send),
+) -> Result<RunOutput, RunError> {
     let start = Instant::now();
-    let common = prepare_run(scenario)?;
-    let initial = initial_swarm(scenario, &common)?;
-    let metrics_cfg = scenario.metrics.clone().unwrap_or_default();
+    let shared = &plan.shared;
+    let initial = initial_swarm(plan)?;
     let n = initial.states.len();
-    let problem = swarm_problem(scenario, &common, &initial);
-    let continuous = metrics_cfg.collision_check == CollisionCheckName::Continuous;
-    let t_end = *common.times.last().unwrap_or(&1.0);
+    let problem = swarm_problem(plan, &initial);
+    let metrics = &plan.metrics;
+    let continuous = metrics.collision_check == crate::metrics::CollisionCheck::Continuous;
+    let t_end = *shared.times.last().unwrap_or(&1.0);
     let mut sink = MetricsSink {
-        drift: DriftAccumulator::new(n, common.period_s),
-        collisions: CollisionAccumulator::new(metrics_cfg.collision_distance_m, n, continuous),
+        drift: DriftAccumulator::new(n, shared.period_s),
+        collisions: CollisionAccumulator::new(metrics.collision_distance_m, n, continuous),
         forward,
         progress,
         t_end,
         metrics_s: 0.0,
         last_t_s: 0.0,
-        drift_curve: Vec::with_capacity(common.times.len()),
-        drift_convention: drift_convention(&metrics_cfg),
+        drift_curve: Vec::with_capacity(shared.times.len()),
+        drift_convention: metrics.drift,
         reburns: BurnAccumulator::new(n),
     };
-    let mut reburns = scenario
-        .maneuver_plan(&common)
-        .map(|p| crate::guidance::Reburns::new(&p, common.chief0[5]));
-    let result = match common.formulation {
+    let mut reburns = plan.reburn_hook();
+    let result = match shared.formulation {
         Formulation::Relative => propagate_swarm_with_impulses(
             &problem,
             reburns.as_mut().map(|r| r as &mut dyn ImpulseHook),
-            &common.settings,
-            &common.times,
+            &shared.settings,
+            &shared.times,
             &mut sink,
         ),
         Formulation::Inertial => {
-            propagate_inertial(&problem, &common.settings, &common.times, &mut sink)
+            propagate_inertial(&problem, &shared.settings, &shared.times, &mut sink)
         }
     };
     let (report, failure) = match result {
@@ -265,29 +291,29 @@ pub fn run_experiment(
         Err(e) => (PropagationReport::default(), Some(e)),
     };
     let wall_time_s = start.elapsed().as_secs_f64();
-    let completed_orbits = sink.last_t_s / common.period_s;
+    let completed_orbits = sink.last_t_s / shared.period_s;
     let status = match &failure {
         None => "completed".to_string(),
         Some(e) => format!("failed after {completed_orbits:.3} orbits: {e}"),
     };
     let summary = Summary::new(
-        scenario,
-        &common,
+        plan,
         &initial,
         &sink.drift,
         &sink.collisions,
-        &metrics_cfg,
         &sink.reburns,
         (status, completed_orbits),
         wall_time_s,
         sink.metrics_s,
     );
-    let drift_m = sink.drift.drifts_m(drift_convention(&metrics_cfg));
-    let check = collision_check(&metrics_cfg);
+    let drift_m = sink.drift.drifts_m(metrics.drift);
     let output = RunOutput {
         summary,
         collision_fraction: sink.collisions.curve().to_vec(),
-        first_collision_s: sink.collisions.first_collision_s(check).to_vec(),
+        first_collision_s: sink
+            .collisions
+            .first_collision_s(metrics.collision_check)
+            .to_vec(),
         drift_m,
         mean_drift_curve_m: sink.drift_curve,
         initial,
@@ -302,56 +328,4 @@ pub fn run_experiment(
             partial: Box::new(output),
         }),
     }
-}
-
-/// The shared preparation of a `run` scenario.
-///
-/// # Errors
-/// `[[deputy]]` tables (which belong to `propagate`), no `[swarm]` table, or a value out of
-/// range.
-pub fn prepare_run(scenario: &Scenario) -> Result<Common, RunError> {
-    if !scenario.deputies.is_empty() {
-        return Err(ScenarioError::new(
-            "deputy",
-            "`run` deploys the swarm of [swarm]; [[deputy]] tables belong to `propagate`",
-        )
-        .into());
-    }
-    let Some(swarm) = &scenario.swarm else {
-        return Err(ScenarioError::new(
-            "swarm",
-            "the scenario has no [swarm] table (deputies, sigma_m, seed)",
-        )
-        .into());
-    };
-    Ok(scenario.prepare_common(swarm.deputies, scenario.chief_half_b())?)
-}
-
-/// The drift convention of a metrics table.
-pub fn drift_convention(m: &MetricsConfig) -> DriftConvention {
-    match m.drift {
-        DriftName::AbsY => DriftConvention::AbsoluteY,
-        DriftName::SignedY => DriftConvention::SignedY,
-    }
-}
-
-/// The collision check of a metrics table.
-pub fn collision_check(m: &MetricsConfig) -> CollisionCheck {
-    match m.collision_check {
-        CollisionCheckName::Sampled => CollisionCheck::Sampled,
-        CollisionCheckName::Continuous => CollisionCheck::Continuous,
-    }
-}
-
-/// The delta-V of one burn in a metrics table's convention [m/s].
-pub fn delta_v_value(m: &MetricsConfig, dv: &DeltaV) -> f64 {
-    match m.delta_v {
-        DeltaVName::SumAbs => dv.sum_abs_m_s,
-        DeltaVName::Euclidean => dv.euclidean_m_s,
-    }
-}
-
-/// The law of a guidance table (default when absent).
-pub fn law_of(g: &Option<GuidanceConfig>) -> GuidanceLaw {
-    g.clone().unwrap_or_default().law
 }

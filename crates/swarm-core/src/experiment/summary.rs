@@ -7,12 +7,13 @@
 //! `[metrics] collision_check` (default: at the samples, the paper's definition). Timing keys
 //! end in `time_s`; every other value is a deterministic function of the scenario.
 
-use super::{delta_v_value, drift_convention, InitialSwarm};
+use super::InitialSwarm;
 use crate::metrics::{
     BurnAccumulator, CollisionAccumulator, CollisionCheck, DriftAccumulator, DriftConvention,
 };
-use crate::propagation::DeputyStepper;
-use crate::scenario::{CollisionCheckName, Common, MetricsConfig, Scenario, ScheduleName};
+use crate::plan::{ReburnPlan, RunPlan};
+use crate::propagation::{DeputyStepper, Formulation};
+use crate::scenario::ScheduleName;
 use serde::Serialize;
 
 /// The summary of a run.
@@ -161,38 +162,26 @@ pub struct ManeuverSummary {
 }
 
 impl ManeuverSummary {
-    fn new(
-        scenario: &Scenario,
-        initial: &InitialSwarm,
-        reburns: &BurnAccumulator,
-        metrics: &MetricsConfig,
-    ) -> Option<Self> {
-        let m = scenario.maneuvers.as_ref()?;
+    fn new(r: &ReburnPlan, plan: &RunPlan, initial: &InitialSwarm, reburns: &BurnAccumulator) -> Self {
         let n = initial.states.len();
-        let per_deputy = match metrics.delta_v {
-            crate::scenario::DeltaVName::SumAbs => reburns.sum_abs_m_s(),
-            crate::scenario::DeltaVName::Euclidean => reburns.euclidean_m_s(),
-        };
+        let convention = plan.metrics.delta_v;
+        let per_deputy = reburns.delta_v_m_s(convention);
         let total: Vec<f64> = initial
             .delta_v
             .iter()
             .zip(per_deputy)
-            .map(|(d, r)| delta_v_value(metrics, d) + r)
+            .map(|(d, r)| convention.of(d) + r)
             .collect();
         let burns = reburns.total_burns();
-        let (theta_deg, every_orbits, interval_orbits) = match m.schedule {
-            ScheduleName::ArgumentOfLatitude => (Some(m.theta_deg()), Some(m.every_orbits()), None),
-            ScheduleName::Interval => (None, None, m.interval_orbits),
-        };
-        Some(ManeuverSummary {
-            law: m.law.name().to_string(),
-            schedule: match m.schedule {
+        ManeuverSummary {
+            law: r.plan.law.name().to_string(),
+            schedule: match r.schedule {
                 ScheduleName::ArgumentOfLatitude => "argument_of_latitude".into(),
                 ScheduleName::Interval => "interval".into(),
             },
-            theta_deg,
-            every_orbits,
-            interval_orbits,
+            theta_deg: r.theta_deg.clone(),
+            every_orbits: r.every_orbits,
+            interval_orbits: r.interval_orbits,
             burn_epochs: reburns.epochs(),
             burns,
             burns_per_deputy_mean: burns as f64 / n.max(1) as f64,
@@ -216,7 +205,7 @@ impl ManeuverSummary {
                     .map(|(d, r)| d.euclidean_m_s + r),
             ),
             total_delta_v_swarm_m_s: total.iter().sum(),
-        })
+        }
     }
 }
 
@@ -229,26 +218,24 @@ impl Summary {
     /// Assembles the summary of a finished run.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn new(
-        scenario: &Scenario,
-        common: &Common,
+        plan: &RunPlan,
         initial: &InitialSwarm,
         drift: &DriftAccumulator,
         collisions: &CollisionAccumulator,
-        metrics: &MetricsConfig,
         reburns: &BurnAccumulator,
         (status, completed_orbits): (String, f64),
         wall_time_s: f64,
         metrics_time_s: f64,
     ) -> Summary {
-        let swarm = scenario.swarm.clone().unwrap_or_default();
-        let orbits = scenario.output.orbits;
-        let convention = drift_convention(metrics);
+        let shared = &plan.shared;
+        let settings = &shared.settings;
+        let metrics = &plan.metrics;
+        let swarm = &plan.swarm;
+        let orbits = shared.orbits;
+        let convention = metrics.drift;
         let drifts = drift.drifts_m(convention);
         let mean_drift = mean(drifts.iter().copied());
-        let check = match metrics.collision_check {
-            CollisionCheckName::Sampled => CollisionCheck::Sampled,
-            CollisionCheckName::Continuous => CollisionCheck::Continuous,
-        };
+        let check = metrics.collision_check;
         let firsts = collisions.first_collision_s(check);
         let first = firsts.iter().copied().fold(f64::INFINITY, f64::min);
         let closest = match check {
@@ -257,32 +244,33 @@ impl Summary {
                 .closest_continuous()
                 .or(collisions.closest_sampled()),
         };
-        let el = scenario.chief_elements();
-        let period = common.period_s;
+        let el = &shared.chief_elements;
+        let period = shared.period_s;
+        let dv = metrics.delta_v;
         Summary {
             n_deputies: initial.states.len(),
             orbits,
-            samples_per_orbit: scenario.output.samples_per_orbit,
-            law: super::law_of(&scenario.guidance).name().to_string(),
-            model: scenario.dynamics.model.name().to_string(),
-            formulation: match scenario.dynamics.formulation {
-                crate::scenario::Formulation::Relative => "relative".into(),
-                crate::scenario::Formulation::Inertial => "inertial".into(),
+            samples_per_orbit: shared.samples_per_orbit,
+            law: plan.law.name().to_string(),
+            model: shared.model.name().to_string(),
+            formulation: match shared.formulation {
+                Formulation::Relative => "relative".into(),
+                Formulation::Inertial => "inertial".into(),
             },
-            method: scenario.integrator.method.name().to_string(),
-            rtol: scenario.integrator.rtol,
-            atol: scenario.integrator.atol,
-            dense_output: scenario.integrator.dense_output.name().to_string(),
-            block_size: scenario.integrator.block_size,
-            deputy_stepper: match common.settings.deputy_stepper {
+            method: settings.method.name().to_string(),
+            rtol: settings.rtol,
+            atol: settings.atol,
+            dense_output: settings.dense_output.name().to_string(),
+            block_size: settings.block_size,
+            deputy_stepper: match settings.deputy_stepper {
                 DeputyStepper::Method => "method".into(),
                 DeputyStepper::AdamsPece { .. } => "adams_pece".into(),
             },
-            adams_order: match common.settings.deputy_stepper {
+            adams_order: match settings.deputy_stepper {
                 DeputyStepper::Method => None,
                 DeputyStepper::AdamsPece { order, .. } => Some(order),
             },
-            adams_steps_per_sample: match common.settings.deputy_stepper {
+            adams_steps_per_sample: match settings.deputy_stepper {
                 DeputyStepper::Method => None,
                 DeputyStepper::AdamsPece {
                     steps_per_sample, ..
@@ -291,18 +279,15 @@ impl Summary {
             seed: swarm.seed,
             sigma_m: swarm.sigma_m,
             spacing: match swarm.spacing {
-                crate::scenario::SpacingName::Random => "random".into(),
-                crate::scenario::SpacingName::Eq42 => "eq42".into(),
+                crate::deploy::Spacing::Random => "random".into(),
+                crate::deploy::Spacing::Eq42 => "eq42".into(),
             },
             redrawn_for_eq42: initial.redrawn,
             chief_altitude_km: (el.a_m - crate::constants::R_EARTH_M) * 1e-3,
             chief_eccentricity: el.e,
             chief_inclination_deg: el.inc_rad.to_degrees(),
             period_s: period,
-            drift_convention: match convention {
-                DriftConvention::AbsoluteY => "abs_y".into(),
-                DriftConvention::SignedY => "signed_y".into(),
-            },
+            drift_convention: convention.name().into(),
             drift_rate_m_per_orbit: mean_drift / orbits,
             mean_drift_m: mean_drift,
             max_drift_m: drifts.iter().copied().fold(f64::NEG_INFINITY, f64::max),
@@ -324,23 +309,23 @@ impl Summary {
             min_pair_distance_sampled_m: collisions.closest_sampled().map(|c| c.distance_m),
             min_pair_distance_continuous_m: collisions.closest_continuous().map(|c| c.distance_m),
             min_pair_distance_orbit: closest.map(|c| c.t_s / period),
-            delta_v_convention: match metrics.delta_v {
-                crate::scenario::DeltaVName::SumAbs => "sum_abs".into(),
-                crate::scenario::DeltaVName::Euclidean => "euclidean".into(),
-            },
-            mean_delta_v_m_s: mean(initial.delta_v.iter().map(|d| delta_v_value(metrics, d))),
+            delta_v_convention: dv.name().into(),
+            mean_delta_v_m_s: mean(initial.delta_v.iter().map(|d| dv.of(d))),
             mean_delta_v_sum_abs_m_s: mean(initial.delta_v.iter().map(|d| d.sum_abs_m_s)),
             mean_delta_v_euclidean_m_s: mean(initial.delta_v.iter().map(|d| d.euclidean_m_s)),
             max_delta_v_m_s: initial
                 .delta_v
                 .iter()
-                .map(|d| delta_v_value(metrics, d))
+                .map(|d| dv.of(d))
                 .fold(0.0, f64::max),
-            chief_half_cd_a_over_m_m2_kg: common
+            chief_half_cd_a_over_m_m2_kg: shared
                 .chief_dynamics
                 .drag
                 .map(|d| d.half_cd_a_over_m_m2_kg),
-            maneuvers: ManeuverSummary::new(scenario, initial, reburns, metrics),
+            maneuvers: plan
+                .reburns
+                .as_ref()
+                .map(|r| ManeuverSummary::new(r, plan, initial, reburns)),
             status,
             completed_orbits,
             wall_time_s,

@@ -90,8 +90,10 @@ pub fn rate_matching_da_eq31_m(
         * a0
 }
 
-/// How the deputy's semi-major axis is matched to the chief's along-track rate.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// How the deputy's semi-major axis is matched to the chief's along-track rate
+/// (`formation.rate_matching`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum RateMatching {
     /// Eq. 31 as printed: linear in `de` and `di`.
     #[default]

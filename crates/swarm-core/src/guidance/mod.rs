@@ -6,6 +6,7 @@
 pub mod schedule;
 
 pub use schedule::{Burn, BurnClock, BurnSchedule, ManeuverPlan, Reburns, BURN_TIME_TOL_S};
+pub use swarm_model::guidance::reburn::BurnLaw;
 pub use swarm_model::guidance::{
     burn_velocity, chief_energy_m2_s2, deputy_energy_m2_s2, energy, gradient_frame,
     linear_velocity, reburn, DeltaV, GradientFrame, GuidanceLaw, GuidanceOptions,

@@ -1,7 +1,37 @@
 //! Delta-V of the re-burns of a multi-burn run (Morgan et al., Section V.B), accumulated per
 //! deputy while the burns stream with the samples.
 
+use crate::guidance::DeltaV;
 use crate::propagation::Burn;
+
+/// How a burn's delta-V is counted (`metrics.delta_v`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DeltaVConvention {
+    /// `|dx'| + |dy'| + |dz'|` (reproduces the paper's 0.9 / 1.1 / 1.55 m/s).
+    #[default]
+    SumAbs,
+    /// The Euclidean norm `|dv|`.
+    Euclidean,
+}
+
+impl DeltaVConvention {
+    /// The name in scenario files and summaries.
+    pub fn name(self) -> &'static str {
+        match self {
+            DeltaVConvention::SumAbs => "sum_abs",
+            DeltaVConvention::Euclidean => "euclidean",
+        }
+    }
+
+    /// The delta-V of one burn in this convention [m/s].
+    pub fn of(self, dv: &DeltaV) -> f64 {
+        match self {
+            DeltaVConvention::SumAbs => dv.sum_abs_m_s,
+            DeltaVConvention::Euclidean => dv.euclidean_m_s,
+        }
+    }
+}
 
 /// Per-deputy totals of the re-burns (the initial burn is not included).
 #[derive(Clone, Debug, PartialEq)]
@@ -47,6 +77,14 @@ impl BurnAccumulator {
     /// Sum over its re-burns of each deputy's `|dv|` [m/s].
     pub fn euclidean_m_s(&self) -> &[f64] {
         &self.euclidean_m_s
+    }
+
+    /// Sum over its re-burns of each deputy's delta-V in `convention` [m/s].
+    pub fn delta_v_m_s(&self, convention: DeltaVConvention) -> &[f64] {
+        match convention {
+            DeltaVConvention::SumAbs => &self.sum_abs_m_s,
+            DeltaVConvention::Euclidean => &self.euclidean_m_s,
+        }
     }
 
     /// Re-burns of each deputy.

@@ -21,8 +21,9 @@ use super::grid::{min_pair_distance, sweep_pairs_within, SweepScratch};
 use crate::samples::Samples;
 use rayon::prelude::*;
 
-/// Which collision check decides the collision fraction.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+/// Which collision check decides the collision fraction (`metrics.collision_check`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum CollisionCheck {
     /// At the output samples only (the paper's definition).
     #[default]

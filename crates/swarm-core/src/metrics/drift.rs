@@ -5,14 +5,26 @@
 //! first orbit (`t <= T`). Two conventions for "maximum along-track position": of `|y|` (the
 //! one that reproduces the paper's numbers) and of signed `y`.
 
-/// Which along-track maximum the drift uses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+/// Which along-track maximum the drift uses (`metrics.drift`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum DriftConvention {
     /// `max |y|` (the default: it reproduces the paper's drift values).
     #[default]
+    #[serde(rename = "abs_y")]
     AbsoluteY,
     /// `max y`.
+    #[serde(rename = "signed_y")]
     SignedY,
+}
+
+impl DriftConvention {
+    /// The name in scenario files and summaries.
+    pub fn name(self) -> &'static str {
+        match self {
+            DriftConvention::AbsoluteY => "abs_y",
+            DriftConvention::SignedY => "signed_y",
+        }
+    }
 }
 
 /// Streaming drift accumulator for `n` deputies.

@@ -10,6 +10,6 @@ pub mod collision;
 pub mod drift;
 pub mod grid;
 
-pub use burns::BurnAccumulator;
+pub use burns::{BurnAccumulator, DeltaVConvention};
 pub use collision::{CfPoint, Closest, CollisionAccumulator, CollisionCheck};
 pub use drift::{DriftAccumulator, DriftConvention};

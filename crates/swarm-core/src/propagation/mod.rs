@@ -23,7 +23,9 @@ pub use ephemeris::{ChiefEphemeris, ChiefPropagator, SegmentHint};
 pub use failure::{Body, Failure, FailureKind, PropagationError, SinkError};
 pub use impulse::{Burn, ImpulseHook};
 pub use inertial::propagate_inertial;
-pub use problem::{sample_times, DeputyDynamics, DeputyStepper, PropagationSettings, SwarmProblem};
+pub use problem::{
+    sample_times, DeputyDynamics, DeputyStepper, Formulation, PropagationSettings, SwarmProblem,
+};
 pub use swarm::{propagate_swarm, propagate_swarm_with_impulses, PropagationReport};
 pub use trajectory::Trajectory;
 pub use window::{SampleSink, SampleWindow};

@@ -5,6 +5,17 @@ use super::failure::PropagationError;
 use crate::dynamics::{ChiefDynamics, RelativeModel};
 use crate::integrate::{DenseOutput, Method};
 
+/// How deputies are propagated (`dynamics.formulation`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Formulation {
+    /// Relative dynamics in the chief's LVLH frame (the default).
+    #[default]
+    Relative,
+    /// Every spacecraft in ECI (the truth model), samples converted to LVLH.
+    Inertial,
+}
+
 /// How deputies move relative to the chief.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum DeputyDynamics {

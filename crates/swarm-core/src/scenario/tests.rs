@@ -1,5 +1,7 @@
 use super::*;
 use crate::constants::R_EARTH_M;
+use crate::plan::{window_samples, PropagatePlan};
+use crate::propagation::DeputyStepper;
 
 const MINIMAL: &str = r#"
 [chief]
@@ -30,10 +32,11 @@ fn err(text: &str) -> ScenarioError {
 #[test]
 fn the_contract_example_parses_and_prepares() {
     let s = parse_scenario(MINIMAL).unwrap();
-    let p = s.prepare().unwrap();
-    assert_eq!(p.times.len(), 601);
-    assert_eq!(p.times[0], 0.0);
-    assert!((p.times[600] - 10.0 * p.period_s).abs() < 1e-9);
+    let p = PropagatePlan::new(&s).unwrap();
+    let times = p.times();
+    assert_eq!(times.len(), 601);
+    assert_eq!(times[0], 0.0);
+    assert!((times[600] - 10.0 * p.period_s()).abs() < 1e-9);
     assert_eq!(
         p.problem.deputies0,
         vec![[100.0, -250.0, 40.0, 0.0, -0.22, 0.0]]
@@ -112,9 +115,9 @@ fn propagate_needs_deputies_and_no_swarm() {
         "",
     ))
     .unwrap();
-    assert_eq!(none.prepare().unwrap_err().key, "deputy");
+    assert_eq!(PropagatePlan::new(&none).unwrap_err().key, "deputy");
     let both = parse_scenario(&format!("{MINIMAL}\n[swarm]\ndeputies = 3\n")).unwrap();
-    assert_eq!(both.prepare().unwrap_err().key, "swarm");
+    assert_eq!(PropagatePlan::new(&both).unwrap_err().key, "swarm");
 }
 
 #[test]
@@ -137,13 +140,15 @@ fn drag_defaults_and_chief_mean() {
     let text = MINIMAL.replace("model = \"j2\"", "model = \"j2_drag\"")
         + "[[deputy]]\nposition_m = [0.0, 10.0, 0.0]\nmass_kg = 0.2\n";
     let s = parse_scenario(&text).unwrap();
-    let b0 = s.deputy_drag(0).half_cd_area_over_mass_m2_kg();
-    let b1 = s.deputy_drag(1).half_cd_area_over_mass_m2_kg();
+    let p = PropagatePlan::new(&s).unwrap();
+    let [b0, b1] = p.problem.deputy_half_cd_a_over_m_m2_kg[..] else {
+        panic!("two deputies")
+    };
     assert!((b0 - 0.11).abs() < 1e-12);
     assert!((b1 - 0.055).abs() < 1e-12);
-    assert!((s.chief_half_b() - 0.5 * (b0 + b1)).abs() < 1e-15);
-    let p = s.prepare().unwrap();
-    assert!(p.problem.chief_dynamics.drag.is_some());
+    // The chief flies the deputies' mean (Morgan et al., Section V.A).
+    let chief = p.problem.chief_dynamics.drag.unwrap();
+    assert!((chief.half_cd_a_over_m_m2_kg - 0.5 * (b0 + b1)).abs() < 1e-15);
 }
 
 #[test]
@@ -282,7 +287,7 @@ fn bad_maneuver_tables_name_the_key() {
     }
     // [maneuvers] belongs to `run`.
     let p = parse_scenario(&format!("{MINIMAL}\n[maneuvers]\n")).unwrap();
-    assert_eq!(p.prepare().unwrap_err().key, "maneuvers");
+    assert_eq!(PropagatePlan::new(&p).unwrap_err().key, "maneuvers");
 }
 
 /// `integrator.deputy_stepper = "adams_pece"`: steps per sample chosen from the stability limit
@@ -298,8 +303,8 @@ fn adams_settings_are_chosen_and_checked() {
     };
     let stepper = |text: &str| {
         parse_scenario(text)
-            .and_then(|s| s.prepare())
-            .map(|p| p.settings.deputy_stepper)
+            .and_then(|s| PropagatePlan::new(&s))
+            .map(|p| p.shared.settings.deputy_stepper)
     };
     assert_eq!(
         stepper(&adams("")).unwrap(),

@@ -43,9 +43,13 @@ use super::impulsive::ImpulsiveLqrWeights;
 use super::j2_invariant::ReferenceSettings;
 use super::reference::ReferenceKind;
 use crate::dynamics::{ChiefDynamics, DragProperties, GravityField, RelativeModel};
+use crate::dynamics::Model;
+use crate::plan::SharedPlan;
+use crate::propagation::Formulation;
+use crate::scenario::check::in_range;
 use crate::scenario::{
-    deserialize_toml, in_range, ChiefConfig, DragConfig, DynamicsConfig, Formulation,
-    IntegratorConfig, ModelName, OutputConfig, Scenario, ScenarioError,
+    deserialize_toml, ChiefConfig, DragConfig, DynamicsConfig, IntegratorConfig, OutputConfig,
+    Scenario, ScenarioError,
 };
 use serde::{Deserialize, Serialize};
 
@@ -87,7 +91,7 @@ pub struct TrackingScenario {
 
 fn default_dynamics() -> DynamicsConfig {
     DynamicsConfig {
-        model: ModelName::J2Drag,
+        model: Model::J2Drag,
         formulation: Formulation::Relative,
     }
 }
@@ -386,19 +390,28 @@ fn positive(key: &str, v: f64) -> Result<(), ScenarioError> {
 }
 
 impl TrackingScenario {
-    /// The shared tables as a plain scenario, for [`Scenario::prepare_common`] (the same
-    /// construction of the chief, dynamics and integration settings as `run` and `propagate`).
-    fn base(&self) -> Result<Scenario, ScenarioError> {
-        let mut s: Scenario = deserialize_toml("")?;
-        s.chief = self.chief.clone();
-        s.dynamics = self.dynamics.clone();
-        s.integrator = self.integrator.clone();
-        s.drag = self.drag.clone();
-        s.output = OutputConfig {
+    /// The shared tables as a plain scenario, so that they are checked exactly as `run` and
+    /// `propagate` check them.
+    fn base(&self) -> Scenario {
+        Scenario {
+            chief: self.chief.clone(),
+            dynamics: self.dynamics.clone(),
+            integrator: self.integrator.clone(),
+            output: self.output_table(),
+            drag: self.drag.clone(),
+            deputies: Vec::new(),
+            swarm: None,
+            guidance: None,
+            metrics: None,
+            maneuvers: None,
+        }
+    }
+
+    fn output_table(&self) -> OutputConfig {
+        OutputConfig {
             orbits: self.output.orbits,
             samples_per_orbit: self.output.samples_per_orbit,
-        };
-        Ok(s)
+        }
     }
 
     /// The drag settings to fly.
@@ -407,7 +420,7 @@ impl TrackingScenario {
             .drag
             .clone()
             .unwrap_or_else(|| match self.dynamics.model {
-                ModelName::J2Drag => vec![true, false],
+                Model::J2Drag => vec![true, false],
                 _ => vec![false],
             })
     }
@@ -417,9 +430,9 @@ impl TrackingScenario {
     /// # Errors
     /// The first offending key.
     pub fn validate(&self) -> Result<(), ScenarioError> {
-        self.base()?.validate()?;
+        self.base().validate()?;
         match self.dynamics.model {
-            ModelName::J2 | ModelName::J2Drag => {}
+            Model::J2 | Model::J2Drag => {}
             m => {
                 return Err(ScenarioError::new(
                     "dynamics.model",
@@ -576,7 +589,7 @@ impl TrackingScenario {
                 "must list true, false or both, once each",
             ));
         }
-        if drag.contains(&true) && self.dynamics.model != ModelName::J2Drag {
+        if drag.contains(&true) && self.dynamics.model != Model::J2Drag {
             return Err(ScenarioError::new(
                 "cases.drag",
                 "contains true but dynamics.model is \"j2\" (set model = \"j2_drag\")",
@@ -641,7 +654,6 @@ impl TrackingScenario {
     /// The first offending key.
     pub fn prepare(&self) -> Result<PreparedTracking, ScenarioError> {
         self.validate()?;
-        let base = self.base()?;
         let d = self.drag.clone().unwrap_or_default();
         let deputy_half_b = DragProperties {
             cd: d.cd,
@@ -658,7 +670,15 @@ impl TrackingScenario {
             }
             .half_cd_area_over_mass_m2_kg()
         });
-        let common = base.prepare_common(1, chief_half_b)?;
+        let common = SharedPlan::new(
+            &self.chief,
+            &self.dynamics,
+            &self.integrator,
+            &d,
+            &self.output_table(),
+            1,
+            chief_half_b,
+        )?;
         let truths = self
             .drag_cases()
             .into_iter()

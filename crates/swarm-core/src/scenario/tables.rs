@@ -1,0 +1,474 @@
+//! The tables every scenario kind shares: `[chief]`, `[dynamics]`, `[integrator]`, `[output]`
+//! and `[drag]`, with their defaults and range checks: one definition, read by `run`,
+//! `propagate` and `track` (docs/ARCHITECTURE.md lists where a kind differs, and why).
+
+use super::check::{finite, in_range, show};
+use super::error::ScenarioError;
+use crate::atmosphere::Atmosphere;
+use crate::constants::R_EARTH_M;
+use crate::dynamics::{DragVelocity, Model};
+use crate::integrate::{adams, DenseOutput, Method};
+use crate::propagation::Formulation;
+use serde::{Deserialize, Serialize};
+
+/// Chief altitude used when neither `altitude_km` nor `semi_major_axis_km` is given (the paper's
+/// nominal chief) [km].
+pub const DEFAULT_ALTITUDE_KM: f64 = 500.0;
+
+/// `[chief]`: osculating classical elements at t = 0. Defaults: the paper's nominal chief
+/// (500 km, e = 0, i = 45 deg, theta0 = 45 deg).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChiefConfig {
+    /// Altitude of the semi-major axis above R_e, `a - R_e` [km].
+    pub altitude_km: Option<f64>,
+    /// Semi-major axis [km] (instead of `altitude_km`).
+    pub semi_major_axis_km: Option<f64>,
+    /// Eccentricity [-].
+    #[serde(default)]
+    pub eccentricity: f64,
+    /// Inclination [deg].
+    #[serde(default = "default_inclination")]
+    pub inclination_deg: f64,
+    /// Right ascension of the ascending node [deg].
+    #[serde(default)]
+    pub raan_deg: f64,
+    /// Argument of perigee [deg].
+    #[serde(default)]
+    pub arg_perigee_deg: f64,
+    /// True anomaly [deg].
+    #[serde(default = "default_true_anomaly")]
+    pub true_anomaly_deg: f64,
+}
+
+fn default_inclination() -> f64 {
+    45.0
+}
+fn default_true_anomaly() -> f64 {
+    45.0
+}
+
+impl Default for ChiefConfig {
+    fn default() -> Self {
+        ChiefConfig {
+            altitude_km: Some(DEFAULT_ALTITUDE_KM),
+            semi_major_axis_km: None,
+            eccentricity: 0.0,
+            inclination_deg: default_inclination(),
+            raan_deg: 0.0,
+            arg_perigee_deg: 0.0,
+            true_anomaly_deg: default_true_anomaly(),
+        }
+    }
+}
+
+impl ChiefConfig {
+    /// Period of the initial osculating orbit of these elements [s].
+    pub fn period_s(&self) -> f64 {
+        let a = self.elements().a_m;
+        std::f64::consts::TAU * (a * a * a / crate::constants::MU_EARTH_M3_S2).sqrt()
+    }
+
+    /// The classical elements of this table (SI units). `ChiefConfig::default().elements()` is
+    /// the paper's nominal chief.
+    pub fn elements(&self) -> crate::frames::ClassicalElements {
+        let a_m = match (self.altitude_km, self.semi_major_axis_km) {
+            (_, Some(a)) => a * 1e3,
+            (Some(h), None) => R_EARTH_M + h * 1e3,
+            (None, None) => R_EARTH_M + DEFAULT_ALTITUDE_KM * 1e3,
+        };
+        crate::frames::ClassicalElements {
+            a_m,
+            e: self.eccentricity,
+            inc_rad: self.inclination_deg.to_radians(),
+            raan_rad: self.raan_deg.to_radians(),
+            argp_rad: self.arg_perigee_deg.to_radians(),
+            nu_rad: self.true_anomaly_deg.to_radians(),
+        }
+    }
+
+    pub(crate) fn validate(&self) -> Result<(), ScenarioError> {
+        let a_km = match (self.altitude_km, self.semi_major_axis_km) {
+            (Some(_), Some(_)) => {
+                return Err(ScenarioError::new(
+                    "chief.altitude_km",
+                    "give either chief.altitude_km or chief.semi_major_axis_km, not both",
+                ))
+            }
+            (Some(h), None) => {
+                in_range("chief.altitude_km", h, h > 0.0, "> 0")?;
+                R_EARTH_M * 1e-3 + h
+            }
+            (None, Some(a)) => {
+                in_range(
+                    "chief.semi_major_axis_km",
+                    a,
+                    a * 1e3 > R_EARTH_M,
+                    "> R_e = 6378.137",
+                )?;
+                a
+            }
+            (None, None) => R_EARTH_M * 1e-3 + DEFAULT_ALTITUDE_KM,
+        };
+        let e = self.eccentricity;
+        in_range(
+            "chief.eccentricity",
+            e,
+            (0.0..1.0).contains(&e),
+            "0 <= e < 1",
+        )?;
+        let i = self.inclination_deg;
+        in_range(
+            "chief.inclination_deg",
+            i,
+            (0.0..=180.0).contains(&i),
+            "0 to 180",
+        )?;
+        finite("chief.raan_deg", self.raan_deg)?;
+        finite("chief.arg_perigee_deg", self.arg_perigee_deg)?;
+        finite("chief.true_anomaly_deg", self.true_anomaly_deg)?;
+        let perigee_alt_km = a_km * (1.0 - e) - R_EARTH_M * 1e-3;
+        if perigee_alt_km <= 0.0 {
+            return Err(ScenarioError::new(
+                "chief.eccentricity",
+                format!(
+                    "puts the perigee below the surface (perigee altitude {perigee_alt_km:.1} km); \
+                     lower the eccentricity or raise the orbit"
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// `[dynamics]`.
+#[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DynamicsConfig {
+    /// The model (default `j2`).
+    #[serde(default)]
+    pub model: Model,
+    /// The formulation (default `relative`).
+    #[serde(default)]
+    pub formulation: Formulation,
+}
+
+/// `[integrator]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntegratorConfig {
+    /// Method (default `dop853`).
+    #[serde(default = "default_method")]
+    pub method: Method,
+    /// Relative tolerance (default 1e-12).
+    #[serde(default = "default_rtol")]
+    pub rtol: f64,
+    /// Absolute tolerance in state units, m and m/s (default 1e-9).
+    #[serde(default = "default_atol")]
+    pub atol: f64,
+    /// Chief tolerance, relative to its initial r, v, h and in rad for its angles
+    /// (default: `min(rtol, 1e-13)`).
+    pub chief_tol: Option<f64>,
+    /// Fixed step of `rk4` [s] (default: period / 200).
+    pub step_s: Option<f64>,
+    /// Largest step [s] (default: period / 4).
+    pub h_max_s: Option<f64>,
+    /// Deputies integrated together in one block (default 64: the chief's frame, computed once
+    /// per block stage, is shared by more deputies; docs/BENCHMARKS.md section 4). Results do not depend on the
+    /// thread count; they depend on the block size only at the tolerance level.
+    #[serde(default = "default_block_size")]
+    pub block_size: usize,
+    /// Dense output of the deputies between steps, where the samples come from (default
+    /// `second_order_hermite`; `method` for the method's own, DOP853's 7th-order polynomial).
+    #[serde(default = "default_dense_output")]
+    pub dense_output: DenseOutput,
+    /// How the deputies step (default `method`: `method` with error control and dense output;
+    /// `adams_pece`: fixed-step Adams-Bashforth-Moulton on the sample grid, docs/MODELS.md).
+    #[serde(default)]
+    pub deputy_stepper: DeputyStepperName,
+    /// Order of `adams_pece` (default 10; allowed 5 to 11).
+    #[serde(default = "default_adams_order")]
+    pub adams_order: usize,
+    /// Steps of `adams_pece` per sample interval (default: the fewest that keep the step within
+    /// 3/4 of the method's stability limit at the chief's perigee rate).
+    pub adams_steps_per_sample: Option<usize>,
+}
+
+/// `integrator.deputy_stepper`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DeputyStepperName {
+    /// `integrator.method` with error control.
+    #[default]
+    Method,
+    /// Fixed-step Adams-Bashforth-Moulton PECE.
+    AdamsPece,
+}
+
+fn default_adams_order() -> usize {
+    10
+}
+
+fn default_method() -> Method {
+    Method::Dop853
+}
+fn default_rtol() -> f64 {
+    1e-12
+}
+fn default_atol() -> f64 {
+    1e-9
+}
+fn default_block_size() -> usize {
+    64
+}
+fn default_dense_output() -> DenseOutput {
+    DenseOutput::SecondOrderHermite
+}
+
+impl Default for IntegratorConfig {
+    fn default() -> Self {
+        IntegratorConfig {
+            method: default_method(),
+            rtol: default_rtol(),
+            atol: default_atol(),
+            chief_tol: None,
+            step_s: None,
+            h_max_s: None,
+            block_size: default_block_size(),
+            dense_output: default_dense_output(),
+            deputy_stepper: DeputyStepperName::default(),
+            adams_order: default_adams_order(),
+            adams_steps_per_sample: None,
+        }
+    }
+}
+
+impl IntegratorConfig {
+    pub(crate) fn validate(&self) -> Result<(), ScenarioError> {
+        let tol_range = "1e-15 to 1e-2";
+        let tol_ok = |v: f64| (1e-15..=1e-2).contains(&v);
+        in_range("integrator.rtol", self.rtol, tol_ok(self.rtol), tol_range)?;
+        in_range(
+            "integrator.atol",
+            self.atol,
+            self.atol > 0.0 && self.atol <= 1.0,
+            "> 0 and <= 1",
+        )?;
+        if let Some(t) = self.chief_tol {
+            in_range("integrator.chief_tol", t, tol_ok(t), tol_range)?;
+        }
+        if let Some(s) = self.step_s {
+            in_range("integrator.step_s", s, s > 0.0, "> 0")?;
+        }
+        if let Some(h) = self.h_max_s {
+            in_range("integrator.h_max_s", h, h > 0.0, "> 0")?;
+        }
+        if self.block_size == 0 || self.block_size > 4096 {
+            return Err(ScenarioError::new(
+                "integrator.block_size",
+                format!("= {} is out of range (allowed: 1 to 4096)", self.block_size),
+            ));
+        }
+        let (lo, hi) = (adams::MIN_ORDER, adams::MAX_ORDER);
+        if !(lo..=hi).contains(&self.adams_order) {
+            return Err(ScenarioError::new(
+                "integrator.adams_order",
+                format!(
+                    "= {} is out of range (allowed: {lo} to {hi})",
+                    self.adams_order
+                ),
+            ));
+        }
+        if let Some(m) = self.adams_steps_per_sample {
+            if m == 0 || m > 1000 {
+                return Err(ScenarioError::new(
+                    "integrator.adams_steps_per_sample",
+                    format!("= {m} is out of range (allowed: 1 to 1000)"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// `[output]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputConfig {
+    /// Length of the run in periods of the initial osculating chief orbit (default 10).
+    #[serde(default = "default_orbits")]
+    pub orbits: f64,
+    /// Output samples per orbit (default 60).
+    #[serde(default = "default_samples_per_orbit")]
+    pub samples_per_orbit: u32,
+}
+
+fn default_orbits() -> f64 {
+    10.0
+}
+fn default_samples_per_orbit() -> u32 {
+    60
+}
+
+impl Default for OutputConfig {
+    fn default() -> Self {
+        OutputConfig {
+            orbits: default_orbits(),
+            samples_per_orbit: default_samples_per_orbit(),
+        }
+    }
+}
+
+impl OutputConfig {
+    pub(crate) fn validate(&self) -> Result<(), ScenarioError> {
+        let o = self.orbits;
+        in_range("output.orbits", o, o > 0.0 && o <= 1e6, "> 0 and <= 1e6")?;
+        let s = self.samples_per_orbit;
+        if !(1..=100_000).contains(&s) {
+            return Err(ScenarioError::new(
+                "output.samples_per_orbit",
+                format!("= {s} is out of range (allowed: 1 to 100000)"),
+            ));
+        }
+        if o * f64::from(s) > 1e8 {
+            return Err(ScenarioError::new(
+                "output.samples_per_orbit",
+                "orbits x samples_per_orbit exceeds 1e8 samples",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Drag properties of one spacecraft, as a TOML table.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpacecraftDrag {
+    /// Drag coefficient [-].
+    pub cd: f64,
+    /// Cross-sectional area [m^2].
+    pub area_m2: f64,
+    /// Mass [kg].
+    pub mass_kg: f64,
+}
+
+/// `[drag]`: defaults for every deputy, the chief's own properties, and the atmosphere.
+/// Defaults: the paper's femtosat (A = 0.01 m^2, m = 0.1 kg) with C_d = 2.2 (assumed; the
+/// paper does not state it), the smoothed Vallado atmosphere, the exact deputy velocity.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DragConfig {
+    /// Deputies' drag coefficient [-].
+    #[serde(default = "default_cd")]
+    pub cd: f64,
+    /// Deputies' cross-sectional area [m^2].
+    #[serde(default = "default_area")]
+    pub area_m2: f64,
+    /// Deputies' mass [kg].
+    #[serde(default = "default_mass")]
+    pub mass_kg: f64,
+    /// The chief's properties (default: the deputies' mean `1/2 C_d A/m`).
+    pub chief: Option<SpacecraftDrag>,
+    /// Density model: `exponential_smooth` (default) or `exponential`.
+    #[serde(default)]
+    pub atmosphere: Atmosphere,
+    /// Deputy velocity relative to the atmosphere: `exact` (default) or `paper_eq70`.
+    #[serde(default)]
+    pub deputy_velocity: DragVelocity,
+    /// Standard deviation of the deputies' C_d [-] (a heterogeneous swarm; default: none).
+    pub cd_sigma: Option<f64>,
+    /// Standard deviation of the deputies' area [m^2].
+    pub area_sigma_m2: Option<f64>,
+    /// Standard deviation of the deputies' mass [kg].
+    pub mass_sigma_kg: Option<f64>,
+    /// Seed of the drag draws (default: `swarm.seed`; its own generator stream, so the
+    /// positions of a seed do not change).
+    pub seed: Option<u64>,
+}
+
+fn default_cd() -> f64 {
+    crate::dynamics::DragProperties::MORGAN_FEMTOSAT.cd
+}
+fn default_area() -> f64 {
+    crate::dynamics::DragProperties::MORGAN_FEMTOSAT.area_m2
+}
+fn default_mass() -> f64 {
+    crate::dynamics::DragProperties::MORGAN_FEMTOSAT.mass_kg
+}
+
+impl Default for DragConfig {
+    fn default() -> Self {
+        DragConfig {
+            cd: default_cd(),
+            area_m2: default_area(),
+            mass_kg: default_mass(),
+            chief: None,
+            atmosphere: Atmosphere::default(),
+            deputy_velocity: DragVelocity::default(),
+            cd_sigma: None,
+            area_sigma_m2: None,
+            mass_sigma_kg: None,
+            seed: None,
+        }
+    }
+}
+
+pub(crate) fn check_drag(prefix: &str, cd: f64, area: f64, mass: f64) -> Result<(), ScenarioError> {
+    in_range(
+        &format!("{prefix}cd"),
+        cd,
+        cd > 0.0 && cd <= 10.0,
+        "> 0 and <= 10",
+    )?;
+    in_range(&format!("{prefix}area_m2"), area, area > 0.0, "> 0")?;
+    in_range(&format!("{prefix}mass_kg"), mass, mass > 0.0, "> 0")
+}
+
+impl DragConfig {
+    /// True if any spread key is given: the deputies' properties are drawn.
+    pub fn is_heterogeneous(&self) -> bool {
+        self.cd_sigma.is_some() || self.area_sigma_m2.is_some() || self.mass_sigma_kg.is_some()
+    }
+
+    /// The deputies' mean properties (the table's `cd`, `area_m2`, `mass_kg`).
+    pub fn deputy_properties(&self) -> crate::dynamics::DragProperties {
+        crate::dynamics::DragProperties {
+            cd: self.cd,
+            area_m2: self.area_m2,
+            mass_kg: self.mass_kg,
+        }
+    }
+
+    /// The spread of the draws (zero where not given).
+    pub fn spread(&self) -> crate::deploy::DragSpread {
+        crate::deploy::DragSpread {
+            cd: self.cd_sigma.unwrap_or(0.0),
+            area_m2: self.area_sigma_m2.unwrap_or(0.0),
+            mass_kg: self.mass_sigma_kg.unwrap_or(0.0),
+        }
+    }
+
+    pub(crate) fn validate(&self) -> Result<(), ScenarioError> {
+        check_drag("drag.", self.cd, self.area_m2, self.mass_kg)?;
+        // At most half the mean: the truncation at zero stays 2 sigma away (redraws < 2.3 %),
+        // so the draws keep the stated mean and spread.
+        for (key, sigma, mean) in [
+            ("drag.cd_sigma", self.cd_sigma, self.cd),
+            ("drag.area_sigma_m2", self.area_sigma_m2, self.area_m2),
+            ("drag.mass_sigma_kg", self.mass_sigma_kg, self.mass_kg),
+        ] {
+            if let Some(s) = sigma {
+                in_range(
+                    key,
+                    s,
+                    s >= 0.0 && s <= 0.5 * mean,
+                    &format!(">= 0 and <= half the mean, {}", show(0.5 * mean)),
+                )?;
+            }
+        }
+        if let Some(c) = &self.chief {
+            check_drag("drag.chief.", c.cd, c.area_m2, c.mass_kg)?;
+        }
+        Ok(())
+    }
+}
