@@ -40,7 +40,18 @@ from typing import Any
 
 from . import frames, guidance, metrics
 from ._swarmrs import __version__
-from .errors import IntegrationError, ScenarioError, SwarmError
+from .errors import (
+    ErrorEstimateError,
+    IntegrationError,
+    ModelDomainError,
+    NoFiniteBurnError,
+    NonFiniteStateError,
+    ReentryError,
+    ScenarioError,
+    StepLimitError,
+    StepSizeUnderflowError,
+    SwarmError,
+)
 from .formation import FormationResult, run_formation
 from .runs import SWEEP_METRICS, PropagationResult, RunResult, propagate, run, sweep
 from .scenario import FormationScenario, Scenario, TrackingScenario
@@ -48,13 +59,20 @@ from .tracking import TrackingResult, run_tracking
 
 __all__ = [
     "SWEEP_METRICS",
+    "ErrorEstimateError",
     "FormationResult",
     "FormationScenario",
     "IntegrationError",
+    "ModelDomainError",
+    "NoFiniteBurnError",
+    "NonFiniteStateError",
     "PropagationResult",
+    "ReentryError",
     "RunResult",
     "Scenario",
     "ScenarioError",
+    "StepLimitError",
+    "StepSizeUnderflowError",
     "SwarmError",
     "TrackingResult",
     "TrackingScenario",

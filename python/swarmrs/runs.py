@@ -13,19 +13,14 @@ import numpy as np
 from . import _swarmrs
 from ._arrays import Array, IntArray
 from .errors import IntegrationError, ScenarioError
-from .scenario import Scenario
+from .scenario import Scenario, _drop_none
 
 __all__ = ["SWEEP_METRICS", "PropagationResult", "RunResult", "propagate", "run", "sweep"]
 
 
-#: The metric columns of a sweep result after the swept keys (as in the CLI's sweep.csv).
-SWEEP_METRICS = (
-    "drift_rate_m_per_orbit",
-    "collision_fraction_final",
-    "mean_delta_v_m_s",
-    "min_pair_distance_m",
-    "wall_time_s",
-)
+#: The metric columns of a sweep result after the swept keys (the core's, as in the CLI's
+#: sweep.csv); ``mean_delta_v_m_s`` includes the re-burns of a multi-burn run.
+SWEEP_METRICS: tuple[str, ...] = tuple(_swarmrs.SWEEP_METRICS)
 
 
 @dataclass(frozen=True, eq=False)
@@ -37,9 +32,10 @@ class RunResult:
     Units are in the names; ``states`` are LVLH ``[x, y, z, x', y', z']`` [m, m/s],
     ``chief`` the hybrid elements ``[r, v_x, h, Omega, i, theta]``.
 
-    - collision_fraction.csv and drift.csv: ``cf_t_s`` (n_t,), ``collision_fraction_sampled``,
-      ``collision_fraction_continuous`` (``None`` under the sampled check) and
-      ``mean_drift_curve_m`` (n_t,);
+    - collision_fraction.csv and drift.csv: ``cf_t_s`` (n_t,), ``orbits`` (the same in orbits
+      of the initial chief period), ``collision_fraction`` (under the scenario's check),
+      ``collision_fraction_sampled``, ``collision_fraction_continuous`` (``None`` under the
+      sampled check) and ``mean_drift_curve_m`` (n_t,);
     - deputies.csv, one entry per deputy: ``deployment_m`` (n, 3), ``delta_v_m_s`` (n, 3) the
       initial burn's LVLH velocity change, ``initial_delta_v_m_s`` (n,) its size in the
       ``[metrics] delta_v`` convention (the CSV's ``delta_v_m_s`` column), ``drift_m``,
@@ -48,13 +44,18 @@ class RunResult:
       plus re-burns) and ``half_cd_a_over_m_m2_kg`` (``1/2 C_d A/m``, used only with drag);
     - burns.csv, one entry per re-burn of ``[maneuvers]`` by time then deputy (empty without
       the table; the initial burn is not included): ``burn_t_s`` (n_b,), ``burn_deputy``
-      (n_b,) int, ``burn_chief_theta_deg`` (n_b,) the chief's argument of latitude in
-      [0, 360) and ``burn_delta_v_m_s`` (n_b, 3) the LVLH velocity change. A sample at the
-      time of a burn holds the state before it.
+      (n_b,) int, ``burn_orbits`` (n_b,) the times in orbits, ``burn_chief_theta_deg`` (n_b,)
+      the chief's argument of latitude in [0, 360) and ``burn_delta_v_m_s`` (n_b, 3) the LVLH
+      velocity change. A sample at the time of a burn holds the state before it;
+    - ``sweep_metrics``: the row of sweep.csv (:data:`SWEEP_METRICS`).
+
+    Every column is the core's; nothing is recomputed here.
     """
 
     summary: dict[str, Any]
     cf_t_s: Array
+    orbits: Array
+    collision_fraction: Array
     collision_fraction_sampled: Array
     collision_fraction_continuous: Array | None
     mean_drift_curve_m: Array
@@ -69,37 +70,15 @@ class RunResult:
     total_delta_v_m_s: Array
     half_cd_a_over_m_m2_kg: Array
     burn_t_s: Array
+    burn_orbits: Array
     burn_deputy: IntArray
     burn_chief_theta_deg: Array
     burn_delta_v_m_s: Array
+    sweep_metrics: list[float | None]
     t_s: Array | None = None
     states: Array | None = None
     chief: Array | None = None
     label: str = field(default="", compare=False)
-
-    @property
-    def orbits(self) -> Array:
-        """Sample times in orbits of the initial chief period."""
-        period: float = self.summary["period_s"]
-        orbits: Array = self.cf_t_s / period
-        return orbits
-
-    @property
-    def collision_fraction(self) -> Array:
-        """CF(t) under the scenario's check (``summary["collision_check"]``)."""
-        if (
-            self.summary["collision_check"] == "continuous"
-            and self.collision_fraction_continuous is not None
-        ):
-            return self.collision_fraction_continuous
-        return self.collision_fraction_sampled
-
-    @property
-    def burn_orbits(self) -> Array:
-        """Re-burn times in orbits of the initial chief period."""
-        period: float = self.summary["period_s"]
-        orbits: Array = self.burn_t_s / period
-        return orbits
 
 
 def _result(d: dict[str, Any], label: str = "") -> RunResult:
@@ -153,10 +132,11 @@ def propagate(scenario: Scenario | str | os.PathLike[str]) -> PropagationResult:
     return PropagationResult(**d)
 
 
-def _run_point(toml_text: str) -> dict[str, Any]:
-    """Runs one sweep point (module level, so that process pools can pickle it)."""
-    summary: dict[str, Any] = run(Scenario.from_toml(toml_text)).summary
-    return summary
+def _run_point(toml_text: str) -> tuple[dict[str, Any], list[float | None]]:
+    """Runs one sweep point (module level, so that process pools can pickle it): its summary
+    and its sweep.csv metrics."""
+    r = run(Scenario.from_toml(toml_text))
+    return r.summary, r.sweep_metrics
 
 
 def sweep(
@@ -178,29 +158,29 @@ def sweep(
     columns (the swept keys, then :data:`SWEEP_METRICS`, then ``"summary"``: the list of
     summaries), or a pandas DataFrame with ``as_dataframe=True`` (pandas needed).
     """
+    source: str | dict[str, Any]
     if isinstance(spec, dict):
-        text = Scenario._toml_of_dict(spec)
+        source = _drop_none(spec)
     elif isinstance(spec, os.PathLike) or (
         isinstance(spec, str) and "\n" not in spec and os.path.exists(spec)
     ):
         with open(spec, encoding="utf-8") as f:
-            text = f.read()
+            source = f.read()
     else:
-        text = str(spec)
-    keys, points = _swarmrs.sweep_points(text)
+        source = str(spec)
+    keys, points = _swarmrs.sweep_points(source)
     tomls = [p[2] for p in points]
-    summaries: list[dict[str, Any]] = (
-        list(executor.map(_run_point, tomls)) if executor else [_run_point(t) for t in tomls]
-    )
+    results = list(executor.map(_run_point, tomls)) if executor else [_run_point(t) for t in tomls]
+    summaries = [r[0] for r in results]
     columns: dict[str, Any] = {}
     for i, key in enumerate(keys):
         values = [json.loads(p[1])[i] for p in points]
         columns[key] = np.array(
             values, dtype=object if any(isinstance(v, str) for v in values) else np.float64
         )
-    for m in SWEEP_METRICS:
+    for k, m in enumerate(SWEEP_METRICS):
         columns[m] = np.array(
-            [np.nan if s[m] is None else s[m] for s in summaries], dtype=np.float64
+            [np.nan if r[1][k] is None else r[1][k] for r in results], dtype=np.float64
         )
     columns["summary"] = summaries
     if as_dataframe:

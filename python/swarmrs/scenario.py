@@ -40,7 +40,7 @@ class _NativeParser(Protocol):
     """A native scenario class: its parsers."""
 
     def from_toml(self, text: str) -> _NativeTables: ...
-    def from_json(self, text: str) -> _NativeTables: ...
+    def from_dict(self, tables: dict[str, Any]) -> _NativeTables: ...
 
 
 class _Tables:
@@ -58,11 +58,11 @@ class _Tables:
         return cls._NATIVE.from_toml(text)
 
     @classmethod
-    def _parse_json(cls, text: str) -> _NativeTables:
-        return cls._NATIVE.from_json(text)
+    def _parse_dict(cls, tables: dict[str, Any]) -> _NativeTables:
+        return cls._NATIVE.from_dict(_drop_none(tables))
 
     def __init__(self, **tables: Any) -> None:
-        self._native = self._parse_json(json.dumps(_drop_none(tables)))
+        self._native = self._parse_dict(tables)
 
     @classmethod
     def _wrap(cls, native: _NativeTables) -> Self:
@@ -83,12 +83,14 @@ class _Tables:
 
     @classmethod
     def from_dict(cls, tables: dict[str, Any]) -> Self:
-        """From a dict of tables (``None`` values are left out)."""
-        return cls._wrap(cls._parse_json(json.dumps(_drop_none(tables))))
+        """From a dict of tables (``None`` values are left out), read straight into the
+        schema."""
+        return cls._wrap(cls._parse_dict(tables))
 
     def to_dict(self) -> dict[str, Any]:
-        """Every table and key, defaults included (JSON-compatible)."""
-        result: dict[str, Any] = json.loads(self._native.to_json())
+        """Every table and key, defaults included (JSON-compatible; keys without a value are
+        left out)."""
+        result: dict[str, Any] = _drop_none(json.loads(self._native.to_json()))
         return result
 
     def to_toml(self) -> str:
@@ -136,11 +138,6 @@ class Scenario(_Tables):
     _native: _swarmrs.NativeScenario
 
     _NATIVE = _swarmrs.NativeScenario
-
-    @staticmethod
-    def _toml_of_dict(tables: dict[str, Any]) -> str:
-        """TOML text of a dict of tables (no validation; used for sweep specs)."""
-        return _swarmrs.toml_of_json(json.dumps(_drop_none(tables)))
 
     @property
     def kind(self) -> str:

@@ -21,51 +21,12 @@ from .scenario import TrackingScenario
 __all__ = ["CASES_COLUMNS", "HISTORY_COLUMNS", "TrackingResult", "run_tracking"]
 
 
-#: The columns of the CLI's cases.csv, in its order (the keys of :attr:`TrackingResult.cases`).
-CASES_COLUMNS = (
-    "case",
-    "reference",
-    "drag",
-    "controlled",
-    "errors",
-    "flights_ok",
-    "delta_v_per_orbit_m_s",
-    "delta_v_sum_abs_per_orbit_m_s",
-    "delta_v_total_m_s",
-    "impulses_fired",
-    "rms_position_error_m",
-    "max_position_error_m",
-    "final_position_error_m",
-    "deviation_rate_m_per_orbit",
-    "eq1_drift_m_per_orbit",
-    "free_deviation_rate_m_per_orbit",
-    "free_eq1_drift_m_per_orbit",
-)
+#: The columns of the CLI's cases.csv, in its order (the keys of :attr:`TrackingResult.cases`;
+#: the core's).
+CASES_COLUMNS: tuple[str, ...] = tuple(_swarmrs.CASES_COLUMNS)
 
-#: The columns of the CLI's history.csv, in its order.
-HISTORY_COLUMNS = (
-    "case",
-    "deputy",
-    "t_s",
-    "orbit",
-    "argl_rad",
-    "xr_m",
-    "yr_m",
-    "zr_m",
-    "vxr_m_s",
-    "vyr_m_s",
-    "vzr_m_s",
-    "x_m",
-    "y_m",
-    "z_m",
-    "vx_m_s",
-    "vy_m_s",
-    "vz_m_s",
-    "dvx_m_s",
-    "dvy_m_s",
-    "dvz_m_s",
-    "cumulative_delta_v_m_s",
-)
+#: The columns of the CLI's history.csv, in its order (the core's).
+HISTORY_COLUMNS: tuple[str, ...] = tuple(_swarmrs.HISTORY_COLUMNS)
 
 
 @dataclass(frozen=True, eq=False)

@@ -121,6 +121,32 @@ def test_an_error_deep_in_a_run_arrives_as_a_python_exception() -> None:
     assert partial.summary["status"].startswith("failed after")
 
 
+def test_a_reentry_is_caught_by_its_class() -> None:
+    # The same re-entry, told from a step-size underflow by its class, not its text: a
+    # ReentryError (an IntegrationError) with the kind, the time and the results so far.
+    s = swarmrs.Scenario.from_toml(
+        short_nominal(deputies=20, orbits=200.0)
+        .replace('model = "j2"', 'model = "j2_drag"')
+        .replace("altitude_km = 500.0", "altitude_km = 200.0")
+    )
+    with pytest.raises(swarmrs.ReentryError) as e:
+        swarmrs.run(s)
+    err = e.value
+    assert isinstance(err, swarmrs.IntegrationError)
+    assert not isinstance(err, swarmrs.StepSizeUnderflowError)
+    assert err.kind == "below_surface"
+    assert err.t_s is not None and 0.0 < err.t_s < 200.0 * s.period_s
+    assert err.deputy is None  # the chief re-entered
+    assert isinstance(err.partial, swarmrs.RunResult)
+    # Input errors carry their kind too.
+    with pytest.raises(swarmrs.ScenarioError) as bad:
+        swarmrs.Scenario.from_toml(short_nominal().replace("orbits = ", "orbits = -"))
+    assert bad.value.kind == "input"
+    # Every kind the core names has its class here, a subclass of SwarmError.
+    for kind, cls in swarmrs._swarmrs.ERROR_CLASSES:
+        assert issubclass(getattr(swarmrs.errors, cls), swarmrs.SwarmError), kind
+
+
 def test_frames_round_trip() -> None:
     rng = np.random.default_rng(1)
     el = np.column_stack(

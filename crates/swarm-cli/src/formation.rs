@@ -4,49 +4,35 @@
 
 use crate::args::FormationArgs;
 use crate::error::CliError;
+use crate::input::{load, prepare_out_dir, scenario_error, write_error};
 use crate::output::{write_whole, PendingFile};
-use crate::propagate::prepare_out_dir;
 use std::io::Write;
 use std::path::Path;
-use swarm_core::control::scenario::{parse_formation_scenario, FormationScenario};
-use swarm_core::control::simulation::{SimulationResult, YEAR_S};
+use swarm_core::control::columns::{
+    cost_per_year_m2_s3, CONTROLS_COLUMNS, COST_COLUMNS, FORMATION_STATE_COLUMNS,
+};
+use swarm_core::control::scenario::parse_formation_scenario;
+use swarm_core::control::simulation::SimulationResult;
 use swarm_core::control::summary::FormationSummary;
-
-/// Header of cost.csv (Figs. 5-8): the cumulative cost of each deputy and its extrapolation to a
-/// year.
-pub const COST_HEADER: &str = "orbit,t_s,deputy,cost_m2_s3,cost_per_year_m2_s3";
-/// Header of controls.csv (Figs. 9-11): total and feed-forward LVLH controls.
-pub const CONTROLS_HEADER: &str =
-    "orbit,t_s,deputy,ux_m_s2,uy_m_s2,uz_m_s2,ux_ff_m_s2,uy_ff_m_s2,uz_ff_m_s2";
-/// Header of states.csv: the true LVLH state, the filtered and the reference positions.
-pub const FORMATION_STATES_HEADER: &str =
-    "orbit,t_s,deputy,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,xf_m,yf_m,zf_m,xr_m,yr_m,zr_m";
-
-fn load(path: &Path) -> Result<FormationScenario, CliError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::Input(format!("cannot read {}: {e}", path.display())))?;
-    parse_formation_scenario(&text).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
-}
 
 /// Runs the command.
 pub fn run(args: &FormationArgs) -> Result<(), CliError> {
-    let scenario = load(&args.scenario)?;
+    let scenario = load(&args.scenario, parse_formation_scenario)?;
     let sim = scenario
         .prepare()
-        .map_err(|e| CliError::Input(format!("{}: {e}", args.scenario.display())))?;
+        .map_err(|e| scenario_error(&args.scenario, &e))?;
     prepare_out_dir(&args.out)?;
     let result = sim
         .run()
-        .map_err(|e| CliError::Runtime(format!("formation run failed: {e}")))?;
-    let io_err =
-        |e: std::io::Error| CliError::Runtime(format!("writing {}: {e}", args.out.display()));
+        .map_err(|e| CliError::new(e.kind(), format!("formation run failed: {e}")))?;
+    let io_err = write_error(&args.out);
     let period = scenario.period_s();
     if scenario.control.is_some() {
-        write_cost(&args.out, &result, period).map_err(io_err)?;
-        write_controls(&args.out, &result, period).map_err(io_err)?;
+        write_cost(&args.out, &result, period).map_err(&io_err)?;
+        write_controls(&args.out, &result, period).map_err(&io_err)?;
     }
     if scenario.output.states {
-        write_states(&args.out, &result, period).map_err(io_err)?;
+        write_states(&args.out, &result, period).map_err(&io_err)?;
     }
     let summary = FormationSummary::new(&scenario, &result);
     write_whole(
@@ -54,7 +40,7 @@ pub fn run(args: &FormationArgs) -> Result<(), CliError> {
         "summary.json",
         (summary.to_json() + "\n").as_bytes(),
     )
-    .map_err(io_err)?;
+    .map_err(&io_err)?;
     if !args.quiet && scenario.control.is_none() {
         let worst = summary
             .deputies
@@ -87,10 +73,10 @@ pub fn run(args: &FormationArgs) -> Result<(), CliError> {
 
 fn write_cost(dir: &Path, r: &SimulationResult, period: f64) -> std::io::Result<()> {
     let mut f = PendingFile::create(dir, "cost.csv")?;
-    writeln!(f.w(), "{COST_HEADER}")?;
+    writeln!(f.w(), "{}", COST_COLUMNS.join(","))?;
     for s in &r.samples {
         for (j, c) in s.cost_m2_s3.iter().enumerate() {
-            let yearly = if s.t_s > 0.0 { c * YEAR_S / s.t_s } else { 0.0 };
+            let yearly = cost_per_year_m2_s3(*c, s.t_s);
             writeln!(f.w(), "{},{},{j},{c},{yearly}", s.t_s / period, s.t_s)?;
         }
     }
@@ -99,7 +85,7 @@ fn write_cost(dir: &Path, r: &SimulationResult, period: f64) -> std::io::Result<
 
 fn write_controls(dir: &Path, r: &SimulationResult, period: f64) -> std::io::Result<()> {
     let mut f = PendingFile::create(dir, "controls.csv")?;
-    writeln!(f.w(), "{CONTROLS_HEADER}")?;
+    writeln!(f.w(), "{}", CONTROLS_COLUMNS.join(","))?;
     for h in &r.history {
         let (u, ff) = (h.total_m_s2, h.feedforward_m_s2);
         writeln!(
@@ -121,7 +107,7 @@ fn write_controls(dir: &Path, r: &SimulationResult, period: f64) -> std::io::Res
 
 fn write_states(dir: &Path, r: &SimulationResult, period: f64) -> std::io::Result<()> {
     let mut f = PendingFile::create(dir, "states.csv")?;
-    writeln!(f.w(), "{FORMATION_STATES_HEADER}")?;
+    writeln!(f.w(), "{}", FORMATION_STATE_COLUMNS.join(","))?;
     for s in &r.samples {
         for j in 0..s.relative.len() {
             write!(f.w(), "{},{},{j}", s.t_s / period, s.t_s)?;

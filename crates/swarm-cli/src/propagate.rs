@@ -3,37 +3,21 @@
 
 use crate::args::PropagateArgs;
 use crate::error::CliError;
+use crate::input::{load, prepare_out_dir, scenario_error, write_error};
 use crate::output::{write_row, write_whole, PendingFile};
 use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
-use swarm_core::propagation::{
-    propagate_inertial, propagate_swarm, PropagationReport, SampleSink, SampleWindow, SinkError,
-};
 use swarm_core::plan::PropagatePlan;
-use swarm_core::propagation::Formulation;
+use swarm_core::propagation::{
+    propagate_inertial, propagate_swarm, Formulation, SampleSink, SampleWindow, SinkError,
+    CHIEF_COLUMNS, STATE_COLUMNS,
+};
 use swarm_core::scenario::{deserialize_toml, Scenario};
-
-/// Header of states.csv (part of the external contract).
-pub const STATES_HEADER: &str = "t_s,deputy,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s";
-/// Header of chief.csv (part of the external contract).
-pub const CHIEF_HEADER: &str = "t_s,r_m,vx_m_s,h_m2_s,raan_rad,inc_rad,argl_rad";
 
 /// Reads a scenario file (its values are checked once, by the plan built from it).
 pub fn load_scenario(path: &Path) -> Result<Scenario, CliError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::Input(format!("cannot read {}: {e}", path.display())))?;
-    deserialize_toml(&text).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
-}
-
-/// Creates the output directory.
-pub fn prepare_out_dir(dir: &Path) -> Result<(), CliError> {
-    std::fs::create_dir_all(dir).map_err(|e| {
-        CliError::Input(format!(
-            "cannot create output directory {}: {e}",
-            dir.display()
-        ))
-    })
+    load(path, deserialize_toml)
 }
 
 /// Streams samples to states.csv and chief.csv.
@@ -51,8 +35,8 @@ impl CsvSink {
             states: PendingFile::create(dir, "states.csv")?,
             chief: PendingFile::create(dir, "chief.csv")?,
         };
-        writeln!(s.states.w(), "{STATES_HEADER}")?;
-        writeln!(s.chief.w(), "{CHIEF_HEADER}")?;
+        writeln!(s.states.w(), "{}", STATE_COLUMNS.join(","))?;
+        writeln!(s.chief.w(), "{}", CHIEF_COLUMNS.join(","))?;
         Ok(s)
     }
 }
@@ -74,12 +58,10 @@ impl SampleSink for CsvSink {
 /// Runs the command.
 pub fn run(args: &PropagateArgs) -> Result<(), CliError> {
     let scenario = load_scenario(&args.scenario)?;
-    let plan = PropagatePlan::new(&scenario)
-        .map_err(|e| CliError::Input(format!("{}: {e}", args.scenario.display())))?;
+    let plan = PropagatePlan::new(&scenario).map_err(|e| scenario_error(&args.scenario, &e))?;
     prepare_out_dir(&args.out)?;
-    let io_err =
-        |e: std::io::Error| CliError::Runtime(format!("writing {}: {e}", args.out.display()));
-    let mut sink = CsvSink::create(&args.out).map_err(io_err)?;
+    let io_err = write_error(&args.out);
+    let mut sink = CsvSink::create(&args.out).map_err(&io_err)?;
 
     let start = Instant::now();
     let p = &plan;
@@ -92,55 +74,30 @@ pub fn run(args: &PropagateArgs) -> Result<(), CliError> {
         Ok(r) => r,
         Err(e) => {
             let kept = [sink.states.abandon(), sink.chief.abandon()];
-            return Err(CliError::Runtime(format!(
-                "propagation failed: {e}; samples written so far are in {} and {}",
-                kept[0].display(),
-                kept[1].display()
-            )));
+            return Err(CliError::new(
+                e.kind(),
+                format!(
+                    "propagation failed: {e}; samples written so far are in {} and {}",
+                    kept[0].display(),
+                    kept[1].display()
+                ),
+            ));
         }
     };
-    let states = sink.states.finish().map_err(io_err)?;
-    sink.chief.finish().map_err(io_err)?;
-    let json = report_json(&scenario, p.times().len(), p.period_s(), wall, &report);
-    write_whole(&args.out, "report.json", json.as_bytes()).map_err(io_err)?;
+    let states = sink.states.finish().map_err(&io_err)?;
+    sink.chief.finish().map_err(&io_err)?;
+    let json = plan.report(wall, &report).to_json() + "\n";
+    write_whole(&args.out, "report.json", json.as_bytes()).map_err(&io_err)?;
     if !args.quiet {
         eprintln!(
             "propagated {} deputies over {} orbits ({} samples, {} model, {}) in {wall:.3} s -> {}",
-            scenario.deputies.len(),
-            scenario.output.orbits,
+            p.problem.deputies0.len(),
+            p.shared.orbits,
             p.times().len(),
-            scenario.dynamics.model.name(),
-            scenario.integrator.method,
+            p.shared.model.name(),
+            p.settings().method,
             states.display()
         );
     }
     Ok(())
-}
-
-fn stats_json(s: &swarm_core::integrate::Stats) -> String {
-    format!(
-        "{{\"steps\": {}, \"accepted\": {}, \"rejected\": {}, \"rhs_evaluations\": {}, \"dense_evaluations\": {}}}",
-        s.steps, s.accepted, s.rejected, s.rhs_evaluations, s.dense_evaluations
-    )
-}
-
-fn report_json(
-    s: &Scenario,
-    samples: usize,
-    period_s: f64,
-    wall_s: f64,
-    r: &PropagationReport,
-) -> String {
-    format!(
-        "{{\n  \"n_deputies\": {},\n  \"orbits\": {},\n  \"samples\": {samples},\n  \"period_s\": {period_s},\n  \
-         \"model\": \"{}\",\n  \"method\": \"{}\",\n  \"wall_time_s\": {wall_s},\n  \"blocks\": {},\n  \
-         \"chief_stats\": {},\n  \"deputy_stats\": {}\n}}\n",
-        s.deputies.len(),
-        s.output.orbits,
-        s.dynamics.model.name(),
-        s.integrator.method,
-        r.blocks,
-        stats_json(&r.chief),
-        stats_json(&r.deputies)
-    )
 }

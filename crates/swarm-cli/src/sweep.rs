@@ -3,39 +3,40 @@
 
 use crate::args::SweepArgs;
 use crate::error::CliError;
+use crate::input::{load, prepare_out_dir, write_error};
 use crate::output::PendingFile;
-use crate::propagate::prepare_out_dir;
 use crate::run::{cli_error, write_outputs};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::{IsTerminal, Write};
-use swarm_core::experiment::run as run_plan;
+use swarm_core::experiment::{header, run as run_plan, SWEEP_METRICS};
 use swarm_core::plan::RunPlan;
 use swarm_core::scenario::parse_sweep;
 use swarm_core::scenario::sweep::value_text;
 
-/// The metric columns of sweep.csv after the swept keys (part of the external contract).
-pub const SWEEP_METRICS: &str =
-    "drift_rate_m_per_orbit,collision_fraction_final,mean_delta_v_m_s,min_pair_distance_m,wall_time_s";
-
 /// Runs the command.
 pub fn run(args: &SweepArgs) -> Result<(), CliError> {
-    let text = std::fs::read_to_string(&args.sweep)
-        .map_err(|e| CliError::Input(format!("cannot read {}: {e}", args.sweep.display())))?;
-    let sweep = parse_sweep(&text)
-        .map_err(|e| CliError::Input(format!("{}: {e}", args.sweep.display())))?;
+    let sweep = load(&args.sweep, parse_sweep)?;
     // Every point is planned (and so checked) before anything runs or is written.
     let mut plans = Vec::with_capacity(sweep.points.len());
     for p in &sweep.points {
         plans.push(RunPlan::new(&p.scenario).map_err(|e| {
-            let (CliError::Input(m) | CliError::Runtime(m)) = cli_error(&args.sweep, e.into());
-            CliError::Input(format!("{m} (sweep point {})", p.index))
+            CliError::input(format!(
+                "{}: {e} (sweep point {})",
+                args.sweep.display(),
+                p.index
+            ))
         })?);
     }
     prepare_out_dir(&args.out)?;
-    let io_err =
-        |e: std::io::Error| CliError::Runtime(format!("writing {}: {e}", args.out.display()));
-    let mut table = PendingFile::create(&args.out, "sweep.csv").map_err(io_err)?;
-    writeln!(table.w(), "{},{SWEEP_METRICS}", sweep.keys.join(",")).map_err(io_err)?;
+    let io_err = write_error(&args.out);
+    let mut table = PendingFile::create(&args.out, "sweep.csv").map_err(&io_err)?;
+    writeln!(
+        table.w(),
+        "{},{}",
+        sweep.keys.join(","),
+        header(&SWEEP_METRICS)
+    )
+    .map_err(&io_err)?;
 
     let total = sweep.points.len() as u64;
     let bar = if std::io::stderr().is_terminal() && !args.quiet {
@@ -66,31 +67,29 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
             Err(e) => {
                 let _ = table.w().flush();
                 let kept = table.abandon();
-                let (CliError::Input(m) | CliError::Runtime(m)) = cli_error(&args.sweep, e);
-                return Err(CliError::Runtime(format!(
-                    "sweep point {} ({}): {m}; rows of the finished points are in {}",
-                    p.index,
-                    label.join(" "),
-                    kept.display()
-                )));
+                let inner = cli_error(&args.sweep, &e);
+                return Err(CliError::new(
+                    inner.kind,
+                    format!(
+                        "sweep point {} ({}): {}; rows of the finished points are in {}",
+                        p.index,
+                        label.join(" "),
+                        inner.message,
+                        kept.display()
+                    ),
+                ));
             }
         };
-        write_outputs(&dir, plan, &output).map_err(io_err)?;
+        write_outputs(&dir, &output).map_err(&io_err)?;
         let s = &output.summary;
         let values: Vec<String> = p.values.iter().map(value_text).collect();
-        writeln!(
-            table.w(),
-            "{},{},{},{},{},{}",
-            values.join(","),
-            s.drift_rate_m_per_orbit,
-            s.collision_fraction_final,
-            s.mean_delta_v_m_s,
-            s.min_pair_distance_m
-                .map_or(String::new(), |d| d.to_string()),
-            s.wall_time_s
-        )
-        .map_err(io_err)?;
-        table.w().flush().map_err(io_err)?;
+        let metrics: Vec<String> = s
+            .sweep_metrics()
+            .iter()
+            .map(|m| m.map_or(String::new(), |v| v.to_string()))
+            .collect();
+        writeln!(table.w(), "{},{}", values.join(","), metrics.join(",")).map_err(&io_err)?;
+        table.w().flush().map_err(&io_err)?;
         match &bar {
             Some(b) => b.inc(1),
             None if !args.quiet => eprintln!(
@@ -108,7 +107,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let path = table.finish().map_err(io_err)?;
+    let path = table.finish().map_err(&io_err)?;
     if !args.quiet {
         eprintln!("{} points -> {}", sweep.points.len(), path.display());
     }

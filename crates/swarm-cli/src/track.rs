@@ -6,81 +6,53 @@
 
 use crate::args::TrackArgs;
 use crate::error::CliError;
+use crate::input::{load, prepare_out_dir, scenario_error, write_error};
 use crate::output::{write_whole, PendingFile};
-use crate::propagate::prepare_out_dir;
 use std::io::Write;
 use std::path::Path;
+use swarm_core::tracking::columns::{CASES_COLUMNS, HISTORY_COLUMNS};
 use swarm_core::tracking::{
-    parse_tracking_scenario, run_tracking, PreparedTracking, ReferenceKind, TrackingError,
-    TrackingOutput, TrackingScenario, TrackingSummary,
+    parse_tracking_scenario, run_tracking, ReferenceKind, TrackingError, TrackingOutput,
+    TrackingSummary,
 };
-
-/// Header of cases.csv: one row per case (reference x drag x free/controlled x errors), the
-/// metrics averaged over the deputies whose flight succeeded, and the free drift of the same
-/// reference under the same truth model (empty where the free flight was not flown).
-pub const CASES_HEADER: &str = "case,reference,drag,controlled,errors,flights_ok,\
-delta_v_per_orbit_m_s,delta_v_sum_abs_per_orbit_m_s,delta_v_total_m_s,impulses_fired,\
-rms_position_error_m,max_position_error_m,final_position_error_m,\
-deviation_rate_m_per_orbit,eq1_drift_m_per_orbit,\
-free_deviation_rate_m_per_orbit,free_eq1_drift_m_per_orbit";
-
-/// Header of history.csv: per flight (case, deputy) and control instant, the reference and true
-/// LVLH states before the impulse, the impulse applied there and the running delta-V sum.
-pub const HISTORY_HEADER: &str = "case,deputy,t_s,orbit,argl_rad,\
-xr_m,yr_m,zr_m,vxr_m_s,vyr_m_s,vzr_m_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,\
-dvx_m_s,dvy_m_s,dvz_m_s,cumulative_delta_v_m_s";
-
-fn load(path: &Path) -> Result<(TrackingScenario, PreparedTracking), CliError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::Input(format!("cannot read {}: {e}", path.display())))?;
-    let input = |e: swarm_core::scenario::ScenarioError| {
-        CliError::Input(format!("{}: {e}", path.display()))
-    };
-    let scenario = parse_tracking_scenario(&text).map_err(input)?;
-    let prepared = scenario.prepare().map_err(input)?;
-    Ok((scenario, prepared))
-}
 
 /// Runs the command.
 pub fn run(args: &TrackArgs) -> Result<(), CliError> {
-    let (scenario, prepared) = load(&args.scenario)?;
+    let scenario = load(&args.scenario, parse_tracking_scenario)?;
+    let prepared = scenario
+        .prepare()
+        .map_err(|e| scenario_error(&args.scenario, &e))?;
     prepare_out_dir(&args.out)?;
-    let io_err =
-        |e: std::io::Error| CliError::Runtime(format!("writing {}: {e}", args.out.display()));
-    let (output, status) = match run_tracking(&prepared) {
-        Ok(o) => (o, "ok".to_string()),
-        Err(TrackingError::Incomplete { partial }) => {
-            let status = format!(
-                "failed: {} flights failed, the first: {}",
-                partial.failures.len(),
-                partial.failures.first().map_or("", |s| s.as_str())
-            );
-            (*partial, status)
+    let io_err = write_error(&args.out);
+    let output = match run_tracking(&prepared) {
+        Ok(o) => o,
+        Err(TrackingError::Incomplete { partial }) => *partial,
+        Err(e) if !e.kind().is_runtime() => {
+            return Err(CliError::input(format!("{}: {e}", args.scenario.display())))
         }
-        // A reference without an Eq. 41 solution or a controller that cannot be designed is
-        // a problem of the input; a chief that cannot be integrated is a failed run.
-        Err(e @ (TrackingError::Reference { .. } | TrackingError::Controller(_))) => {
-            return Err(CliError::Input(format!("{}: {e}", args.scenario.display())))
-        }
-        Err(e) => return Err(CliError::Runtime(format!("track run failed: {e}"))),
+        Err(e) => return Err(CliError::new(e.kind(), format!("track run failed: {e}"))),
     };
+    let status = output.status();
     let summary = TrackingSummary::new(&scenario, &prepared, &output, status);
-    write_cases(&args.out, &summary).map_err(io_err)?;
+    write_cases(&args.out, &summary).map_err(&io_err)?;
     if prepared.flight.keep_history {
-        write_history(&args.out, &output, prepared.flight.period_s).map_err(io_err)?;
+        write_history(&args.out, &output, prepared.flight.period_s).map_err(&io_err)?;
     }
     write_whole(
         &args.out,
         "summary.json",
         (summary.to_json() + "\n").as_bytes(),
     )
-    .map_err(io_err)?;
-    if !output.failures.is_empty() {
-        return Err(CliError::Runtime(format!(
-            "track run: {}; the flights that succeeded are in {}",
-            summary.status,
-            args.out.join("summary.json").display()
-        )));
+    .map_err(&io_err)?;
+    if let Some(first) = output.failures.first() {
+        return Err(CliError::new(
+            first.error.kind(),
+            format!(
+                "track run: {}; the flights that succeeded are in {}",
+                summary.status,
+                args.out.join("summary.json").display()
+            ),
+        ));
     }
     if !args.quiet {
         eprintln!("{}", console_line(&summary, &args.out));
@@ -136,18 +108,16 @@ fn console_line(s: &TrackingSummary, out: &Path) -> String {
 
 fn write_cases(dir: &Path, s: &TrackingSummary) -> std::io::Result<()> {
     let mut f = PendingFile::create(dir, "cases.csv")?;
-    writeln!(f.w(), "{CASES_HEADER}")?;
+    writeln!(f.w(), "{}", CASES_COLUMNS.join(","))?;
     for c in &s.cases {
-        let free = s
-            .free_drift
-            .iter()
-            .find(|d| d.reference == c.reference && d.drag == c.drag);
-        let (free_dev, free_eq1) = free.map_or((String::new(), String::new()), |d| {
-            (
-                d.deviation_rate_m_per_orbit.to_string(),
-                d.eq1_drift_m_per_orbit.to_string(),
-            )
-        });
+        let (free_dev, free_eq1) = s
+            .free_drift_of(c)
+            .map_or((String::new(), String::new()), |d| {
+                (
+                    d.deviation_rate_m_per_orbit.to_string(),
+                    d.eq1_drift_m_per_orbit.to_string(),
+                )
+            });
         let m = &c.mean;
         writeln!(
             f.w(),
@@ -174,30 +144,25 @@ fn write_cases(dir: &Path, s: &TrackingSummary) -> std::io::Result<()> {
 
 fn write_history(dir: &Path, out: &TrackingOutput, period_s: f64) -> std::io::Result<()> {
     let mut f = PendingFile::create(dir, "history.csv")?;
-    writeln!(f.w(), "{HISTORY_HEADER}")?;
-    for (c, case) in out.cases.iter().enumerate() {
-        for (j, flight) in case.flights.iter().enumerate() {
-            let Some(flight) = flight else { continue };
-            for h in &flight.history {
-                write!(
-                    f.w(),
-                    "{c},{j},{},{},{}",
-                    h.t_s,
-                    h.t_s / period_s,
-                    h.argl_rad
-                )?;
-                for v in h
-                    .reference
-                    .iter()
-                    .chain(&h.deputy)
-                    .chain(&h.delta_v_m_s)
-                    .chain(std::iter::once(&h.cumulative_delta_v_m_s))
-                {
-                    write!(f.w(), ",{v}")?;
-                }
-                f.w().write_all(b"\n")?;
-            }
+    writeln!(f.w(), "{}", HISTORY_COLUMNS.join(","))?;
+    for (c, j, h) in out.history_rows() {
+        write!(
+            f.w(),
+            "{c},{j},{},{},{}",
+            h.t_s,
+            h.t_s / period_s,
+            h.argl_rad
+        )?;
+        for v in h
+            .reference
+            .iter()
+            .chain(&h.deputy)
+            .chain(&h.delta_v_m_s)
+            .chain(std::iter::once(&h.cumulative_delta_v_m_s))
+        {
+            write!(f.w(), ",{v}")?;
         }
+        f.w().write_all(b"\n")?;
     }
     f.finish().map(|_| ())
 }

@@ -481,8 +481,9 @@ fn run_with_drag_uses_the_drag_table() {
 
 #[test]
 fn a_run_that_fails_part_way_keeps_its_results() {
-    // The femtosat chief at 200 km with drag re-enters within a few orbits: exit code 1, and
-    // summary.json records the metrics of the completed windows with a failed status.
+    // The femtosat chief at 200 km with drag re-enters within a few orbits: the re-entry's exit
+    // code, 3 (`swarm_cli::error::exit_code`), and summary.json records the metrics of the
+    // completed windows with a failed status.
     let dir = tempfile::tempdir().unwrap();
     let text = std::fs::read_to_string(short_nominal(dir.path()))
         .unwrap()
@@ -502,12 +503,9 @@ fn a_run_that_fails_part_way_keeps_its_results() {
         ])
         .output()
         .unwrap();
-    assert_eq!(
-        o.status.code(),
-        Some(1),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{stderr}");
+    assert!(stderr.contains("below the surface"), "{stderr}");
     let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
     assert!(summary.contains("\"status\": \"failed after"), "{summary}");
     assert!(out.join("states.csv.partial").exists());

@@ -16,7 +16,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // The plan validates the file once and resolves every default.
     let plan = PropagatePlan::new(&deserialize_toml(&text)?)?;
     let mut trajectory = Trajectory::default(); // or any SampleSink that streams
-    let report = propagate_swarm(&plan.problem, plan.settings(), plan.times(), &mut trajectory)?;
+    let report = propagate_swarm(
+        &plan.problem,
+        plan.settings(),
+        plan.times(),
+        &mut trajectory,
+    )?;
     let last = trajectory.t_s.len() - 1;
     println!(
         "t = {} s, deputy 0: {:?}",

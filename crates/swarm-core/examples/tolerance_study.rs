@@ -13,8 +13,8 @@
 
 use std::time::Instant;
 use swarm_core::experiment::{initial_swarm, swarm_problem};
-use swarm_core::plan::RunPlan;
 use swarm_core::metrics::{DriftAccumulator, DriftConvention};
+use swarm_core::plan::RunPlan;
 use swarm_core::propagation::{propagate_swarm, DeputyStepper, PropagationSettings, Trajectory};
 use swarm_core::scenario::parse_scenario;
 

@@ -23,6 +23,9 @@ pub enum ErrorKind {
     NoFiniteBurn,
     /// The integrator reached its step limit.
     StepLimit,
+    /// A state left the domain of a model during the run (e.g. osculating elements outside the
+    /// Brouwer-Lyddane theory's).
+    ModelDomain,
     /// The run was cancelled (the progress callback, Ctrl-C).
     Cancelled,
     /// Writing an output failed.
@@ -33,7 +36,7 @@ pub enum ErrorKind {
 
 impl ErrorKind {
     /// Every kind.
-    pub const ALL: [ErrorKind; 10] = [
+    pub const ALL: [ErrorKind; 11] = [
         ErrorKind::Input,
         ErrorKind::BelowSurface,
         ErrorKind::StepSizeUnderflow,
@@ -41,6 +44,7 @@ impl ErrorKind {
         ErrorKind::ErrorEstimate,
         ErrorKind::NoFiniteBurn,
         ErrorKind::StepLimit,
+        ErrorKind::ModelDomain,
         ErrorKind::Cancelled,
         ErrorKind::Output,
         ErrorKind::Internal,
@@ -56,6 +60,7 @@ impl ErrorKind {
             ErrorKind::ErrorEstimate => "error_estimate",
             ErrorKind::NoFiniteBurn => "no_finite_burn",
             ErrorKind::StepLimit => "step_limit",
+            ErrorKind::ModelDomain => "model_domain",
             ErrorKind::Cancelled => "cancelled",
             ErrorKind::Output => "output",
             ErrorKind::Internal => "internal",

@@ -1,11 +1,28 @@
-//! Rust errors as the Python exceptions of `swarmrs.errors` (`SwarmError` and its subclasses
-//! `ScenarioError(ValueError)`, `IntegrationError(RuntimeError)`).
+//! Rust errors as the Python exceptions of `swarmrs.errors`: the class of every error kind is
+//! decided here, in [`class_of`], and nowhere else. Every exception carries `kind` (the
+//! kind's name), and a failed integration `t_s` and `deputy` (`None` where not known).
 
 use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use swarm_core::experiment::RunError;
-use swarm_core::propagation::PropagationError;
+use swarm_core::error::ErrorKind;
+use swarm_core::propagation::Failure;
 use swarm_core::scenario::ScenarioError;
+
+/// The `swarmrs.errors` class of each kind (`None`: `KeyboardInterrupt`).
+pub fn class_of(kind: ErrorKind) -> Option<&'static str> {
+    Some(match kind {
+        ErrorKind::Input => "ScenarioError",
+        ErrorKind::BelowSurface => "ReentryError",
+        ErrorKind::StepSizeUnderflow => "StepSizeUnderflowError",
+        ErrorKind::NonFiniteState => "NonFiniteStateError",
+        ErrorKind::ErrorEstimate => "ErrorEstimateError",
+        ErrorKind::NoFiniteBurn => "NoFiniteBurnError",
+        ErrorKind::StepLimit => "StepLimitError",
+        ErrorKind::ModelDomain => "ModelDomainError",
+        ErrorKind::Output | ErrorKind::Internal => "SwarmError",
+        ErrorKind::Cancelled => return None,
+    })
+}
 
 /// An instance of `swarmrs.errors.<class>` carrying `message`.
 pub fn swarm_error(py: Python<'_>, class: &str, message: String) -> PyErr {
@@ -21,28 +38,30 @@ pub fn swarm_error(py: Python<'_>, class: &str, message: String) -> PyErr {
     }
 }
 
+/// The exception of an error of `kind` with `message`, and the failure's time and deputy.
+pub fn of_kind(
+    py: Python<'_>,
+    kind: ErrorKind,
+    message: String,
+    failure: Option<&Failure>,
+) -> PyErr {
+    let Some(class) = class_of(kind) else {
+        return PyKeyboardInterrupt::new_err("interrupted");
+    };
+    let err = swarm_error(py, class, message);
+    let value = err.value(py);
+    // Attributes on a built-in fallback may be refused; the class is what matters then.
+    let _ = value.setattr("kind", kind.name());
+    if let Some(f) = failure {
+        let _ = value.setattr("t_s", f.t_s);
+        let _ = value.setattr("deputy", f.deputy());
+    }
+    err
+}
+
 /// A scenario error as `ScenarioError` (a `ValueError`).
 pub fn scenario(py: Python<'_>, e: &ScenarioError) -> PyErr {
-    swarm_error(py, "ScenarioError", e.to_string())
-}
-
-/// A propagation error as `IntegrationError` (a `RuntimeError`).
-pub fn propagation(py: Python<'_>, e: &PropagationError) -> PyErr {
-    swarm_error(py, "IntegrationError", e.to_string())
-}
-
-/// A run error: bad input as `ScenarioError`, a failed integration as `IntegrationError`,
-/// cancellation as `KeyboardInterrupt`.
-pub fn run(py: Python<'_>, e: &RunError) -> PyErr {
-    match e {
-        RunError::Scenario(s) => scenario(py, s),
-        RunError::Deploy(_) | RunError::Guidance { .. } => {
-            swarm_error(py, "ScenarioError", e.to_string())
-        }
-        RunError::Propagation(p) => propagation(py, p),
-        RunError::Incomplete { .. } => swarm_error(py, "IntegrationError", e.to_string()),
-        RunError::Cancelled => PyKeyboardInterrupt::new_err("interrupted"),
-    }
+    of_kind(py, ErrorKind::Input, e.to_string(), None)
 }
 
 /// A `ValueError` naming the argument.

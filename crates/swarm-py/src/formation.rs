@@ -4,13 +4,13 @@
 use crate::arrays::array;
 use crate::errors;
 use crate::gil::detached;
-use crate::scenario::{json_text_of, toml_text_of, toml_text_of_json};
-use pyo3::exceptions::PyKeyboardInterrupt;
+use crate::scenario::{json_text_of, tables_of, toml_text_of};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::atomic::Ordering;
+use swarm_core::control::columns::cost_per_year_m2_s3;
 use swarm_core::control::scenario::{parse_formation_scenario, FormationScenario};
-use swarm_core::control::simulation::{Sample, SimulationError, SimulationResult, YEAR_S};
+use swarm_core::control::simulation::{Sample, SimulationResult};
 use swarm_core::control::summary::FormationSummary;
 
 /// A validated formation scenario (the `swarmrs.FormationScenario` Python class wraps one).
@@ -30,13 +30,12 @@ impl NativeFormationScenario {
             .map_err(|e| errors::scenario(py, &e))
     }
 
-    /// Parses and validates JSON text (the form of a Python dict).
+    /// Validates a dict of tables (read straight into the schema).
     #[staticmethod]
-    fn from_json(py: Python<'_>, text: &str) -> PyResult<Self> {
-        Self::from_toml(
-            py,
-            &toml_text_of_json(py, text, "not a formation scenario dict")?,
-        )
+    fn from_dict(py: Python<'_>, tables: &Bound<'_, PyAny>) -> PyResult<Self> {
+        tables_of::<FormationScenario>(tables)
+            .and_then(|inner| inner.validate().map(|()| NativeFormationScenario { inner }))
+            .map_err(|e| errors::scenario(py, &e))
     }
 
     /// The scenario as TOML text (every key, defaults included).
@@ -61,20 +60,6 @@ impl NativeFormationScenario {
     /// The chief's mean period `2 pi / n0` [s] (the unit of `output.orbits`).
     fn period_s(&self) -> f64 {
         self.inner.period_s()
-    }
-}
-
-/// A failed simulation: bad input as `ScenarioError`, a failure while running as
-/// `IntegrationError`, cancellation as `KeyboardInterrupt`.
-fn simulation_error(py: Python<'_>, e: &SimulationError) -> PyErr {
-    match e {
-        SimulationError::Config(_) | SimulationError::Design(_) | SimulationError::Lqr(_) => {
-            errors::swarm_error(py, "ScenarioError", e.to_string())
-        }
-        SimulationError::Filter { .. } | SimulationError::Integration(_) => {
-            errors::swarm_error(py, "IntegrationError", e.to_string())
-        }
-        SimulationError::Cancelled { .. } => PyKeyboardInterrupt::new_err("interrupted"),
     }
 }
 
@@ -118,7 +103,7 @@ fn result_dict<'py>(
         .flat_map(|x| {
             x.cost_m2_s3
                 .iter()
-                .map(move |c| if x.t_s > 0.0 { c * YEAR_S / x.t_s } else { 0.0 })
+                .map(move |c| cost_per_year_m2_s3(*c, x.t_s))
         })
         .collect();
     d.set_item("t_s", array(py, t, &[nt])?)?;
@@ -170,6 +155,6 @@ pub fn run_formation<'py>(
     })?;
     match result {
         Ok(r) => result_dict(py, &s, &r),
-        Err(e) => Err(simulation_error(py, &e)),
+        Err(e) => Err(errors::of_kind(py, e.kind(), e.to_string(), e.failure())),
     }
 }

@@ -20,9 +20,21 @@ mod tracking;
 #[pymodule]
 fn _swarmrs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // The output tables' columns, from the core (the CLI writes the same headers).
+    use swarm_core::experiment::SWEEP_METRICS;
+    use swarm_core::tracking::columns::{CASES_COLUMNS, HISTORY_COLUMNS};
+    m.add("SWEEP_METRICS", SWEEP_METRICS.to_vec())?;
+    m.add("CASES_COLUMNS", CASES_COLUMNS.to_vec())?;
+    m.add("HISTORY_COLUMNS", HISTORY_COLUMNS.to_vec())?;
+    m.add(
+        "ERROR_CLASSES",
+        swarm_core::error::ErrorKind::ALL
+            .iter()
+            .filter_map(|k| errors::class_of(*k).map(|c| (k.name(), c)))
+            .collect::<Vec<_>>(),
+    )?;
     m.add_class::<scenario::NativeScenario>()?;
     m.add_function(wrap_pyfunction!(scenario::sweep_points, m)?)?;
-    m.add_function(wrap_pyfunction!(scenario::toml_of_json, m)?)?;
     m.add_function(wrap_pyfunction!(runs::run, m)?)?;
     m.add_function(wrap_pyfunction!(runs::propagate, m)?)?;
     m.add_class::<formation::NativeFormationScenario>()?;

@@ -1,5 +1,6 @@
 //! Running scenarios: the experiment (`run`) and plain propagations, without the GIL and
-//! interruptible by Ctrl-C.
+//! interruptible by Ctrl-C. The arrays are the core's output columns
+//! (`swarm_core::experiment::columns`), converted.
 
 use crate::arrays::array;
 use crate::errors;
@@ -8,23 +9,21 @@ use crate::scenario::NativeScenario;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::atomic::Ordering;
-use swarm_core::experiment::{run as run_plan, RunError, RunOutput};
-use swarm_core::guidance::Burn;
+use swarm_core::experiment::{run as run_plan, BurnColumns, RunError, RunOutput};
 use swarm_core::propagation::{
-    propagate_inertial, propagate_swarm, SampleSink, SampleWindow, SinkError, Trajectory,
+    propagate_inertial, propagate_swarm, Formulation, SampleSink, SampleWindow, SinkError,
+    Trajectory,
 };
-use swarm_core::metrics::DeltaVConvention;
-use swarm_core::propagation::Formulation;
 
 /// What a run streams besides its metrics: the re-burns (always) and every sample (on request).
 struct Streamed {
-    burns: Vec<Burn>,
+    burns: BurnColumns,
     trajectory: Option<Trajectory>,
 }
 
 impl SampleSink for Streamed {
     fn on_window(&mut self, w: &SampleWindow<'_>) -> Result<(), SinkError> {
-        self.burns.extend_from_slice(w.burns());
+        self.burns.extend(w.burns());
         match &mut self.trajectory {
             Some(t) => t.on_window(w),
             None => Ok(()),
@@ -32,101 +31,87 @@ impl SampleSink for Streamed {
     }
 }
 
+fn flat3(v: &[[f64; 3]]) -> Vec<f64> {
+    v.iter().flatten().copied().collect()
+}
+
 fn output_dict<'py>(
     py: Python<'py>,
     o: RunOutput,
     streamed: Streamed,
-    convention: DeltaVConvention,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let n = o.initial.states.len();
-    // The deputies.csv columns: the initial burn and the re-burns in the `[metrics] delta_v`
-    // convention, their sum, the re-burn count and the drag parameter.
-    let initial: Vec<f64> = o.initial.delta_v.iter().map(|dv| convention.of(dv)).collect();
-    let reburn = o.reburns.delta_v_m_s(convention).to_vec();
-    let total = initial.iter().zip(&reburn).map(|(a, b)| a + b).collect();
-    d.set_item("initial_delta_v_m_s", array(py, initial, &[n])?)?;
-    d.set_item("reburn_delta_v_m_s", array(py, reburn, &[n])?)?;
-    d.set_item("total_delta_v_m_s", array(py, total, &[n])?)?;
+    // deputies.csv.
+    let c = o.deputy_columns();
+    d.set_item(
+        "initial_delta_v_m_s",
+        array(py, c.initial_delta_v_m_s, &[n])?,
+    )?;
+    d.set_item("reburn_delta_v_m_s", array(py, c.reburn_delta_v_m_s, &[n])?)?;
+    d.set_item("total_delta_v_m_s", array(py, c.total_delta_v_m_s, &[n])?)?;
     d.set_item(
         "reburns",
-        array(
-            py,
-            o.reburns.count().iter().map(|&c| i64::from(c)).collect(),
-            &[n],
-        )?,
+        array(py, c.reburns.iter().map(|&k| i64::from(k)).collect(), &[n])?,
+    )?;
+    d.set_item(
+        "delta_v_m_s",
+        array(py, flat3(&c.delta_v_vector_m_s), &[n, 3])?,
     )?;
     d.set_item(
         "half_cd_a_over_m_m2_kg",
         array(py, o.deputy_half_cd_a_over_m_m2_kg.clone(), &[n])?,
     )?;
-    // burns.csv: one row per re-burn, by time then deputy.
-    let burns = &streamed.burns;
-    let nb = burns.len();
+    // burns.csv.
+    let b = streamed.burns;
+    let nb = b.t_s.len();
     d.set_item(
-        "burn_t_s",
-        array(py, burns.iter().map(|b| b.t_s).collect(), &[nb])?,
+        "burn_orbits",
+        array(py, b.orbits(o.summary.period_s), &[nb])?,
     )?;
+    d.set_item("burn_t_s", array(py, b.t_s, &[nb])?)?;
     d.set_item(
         "burn_deputy",
         array(
             py,
-            burns
+            b.deputy
                 .iter()
-                .map(|b| i64::try_from(b.deputy).unwrap_or(i64::MAX))
+                .map(|&j| i64::try_from(j).unwrap_or(i64::MAX))
                 .collect(),
             &[nb],
         )?,
     )?;
-    d.set_item(
-        "burn_chief_theta_deg",
-        array(
-            py,
-            burns
-                .iter()
-                .map(|b| b.chief_theta_rad.to_degrees())
-                .collect(),
-            &[nb],
-        )?,
-    )?;
+    d.set_item("burn_chief_theta_deg", array(py, b.chief_theta_deg, &[nb])?)?;
     d.set_item(
         "burn_delta_v_m_s",
-        array(
-            py,
-            burns.iter().flat_map(|b| b.delta_v_m_s).collect(),
-            &[nb, 3],
-        )?,
+        array(py, flat3(&b.delta_v_m_s), &[nb, 3])?,
     )?;
+    // summary.json and sweep.csv's metrics.
     d.set_item("summary_json", o.summary.to_json())?;
-    let nt = o.collision_fraction.len();
+    d.set_item("sweep_metrics", o.summary.sweep_metrics().to_vec())?;
+    // collision_fraction.csv and drift.csv.
+    let curves = o.curves();
+    let nt = curves.t_s.len();
+    d.set_item("cf_t_s", array(py, curves.t_s, &[nt])?)?;
+    d.set_item("orbits", array(py, curves.orbit, &[nt])?)?;
     d.set_item(
-        "cf_t_s",
-        array(
-            py,
-            o.collision_fraction.iter().map(|p| p.t_s).collect(),
-            &[nt],
-        )?,
+        "collision_fraction",
+        array(py, curves.collision_fraction, &[nt])?,
     )?;
     d.set_item(
         "collision_fraction_sampled",
-        array(
-            py,
-            o.collision_fraction.iter().map(|p| p.sampled).collect(),
-            &[nt],
-        )?,
+        array(py, curves.collision_fraction_sampled, &[nt])?,
     )?;
-    let continuous: Option<Vec<f64>> = o.collision_fraction.iter().map(|p| p.continuous).collect();
-    match continuous {
+    match curves.collision_fraction_continuous {
         Some(c) if nt > 0 => d.set_item("collision_fraction_continuous", array(py, c, &[nt])?)?,
         _ => d.set_item("collision_fraction_continuous", py.None())?,
     }
+    let nd = curves.mean_drift_m.len();
+    d.set_item("mean_drift_curve_m", array(py, curves.mean_drift_m, &[nd])?)?;
+    // The deployment and the states after the initial burn.
     d.set_item(
         "deployment_m",
-        array(
-            py,
-            o.initial.deployment_m.iter().flatten().copied().collect(),
-            &[n, 3],
-        )?,
+        array(py, flat3(&o.initial.deployment_m), &[n, 3])?,
     )?;
     d.set_item(
         "initial_states",
@@ -136,24 +121,7 @@ fn output_dict<'py>(
             &[n, 6],
         )?,
     )?;
-    d.set_item(
-        "delta_v_m_s",
-        array(
-            py,
-            o.initial
-                .delta_v
-                .iter()
-                .flat_map(|v| v.vector_m_s)
-                .collect(),
-            &[n, 3],
-        )?,
-    )?;
     d.set_item("drift_m", array(py, o.drift_m, &[n])?)?;
-    let nd = o.mean_drift_curve_m.len();
-    d.set_item(
-        "mean_drift_curve_m",
-        array(py, o.mean_drift_curve_m, &[nd])?,
-    )?;
     d.set_item("first_collision_s", array(py, o.first_collision_s, &[n])?)?;
     trajectory_items(py, &d, streamed.trajectory)?;
     Ok(d)
@@ -179,8 +147,14 @@ fn trajectory_items(py: Python<'_>, d: &Bound<'_, PyDict>, t: Option<Trajectory>
     Ok(())
 }
 
-/// Runs the experiment of a scenario; with `keep_trajectories` every sample is returned too.
-/// Returns a dict of numpy arrays and the summary as JSON text.
+/// A run error as its exception, by kind.
+fn run_error(py: Python<'_>, e: &RunError) -> PyErr {
+    errors::of_kind(py, e.kind(), e.to_string(), e.failure())
+}
+
+/// Runs the experiment of a scenario (its plan, built when it was loaded); with
+/// `keep_trajectories` every sample is returned too. Returns a dict of numpy arrays and the
+/// summary as JSON text.
 #[pyfunction]
 #[pyo3(signature = (scenario, keep_trajectories = false))]
 pub fn run<'py>(
@@ -189,10 +163,9 @@ pub fn run<'py>(
     keep_trajectories: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let plan = scenario.run_plan().map_err(|e| errors::scenario(py, &e))?;
-    let convention = plan.metrics.delta_v;
     let result = detached(py, move |cancel| {
         let mut streamed = Streamed {
-            burns: Vec::new(),
+            burns: BurnColumns::default(),
             trajectory: keep_trajectories.then(Trajectory::default),
         };
         let mut progress = |_: f64| !cancel.load(Ordering::SeqCst);
@@ -200,15 +173,22 @@ pub fn run<'py>(
         (r, streamed)
     })?;
     match result {
-        (Ok(o), streamed) => output_dict(py, o, streamed, convention),
-        (Err(RunError::Incomplete { error, partial }), streamed) => {
+        (Ok(o), streamed) => output_dict(py, o, streamed),
+        (Err(e @ RunError::Incomplete { .. }), streamed) => {
             // The metrics up to the failure travel with the exception as `.partial`.
-            let err = errors::swarm_error(py, "IntegrationError", error.to_string());
-            let partial = output_dict(py, *partial, streamed, convention)?;
-            err.value(py).setattr("partial", partial)?;
+            let err = match &e {
+                RunError::Incomplete { error, .. } => {
+                    errors::of_kind(py, error.kind(), error.to_string(), error.failure())
+                }
+                _ => run_error(py, &e),
+            };
+            if let RunError::Incomplete { partial, .. } = e {
+                let partial = output_dict(py, *partial, streamed)?;
+                err.value(py).setattr("partial", partial)?;
+            }
             Err(err)
         }
-        (Err(e), _) => Err(errors::run(py, &e)),
+        (Err(e), _) => Err(run_error(py, &e)),
     }
 }
 
@@ -238,7 +218,9 @@ pub fn propagate<'py>(py: Python<'py>, scenario: &NativeScenario) -> PyResult<Bo
         };
         let p = &prepared;
         let r = match p.formulation() {
-            Formulation::Relative => propagate_swarm(&p.problem, p.settings(), p.times(), &mut sink),
+            Formulation::Relative => {
+                propagate_swarm(&p.problem, p.settings(), p.times(), &mut sink)
+            }
             Formulation::Inertial => {
                 propagate_inertial(&p.problem, p.settings(), p.times(), &mut sink)
             }
@@ -253,6 +235,6 @@ pub fn propagate<'py>(py: Python<'py>, scenario: &NativeScenario) -> PyResult<Bo
             d.set_item("chief_steps", report.chief.accepted)?;
             Ok(d)
         }
-        (Err(e), _) => Err(errors::propagation(py, &e)),
+        (Err(e), _) => Err(errors::of_kind(py, e.kind(), e.to_string(), e.failure())),
     }
 }

@@ -1,11 +1,18 @@
-//! Scenarios: parsed and validated by swarm-core, exchanged with Python as TOML or JSON text.
+//! Scenarios: parsed and validated by swarm-core; a Python dict goes straight into the schema
+//! types (serde, through pythonize), TOML text through the file parser, and back out as TOML
+//! text or a dict.
 
 use crate::errors;
 use pyo3::prelude::*;
+use pythonize::Depythonizer;
+use serde::de::DeserializeOwned;
 use serde::Serialize;
 use std::sync::Arc;
 use swarm_core::plan::{PropagatePlan, RunPlan};
-use swarm_core::scenario::{deserialize_toml, parse_sweep, sweep::value_text, Scenario, ScenarioError};
+use swarm_core::scenario::{
+    deserialize_from, deserialize_toml, sweep::sweep_of_table, sweep::value_text, Scenario,
+    ScenarioError,
+};
 
 /// What the engine makes of a scenario, built once when it is loaded.
 #[derive(Clone)]
@@ -67,10 +74,12 @@ impl NativeScenario {
             .map_err(|e| errors::scenario(py, &e))
     }
 
-    /// Parses and validates JSON text (the form of a Python dict).
+    /// Validates a dict of tables (read straight into the schema).
     #[staticmethod]
-    fn from_json(py: Python<'_>, text: &str) -> PyResult<Self> {
-        Self::from_toml(py, &toml_text_of_json(py, text, "not a scenario dict")?)
+    fn from_dict(py: Python<'_>, tables: &Bound<'_, PyAny>) -> PyResult<Self> {
+        tables_of(tables)
+            .and_then(NativeScenario::new)
+            .map_err(|e| errors::scenario(py, &e))
     }
 
     /// The scenario as TOML text (every key, defaults included).
@@ -85,10 +94,9 @@ impl NativeScenario {
 
     /// `"run"` for a deployed swarm (`[swarm]`), `"propagate"` for given `[[deputy]]` tables.
     fn kind(&self) -> &'static str {
-        if self.inner.swarm.is_some() || self.inner.deputies.is_empty() {
-            "run"
-        } else {
-            "propagate"
+        match self.plan {
+            Plan::Propagate(_) => "propagate",
+            Plan::Run(_) | Plan::Tables => "run",
         }
     }
 
@@ -101,11 +109,20 @@ impl NativeScenario {
 /// One sweep point for Python: the values as text, the values as JSON, the scenario as TOML.
 type PointTexts = (Vec<String>, String, String);
 
-/// Expands a sweep (TOML text with a `[sweep]` table): `(keys, [(values_as_text,
-/// values_as_json, scenario_toml)])`, validating every point.
+/// Expands a sweep (TOML text, or a dict of tables, with a `[sweep]` table): `(keys,
+/// [(values_as_text, values_as_json, scenario_toml)])`, validating every point.
 #[pyfunction]
-pub fn sweep_points(py: Python<'_>, text: &str) -> PyResult<(Vec<String>, Vec<PointTexts>)> {
-    let sweep = parse_sweep(text).map_err(|e| errors::scenario(py, &e))?;
+pub fn sweep_points(
+    py: Python<'_>,
+    spec: &Bound<'_, PyAny>,
+) -> PyResult<(Vec<String>, Vec<PointTexts>)> {
+    let table: toml::Table = match spec.extract::<String>() {
+        Ok(text) => text.parse().map_err(|e: toml::de::Error| {
+            errors::scenario(py, &ScenarioError::new("", e.message().to_string()))
+        })?,
+        Err(_) => tables_of(spec).map_err(|e| errors::scenario(py, &e))?,
+    };
+    let sweep = sweep_of_table(table).map_err(|e| errors::scenario(py, &e))?;
     let mut points = Vec::with_capacity(sweep.points.len());
     for p in &sweep.points {
         let texts = p.values.iter().map(value_text).collect();
@@ -117,20 +134,10 @@ pub fn sweep_points(py: Python<'_>, text: &str) -> PyResult<(Vec<String>, Vec<Po
     Ok((sweep.keys, points))
 }
 
-/// TOML text of JSON text (a dict of tables), without validation (sweep specifications).
-#[pyfunction]
-pub fn toml_of_json(py: Python<'_>, text: &str) -> PyResult<String> {
-    toml_text_of_json(py, text, "not a dict of tables")
-}
-
-/// TOML text of JSON text (a dict of tables), without validation; a `ScenarioError` starting
-/// with `what` if it is not one.
-pub fn toml_text_of_json(py: Python<'_>, text: &str, what: &str) -> PyResult<String> {
-    let value: serde_json::Value = serde_json::from_str(text)
-        .map_err(|e| errors::swarm_error(py, "ScenarioError", format!("{what}: {e}")))?;
-    let table: toml::Value = toml::Value::try_from(value)
-        .map_err(|e| errors::swarm_error(py, "ScenarioError", format!("{what}: {e}")))?;
-    toml::to_string(&table).map_err(|e| errors::swarm_error(py, "ScenarioError", e.to_string()))
+/// A dict of tables read straight into the schema type `T` (no range checks: the plan, or the
+/// kind's validation, does those); errors name the key as a file's would.
+pub fn tables_of<T: DeserializeOwned>(tables: &Bound<'_, PyAny>) -> Result<T, ScenarioError> {
+    deserialize_from(&mut Depythonizer::from_object(tables))
 }
 
 /// A scenario (any serialisable table set) as TOML text.
@@ -138,10 +145,7 @@ pub fn toml_text_of<T: Serialize>(py: Python<'_>, value: &T) -> PyResult<String>
     toml::to_string(value).map_err(|e| errors::swarm_error(py, "SwarmError", e.to_string()))
 }
 
-/// A scenario as JSON text, through its TOML form (so that the keys and values are the
-/// file's).
+/// A scenario as JSON text (absent optional keys are `null`; Python drops them).
 pub fn json_text_of<T: Serialize>(py: Python<'_>, value: &T) -> PyResult<String> {
-    let table: toml::Value = toml::from_str(&toml_text_of(py, value)?)
-        .map_err(|e| errors::swarm_error(py, "SwarmError", e.to_string()))?;
-    serde_json::to_string(&table).map_err(|e| errors::swarm_error(py, "SwarmError", e.to_string()))
+    serde_json::to_string(value).map_err(|e| errors::swarm_error(py, "SwarmError", e.to_string()))
 }

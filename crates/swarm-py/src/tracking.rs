@@ -6,9 +6,10 @@
 use crate::arrays::array;
 use crate::errors;
 use crate::gil::detached;
-use crate::scenario::{json_text_of, toml_text_of, toml_text_of_json};
+use crate::scenario::{json_text_of, tables_of, toml_text_of};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use swarm_core::error::ErrorKind;
 use swarm_core::tracking::summary::CaseSummary;
 use swarm_core::tracking::{
     parse_tracking_scenario, run_tracking as run_campaign, HistoryRow, PreparedTracking,
@@ -40,11 +41,10 @@ impl NativeTrackingScenario {
 
     /// Parses and validates JSON text (the form of a Python dict).
     #[staticmethod]
-    fn from_json(py: Python<'_>, text: &str) -> PyResult<Self> {
-        Self::from_toml(
-            py,
-            &toml_text_of_json(py, text, "not a tracking scenario dict")?,
-        )
+    fn from_dict(py: Python<'_>, tables: &Bound<'_, PyAny>) -> PyResult<Self> {
+        tables_of::<TrackingScenario>(tables)
+            .and_then(|inner| inner.validate().map(|()| NativeTrackingScenario { inner }))
+            .map_err(|e| errors::scenario(py, &e))
     }
 
     /// The scenario as TOML text (every key, defaults included).
@@ -139,11 +139,7 @@ fn cases_dict<'py>(py: Python<'py>, s: &TrackingSummary) -> PyResult<Bound<'py, 
         "eq1_drift_m_per_orbit",
         f64_col(&|c| c.mean.eq1_drift_m_per_orbit)?,
     )?;
-    let free = |c: &CaseSummary| {
-        s.free_drift
-            .iter()
-            .find(|d| d.reference == c.reference && d.drag == c.drag)
-    };
+    let free = |c: &CaseSummary| s.free_drift_of(c);
     d.set_item(
         "free_deviation_rate_m_per_orbit",
         f64_col(&|c| free(c).map_or(f64::NAN, |d| d.deviation_rate_m_per_orbit))?,
@@ -161,15 +157,10 @@ fn history_dict<'py>(py: Python<'py>, out: &TrackingOutput) -> PyResult<Bound<'p
     let mut case = Vec::new();
     let mut deputy = Vec::new();
     let mut rows: Vec<&HistoryRow> = Vec::new();
-    for (c, run) in out.cases.iter().enumerate() {
-        for (j, flight) in run.flights.iter().enumerate() {
-            let Some(flight) = flight else { continue };
-            for h in &flight.history {
-                case.push(c as i64);
-                deputy.push(j as i64);
-                rows.push(h);
-            }
-        }
+    for (c, j, h) in out.history_rows() {
+        case.push(c as i64);
+        deputy.push(j as i64);
+        rows.push(h);
     }
     let n = rows.len();
     let d = PyDict::new(py);
@@ -249,27 +240,27 @@ pub fn run_tracking<'py>(
     // looked at, since run_tracking cannot be stopped part way.
     let result = detached(py, |_cancel| run_campaign(&prepared))?;
     match result {
-        Ok(out) => result_dict(py, &s, &prepared, &out, "ok".to_string()),
+        Ok(out) => result_dict(py, &s, &prepared, &out, out.status()),
         Err(TrackingError::Incomplete { partial }) => {
-            let status = format!(
-                "failed: {} flights failed, the first: {}",
-                partial.failures.len(),
-                partial.failures.first().map_or("", |s| s.as_str())
-            );
-            let err = errors::swarm_error(py, "IntegrationError", format!("track run: {status}"));
+            let status = partial.status();
+            let kind = partial
+                .failures
+                .first()
+                .map_or(ErrorKind::Internal, |f| f.error.kind());
+            let failure = partial.failures.first().and_then(|f| f.error.failure());
+            let err = errors::of_kind(py, kind, format!("track run: {status}"), failure);
             let d = result_dict(py, &s, &prepared, &partial, status)?;
             err.value(py).setattr("partial", d)?;
             Err(err)
         }
-        // As in the CLI: a reference without an Eq. 41 solution or a controller that cannot be
-        // designed is a problem of the input; a chief that cannot be integrated is a failed run.
-        Err(e @ (TrackingError::Reference { .. } | TrackingError::Controller(_))) => {
-            Err(errors::swarm_error(py, "ScenarioError", e.to_string()))
-        }
-        Err(e) => Err(errors::swarm_error(
+        // Bad input (a reference without an Eq. 41 solution, a controller that cannot be
+        // designed) and failed runs alike by their kind.
+        Err(e) if !e.kind().is_runtime() => Err(errors::of_kind(py, e.kind(), e.to_string(), None)),
+        Err(e) => Err(errors::of_kind(
             py,
-            "IntegrationError",
+            e.kind(),
             format!("track run failed: {e}"),
+            e.failure(),
         )),
     }
 }

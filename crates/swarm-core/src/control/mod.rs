@@ -8,9 +8,11 @@
 //! - [`filter`]: the averaging filter (Eq. 62) that removes short-periodic terms;
 //! - [`simulation`]: the closed loop on the inertial J2 truth model;
 //! - [`scenario`]: the formation scenario file (TOML);
-//! - [`summary`]: the summary of a run (summary.json).
+//! - [`summary`]: the summary of a run (summary.json);
+//! - [`columns`]: the output tables' columns.
 
 pub mod care;
+pub mod columns;
 pub mod filter;
 pub mod fuel;
 pub mod lqr;

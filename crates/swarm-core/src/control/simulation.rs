@@ -23,12 +23,14 @@ use super::model::ChiefRates;
 use super::reference::{ForcingPhase, ReferenceMotion};
 use crate::dynamics::array6;
 use crate::dynamics::{DynamicsError, InertialBodies};
+use crate::error::ErrorKind;
 use crate::formation::pco::{gravity_field, pco_formation, LvlhFrame, PcoFormation};
 use crate::formation::{ElementsError, J2Model, OrbitElements, PcoDesign, PcoError, RateMatching};
 use crate::frames::CartesianState;
 use crate::integrate::{
     ErrorNorm, Integrator, IntegratorOptions, Method, OdeSystem, Outcome, Stats,
 };
+use crate::propagation::{Body, Failure};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -128,14 +130,36 @@ pub enum SimulationError {
         error: ElementsError,
     },
     /// The truth integration failed.
-    #[error("integration: {0}")]
-    Integration(String),
+    #[error("integration: {}", .0.describe())]
+    Integration(Failure),
     /// The progress callback asked to stop.
     #[error("cancelled at t = {t_s} s")]
     Cancelled {
         /// Time reached [s].
         t_s: f64,
     },
+}
+
+impl SimulationError {
+    /// The class of the error.
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            SimulationError::Config(_) | SimulationError::Design(_) | SimulationError::Lqr(_) => {
+                ErrorKind::Input
+            }
+            SimulationError::Filter { .. } => ErrorKind::ModelDomain,
+            SimulationError::Integration(f) => f.kind.error_kind(),
+            SimulationError::Cancelled { .. } => ErrorKind::Cancelled,
+        }
+    }
+
+    /// The integration failure (what, when), if the run failed in one.
+    pub fn failure(&self) -> Option<&Failure> {
+        match self {
+            SimulationError::Integration(f) => Some(f),
+            _ => None,
+        }
+    }
 }
 
 /// Recorded samples at one time.
@@ -411,7 +435,13 @@ impl FormationSimulation {
         opts.h_max_s = self.control_step_s;
         let mut integ = Integrator::new(system, Method::Dop853, opts)
             .map_err(|e| SimulationError::Config(e.to_string()))?;
-        let fail = |o: Outcome<DynamicsError>| SimulationError::Integration(o.to_string());
+        let body = Body::Deputies {
+            first: 0,
+            end: n,
+            deputy: None,
+        };
+        let fail =
+            |o: Outcome<DynamicsError>| SimulationError::Integration(Failure::of_outcome(&o, body));
         integ.reset(0.0, &y).map_err(fail)?;
 
         let steps = (self.duration_s / self.control_step_s - 1e-9)
@@ -498,8 +528,9 @@ impl FormationSimulation {
                 }
             }
             if record {
-                let frame = LvlhFrame::j2(&chief, &model)
-                    .map_err(|e| SimulationError::Integration(e.to_string()))?;
+                let frame = LvlhFrame::j2(&chief, &model).map_err(|e| {
+                    SimulationError::Integration(Failure::of_dynamics(e, t, Body::Chief))
+                })?;
                 let relative: Vec<[f64; 6]> = (0..n)
                     .map(|j| frame.relative(&deputy_state(&y[6..], j)))
                     .collect();

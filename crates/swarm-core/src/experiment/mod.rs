@@ -7,15 +7,22 @@
 //!                                      re-burns ([maneuvers], Section V.B) ^
 //! ```
 
+mod columns;
 mod summary;
 
+pub use columns::{
+    header, BurnColumns, Curves, DeputyColumns, BURN_COLUMNS, COLLISION_FRACTION_COLUMNS,
+    COLLISION_FRACTION_SAMPLED_COLUMN, DEPLOYMENT_COLUMNS, DEPUTY_COLUMNS, DRIFT_COLUMNS,
+    SWEEP_METRICS,
+};
 pub use summary::{ManeuverSummary, Summary};
 
 use crate::deploy::{deploy, DeployError};
 use crate::error::ErrorKind;
 use crate::guidance::{BurnLaw, DeltaV, GuidanceLaw};
 use crate::metrics::{
-    BurnAccumulator, CfPoint, CollisionAccumulator, DriftAccumulator, DriftConvention,
+    BurnAccumulator, CfPoint, CollisionAccumulator, CollisionCheck, DeltaVConvention,
+    DriftAccumulator, DriftConvention,
 };
 use crate::plan::RunPlan;
 use crate::propagation::{
@@ -119,6 +126,10 @@ pub struct RunOutput {
     pub deputy_half_cd_a_over_m_m2_kg: Vec<f64>,
     /// Integrator work.
     pub report: PropagationReport,
+    /// The collision check of the run (`[metrics] collision_check`).
+    pub collision_check: CollisionCheck,
+    /// The delta-V convention of the run (`[metrics] delta_v`).
+    pub delta_v_convention: DeltaVConvention,
 }
 
 /// Deploys the swarm of `plan` and applies the initial burn of its guidance law.
@@ -256,7 +267,7 @@ pub fn run(
     let n = initial.states.len();
     let problem = swarm_problem(plan, &initial);
     let metrics = &plan.metrics;
-    let continuous = metrics.collision_check == crate::metrics::CollisionCheck::Continuous;
+    let continuous = metrics.collision_check == CollisionCheck::Continuous;
     let t_end = *shared.times.last().unwrap_or(&1.0);
     let mut sink = MetricsSink {
         drift: DriftAccumulator::new(n, shared.period_s),
@@ -320,6 +331,8 @@ pub fn run(
         report,
         reburns: sink.reburns,
         deputy_half_cd_a_over_m_m2_kg: problem.deputy_half_cd_a_over_m_m2_kg,
+        collision_check: metrics.collision_check,
+        delta_v_convention: metrics.delta_v,
     };
     match failure {
         None => Ok(output),

@@ -162,7 +162,12 @@ pub struct ManeuverSummary {
 }
 
 impl ManeuverSummary {
-    fn new(r: &ReburnPlan, plan: &RunPlan, initial: &InitialSwarm, reburns: &BurnAccumulator) -> Self {
+    fn new(
+        r: &ReburnPlan,
+        plan: &RunPlan,
+        initial: &InitialSwarm,
+        reburns: &BurnAccumulator,
+    ) -> Self {
         let n = initial.states.len();
         let convention = plan.metrics.delta_v;
         let per_deputy = reburns.delta_v_m_s(convention);
@@ -313,11 +318,7 @@ impl Summary {
             mean_delta_v_m_s: mean(initial.delta_v.iter().map(|d| dv.of(d))),
             mean_delta_v_sum_abs_m_s: mean(initial.delta_v.iter().map(|d| d.sum_abs_m_s)),
             mean_delta_v_euclidean_m_s: mean(initial.delta_v.iter().map(|d| d.euclidean_m_s)),
-            max_delta_v_m_s: initial
-                .delta_v
-                .iter()
-                .map(|d| dv.of(d))
-                .fold(0.0, f64::max),
+            max_delta_v_m_s: initial.delta_v.iter().map(|d| dv.of(d)).fold(0.0, f64::max),
             chief_half_cd_a_over_m_m2_kg: shared
                 .chief_dynamics
                 .drag

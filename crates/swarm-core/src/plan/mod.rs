@@ -15,6 +15,6 @@ mod propagate;
 mod run;
 mod shared;
 
-pub use propagate::PropagatePlan;
+pub use propagate::{PropagatePlan, PropagateReport};
 pub use run::{ReburnPlan, RunPlan};
 pub use shared::{window_samples, SharedPlan, DEFAULT_CHIEF_TOL};

@@ -3,7 +3,8 @@
 use super::run::chief_half_b;
 use super::shared::SharedPlan;
 use crate::dynamics::DragProperties;
-use crate::propagation::{Formulation, PropagationSettings, SwarmProblem};
+use crate::integrate::Stats;
+use crate::propagation::{Formulation, PropagationReport, PropagationSettings, SwarmProblem};
 use crate::scenario::{Scenario, ScenarioError};
 
 /// Everything a `propagate` uses, resolved once from a validated scenario.
@@ -102,5 +103,71 @@ impl PropagatePlan {
     /// Formulation (relative or inertial).
     pub fn formulation(&self) -> Formulation {
         self.shared.formulation
+    }
+}
+
+/// What a propagation did (report.json): its size, model, method, wall time and the
+/// integrators' work.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PropagateReport {
+    /// Number of deputies.
+    pub n_deputies: usize,
+    /// Length of the run [orbits].
+    pub orbits: f64,
+    /// Number of samples.
+    pub samples: usize,
+    /// Period of the initial osculating chief orbit [s].
+    pub period_s: f64,
+    /// The dynamics model's name.
+    pub model: &'static str,
+    /// The method's name.
+    pub method: &'static str,
+    /// Wall time [s].
+    pub wall_time_s: f64,
+    /// The integrators' work.
+    pub report: PropagationReport,
+}
+
+fn stats_json(s: &Stats) -> String {
+    format!(
+        "{{\"steps\": {}, \"accepted\": {}, \"rejected\": {}, \"rhs_evaluations\": {}, \"dense_evaluations\": {}}}",
+        s.steps, s.accepted, s.rejected, s.rhs_evaluations, s.dense_evaluations
+    )
+}
+
+impl PropagateReport {
+    /// The report as JSON (the keys of report.json, in order).
+    pub fn to_json(&self) -> String {
+        format!(
+            "{{\n  \"n_deputies\": {},\n  \"orbits\": {},\n  \"samples\": {},\n  \"period_s\": {},\n  \
+             \"model\": \"{}\",\n  \"method\": \"{}\",\n  \"wall_time_s\": {},\n  \"blocks\": {},\n  \
+             \"chief_stats\": {},\n  \"deputy_stats\": {}\n}}",
+            self.n_deputies,
+            self.orbits,
+            self.samples,
+            self.period_s,
+            self.model,
+            self.method,
+            self.wall_time_s,
+            self.report.blocks,
+            stats_json(&self.report.chief),
+            stats_json(&self.report.deputies)
+        )
+    }
+}
+
+impl PropagatePlan {
+    /// The report of a propagation of this plan that took `wall_time_s` and did `report`.
+    pub fn report(&self, wall_time_s: f64, report: &PropagationReport) -> PropagateReport {
+        PropagateReport {
+            n_deputies: self.problem.deputies0.len(),
+            orbits: self.shared.orbits,
+            samples: self.shared.times.len(),
+            period_s: self.shared.period_s,
+            model: self.shared.model.name(),
+            method: self.shared.settings.method.name(),
+            wall_time_s,
+            report: *report,
+        }
     }
 }

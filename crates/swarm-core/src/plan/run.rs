@@ -5,8 +5,7 @@ use crate::deploy::drag_properties;
 use crate::dynamics::DragProperties;
 use crate::guidance::{BurnSchedule, GuidanceLaw, GuidanceOptions, ManeuverPlan, Reburns};
 use crate::scenario::{
-    DragConfig, ManeuversConfig, MetricsConfig, Scenario, ScenarioError, ScheduleName,
-    SwarmConfig,
+    DragConfig, ManeuversConfig, MetricsConfig, Scenario, ScenarioError, ScheduleName, SwarmConfig,
 };
 
 /// The re-burns of a multi-burn run (`[maneuvers]`, Morgan et al. Section V.B), as planned.

@@ -3,9 +3,7 @@
 //! tables ([`crate::scenario::tables`]).
 
 use crate::constants::MU_EARTH_M3_S2;
-use crate::dynamics::{
-    ChiefDynamics, Drag, GravityField, Model, RelativeDrag, RelativeModel,
-};
+use crate::dynamics::{ChiefDynamics, Drag, GravityField, Model, RelativeDrag, RelativeModel};
 use crate::frames::{elements_to_hybrid, ClassicalElements};
 use crate::integrate::{adams, Method};
 use crate::propagation::{

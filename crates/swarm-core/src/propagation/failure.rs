@@ -139,14 +139,31 @@ impl Failure {
     }
 }
 
+/// What a [`Failure`] was and when, without which spacecraft ([`Failure::describe`]).
+pub struct Description<'a>(&'a Failure);
+
+impl Failure {
+    /// What failed and when, without the spacecraft (for callers that say which themselves).
+    pub fn describe(&self) -> Description<'_> {
+        Description(self)
+    }
+}
+
 impl fmt::Display for Failure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.body {
             Body::Chief => f.write_str("chief integration: ")?,
             Body::Deputies { first, end, .. } => write!(f, "deputies {first}..{end}: ")?,
         }
-        let t = self.t_s;
-        match &self.kind {
+        self.describe().fmt(f)
+    }
+}
+
+impl fmt::Display for Description<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let failure = self.0;
+        let t = failure.t_s;
+        match &failure.kind {
             FailureKind::BelowSurface { altitude_m } => write!(
                 f,
                 "at t = {t} s: a spacecraft is below the surface (altitude {altitude_m} m)"
@@ -176,7 +193,8 @@ impl fmt::Display for Failure {
                 f,
                 "maneuvers.law: {law} gives no finite burn for deputy {} at t = {t} s, \
                  position {position_m:?} m",
-                self.deputy()
+                failure
+                    .deputy()
                     .map_or_else(|| "?".to_string(), |j| j.to_string())
             ),
         }

@@ -4,6 +4,15 @@ use super::failure::SinkError;
 use super::impulse::Burn;
 use super::window::{SampleSink, SampleWindow};
 
+/// states.csv: one row per sample per deputy, its LVLH state.
+pub const STATE_COLUMNS: [&str; 8] = [
+    "t_s", "deputy", "x_m", "y_m", "z_m", "vx_m_s", "vy_m_s", "vz_m_s",
+];
+/// chief.csv: one row per sample, the chief's hybrid elements.
+pub const CHIEF_COLUMNS: [&str; 7] = [
+    "t_s", "r_m", "vx_m_s", "h_m2_s", "raan_rad", "inc_rad", "argl_rad",
+];
+
 /// All samples of a run: times, chief hybrid elements and deputy LVLH states, and the re-burns
 /// of a multi-burn run.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -41,6 +41,16 @@ impl ScenarioError {
     }
 }
 
+impl ScenarioError {
+    /// From the error of any serde source with its path (a Python dict, JSON): the key path
+    /// and the source's own message, on one line.
+    pub fn from_path_error<E: fmt::Display>(e: serde_path_to_error::Error<E>) -> Self {
+        let key = path_to_key(e.path());
+        let message = one_line(&e.into_inner().to_string());
+        ScenarioError { key, message }
+    }
+}
+
 /// Renders a serde path as a dotted key with `[index]` for sequences, e.g. `deputy[0].cd`.
 fn path_to_key(path: &serde_path_to_error::Path) -> String {
     use serde_path_to_error::Segment;

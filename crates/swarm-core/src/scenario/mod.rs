@@ -72,5 +72,19 @@ pub fn deserialize_toml<T: serde::de::DeserializeOwned>(text: &str) -> Result<T,
     serde_path_to_error::deserialize(de).map_err(|e| ScenarioError::from_toml(e, text))
 }
 
+/// Deserializes any serde source (a Python dict, JSON) into `T`, without range checks;
+/// errors name the key path.
+///
+/// # Errors
+/// An unknown or missing key, or a value of the wrong type.
+pub fn deserialize_from<'de, D, T>(de: D) -> Result<T, ScenarioError>
+where
+    D: serde::Deserializer<'de>,
+    D::Error: std::fmt::Display,
+    T: serde::Deserialize<'de>,
+{
+    serde_path_to_error::deserialize(de).map_err(ScenarioError::from_path_error)
+}
+
 #[cfg(test)]
 mod tests;

@@ -4,14 +4,14 @@
 
 use super::check::{finite, in_range};
 use super::error::ScenarioError;
+use super::tables::DeputyStepperName;
 use super::tables::{
     check_drag, ChiefConfig, DragConfig, DynamicsConfig, IntegratorConfig, OutputConfig,
 };
-use super::tables::DeputyStepperName;
 use crate::deploy::Spacing;
 use crate::dynamics::Model;
-use crate::propagation::Formulation;
 use crate::metrics::{CollisionCheck, DeltaVConvention, DriftConvention};
+use crate::propagation::Formulation;
 use serde::{Deserialize, Serialize};
 
 /// A whole scenario file.
@@ -501,8 +501,7 @@ impl Scenario {
         if let Some(m) = &self.metrics {
             // The continuous check interpolates between samples; below 20 per orbit the cubic
             // Hermite error, (2 pi / spo)^4 / 384 |l|, reaches 1 % of a kilometre orbit.
-            if m.collision_check == CollisionCheck::Continuous
-                && self.output.samples_per_orbit < 20
+            if m.collision_check == CollisionCheck::Continuous && self.output.samples_per_orbit < 20
             {
                 return Err(ScenarioError::new(
                     "output.samples_per_orbit",
@@ -513,9 +512,7 @@ impl Scenario {
                 ));
             }
         }
-        if self.dynamics.model == Model::Hcw
-            && self.dynamics.formulation == Formulation::Inertial
-        {
+        if self.dynamics.model == Model::Hcw && self.dynamics.formulation == Formulation::Inertial {
             return Err(ScenarioError::new(
                 "dynamics.formulation",
                 "\"inertial\" needs a nonlinear model (kepler, j2 or j2_drag), not hcw",
@@ -523,5 +520,4 @@ impl Scenario {
         }
         Ok(())
     }
-
 }

@@ -78,12 +78,20 @@ fn set_dotted(table: &mut Table, key: &str, value: Value) -> Result<(), Scenario
 /// A syntax error, a missing or empty `[sweep]` table, an empty value list, or a point whose
 /// scenario is invalid (the error names the sweep key when it is the swept value's fault).
 pub fn parse_sweep(text: &str) -> Result<Sweep, ScenarioError> {
-    let mut root: Table = text.parse().map_err(|e: toml::de::Error| {
+    let root: Table = text.parse().map_err(|e: toml::de::Error| {
         ScenarioError::new(
             "",
             e.message().split_whitespace().collect::<Vec<_>>().join(" "),
         )
     })?;
+    sweep_of_table(root)
+}
+
+/// [`parse_sweep`] of tables already read (a Python dict, say).
+///
+/// # Errors
+/// As [`parse_sweep`].
+pub fn sweep_of_table(mut root: Table) -> Result<Sweep, ScenarioError> {
     let Some(sweep) = root.remove("sweep") else {
         return Err(ScenarioError::new("sweep", "the file has no [sweep] table"));
     };

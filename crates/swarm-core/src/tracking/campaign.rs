@@ -10,8 +10,9 @@ use super::j2_invariant::J2InvariantReference;
 use super::natural::J2NaturalReference;
 use super::reference::{guided_state, HcwProReference, Reference, ReferenceError, ReferenceKind};
 use super::scenario::{CaseSpec, PreparedTracking};
+use crate::error::ErrorKind;
 use crate::integrate::Outcome;
-use crate::propagation::{ChiefEphemeris, ChiefPropagator};
+use crate::propagation::{Body, ChiefEphemeris, ChiefPropagator, Failure};
 use rayon::prelude::*;
 use std::f64::consts::TAU;
 
@@ -70,10 +71,35 @@ pub struct TrackingOutput {
     pub references: Vec<DeputyReferences>,
     /// The cases, in [`PreparedTracking::cases`] order.
     pub cases: Vec<CaseRun>,
-    /// Failed flights, as `case c, deputy j: error`.
-    pub failures: Vec<String>,
+    /// Failed flights.
+    pub failures: Vec<FlightFailure>,
     /// Wall time [s].
     pub wall_time_s: f64,
+}
+
+/// A failed flight: which case, which deputy, why.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("case {case}, deputy {deputy}: {error}")]
+pub struct FlightFailure {
+    /// The case (index into [`PreparedTracking::cases`]).
+    pub case: usize,
+    /// The deputy.
+    pub deputy: usize,
+    /// Why.
+    pub error: FlightError,
+}
+
+impl TrackingOutput {
+    /// `ok`, or `failed: N flights failed, the first: ...` (summary.json's `status`).
+    pub fn status(&self) -> String {
+        match self.failures.first() {
+            None => "ok".to_string(),
+            Some(first) => format!(
+                "failed: {} flights failed, the first: {first}",
+                self.failures.len()
+            ),
+        }
+    }
 }
 
 /// Why a run failed.
@@ -91,19 +117,51 @@ pub enum TrackingError {
     #[error("controller: {0}")]
     Controller(#[from] DareError),
     /// A chief integration failed.
-    #[error("chief ({}): {message}", if *.drag { "with drag" } else { "without drag" })]
+    #[error("chief ({}): {}", if *.drag { "with drag" } else { "without drag" }, .failure.describe())]
     Chief {
         /// Its truth model.
         drag: bool,
         /// What happened.
-        message: String,
+        failure: Failure,
     },
+    /// Invalid integration settings.
+    #[error("integrator: {0}")]
+    Settings(String),
     /// Some flights failed; the others are in `partial`.
-    #[error("{} flights failed, the first: {}", .partial.failures.len(), .partial.failures.first().map_or("", |s| s.as_str()))]
+    #[error("{} flights failed, the first: {}", .partial.failures.len(), .partial.failures.first().map_or(String::new(), ToString::to_string))]
     Incomplete {
         /// The run with the failed flights left out.
         partial: Box<TrackingOutput>,
     },
+}
+
+impl TrackingError {
+    /// The class of the error: a reference without an Eq. 41 solution or a controller that
+    /// cannot be designed is bad input; a failed chief or flight has its failure's kind.
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            TrackingError::Reference { .. }
+            | TrackingError::Controller(_)
+            | TrackingError::Settings(_) => ErrorKind::Input,
+            TrackingError::Chief { failure, .. } => failure.kind.error_kind(),
+            TrackingError::Incomplete { partial } => partial
+                .failures
+                .first()
+                .map_or(ErrorKind::Internal, |f| f.error.kind()),
+        }
+    }
+
+    /// The integration failure (what, when), if the run failed in one: the chief's, or the
+    /// first failed flight's.
+    pub fn failure(&self) -> Option<&Failure> {
+        match self {
+            TrackingError::Chief { failure, .. } => Some(failure),
+            TrackingError::Incomplete { partial } => {
+                partial.failures.first().and_then(|f| f.error.failure())
+            }
+            _ => None,
+        }
+    }
 }
 
 /// Integrates the chief of `truth` over `[0, t_end]`.
@@ -112,10 +170,6 @@ fn chief_ephemeris(
     truth: &super::scenario::Truth,
     t_end: f64,
 ) -> Result<ChiefEphemeris, TrackingError> {
-    let err = |message: String| TrackingError::Chief {
-        drag: truth.drag,
-        message,
-    };
     let f = &p.flight;
     let mut eph = ChiefEphemeris::new(truth.chief);
     let mut prop = ChiefPropagator::new(
@@ -126,8 +180,11 @@ fn chief_ephemeris(
         f.fixed_step_s,
         f.h_max_s,
     )
-    .map_err(|e| err(e.to_string()))?;
-    let outcome = |o: Outcome<_>| err(o.to_string());
+    .map_err(|e| TrackingError::Settings(e.to_string()))?;
+    let outcome = |o: Outcome<_>| TrackingError::Chief {
+        drag: truth.drag,
+        failure: Failure::of_outcome(&o, Body::Chief),
+    };
     prop.start(0.0, &p.chief0).map_err(outcome)?;
     prop.extend(&mut eph, t_end, t_end).map_err(outcome)?;
     Ok(eph)
@@ -255,7 +312,11 @@ pub fn run_tracking(p: &PreparedTracking) -> Result<TrackingOutput, TrackingErro
         match r {
             Ok(f) => cases[c].flights.push(Some(f)),
             Err(e) => {
-                failures.push(format!("case {c}, deputy {j}: {e}"));
+                failures.push(FlightFailure {
+                    case: c,
+                    deputy: j,
+                    error: e,
+                });
                 cases[c].flights.push(None);
             }
         }

@@ -16,8 +16,9 @@ use super::impulsive::ImpulsiveLqr;
 use super::reference::{Reference, ReferenceError, ReferenceState};
 use crate::dynamics::array6;
 use crate::dynamics::{DynamicsError, RelativeModel};
+use crate::error::ErrorKind;
 use crate::integrate::{Integrator, IntegratorOptions, Method, OdeSystem, Outcome};
-use crate::propagation::ChiefEphemeris;
+use crate::propagation::{Body, ChiefEphemeris, Failure};
 
 /// The truth model of one deputy: its LVLH state relative to the chief of `eph`.
 pub struct TruthDeputy<'a> {
@@ -150,14 +151,33 @@ pub struct FlightResult {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum FlightError {
     /// The integration failed.
-    #[error("integration: {0}")]
-    Integration(String),
+    #[error("integration: {}", .0.describe())]
+    Integration(Failure),
     /// The reference could not be evaluated.
     #[error("reference: {0}")]
     Reference(#[from] ReferenceError),
     /// Invalid settings.
     #[error("{0}")]
     Settings(String),
+}
+
+impl FlightError {
+    /// The class of the error.
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            FlightError::Integration(f) => f.kind.error_kind(),
+            FlightError::Reference(e) => e.kind(),
+            FlightError::Settings(_) => ErrorKind::Input,
+        }
+    }
+
+    /// The integration failure, if the flight failed in one.
+    pub fn failure(&self) -> Option<&Failure> {
+        match self {
+            FlightError::Integration(f) => Some(f),
+            _ => None,
+        }
+    }
 }
 
 impl From<DynamicsError> for FlightError {
@@ -259,7 +279,12 @@ pub fn fly(
     };
     let mut integ = Integrator::new(truth, settings.method, opts)
         .map_err(|e| FlightError::Settings(e.to_string()))?;
-    let fail = |o: Outcome<DynamicsError>| FlightError::Integration(o.to_string());
+    let body = Body::Deputies {
+        first: 0,
+        end: 1,
+        deputy: Some(0),
+    };
+    let fail = |o: Outcome<DynamicsError>| FlightError::Integration(Failure::of_outcome(&o, body));
     integ.reset(0.0, x0).map_err(fail)?;
     let chief = *eph.dynamics();
     let samples = crate::propagation::sample_times(

@@ -11,9 +11,10 @@
 //! - [`flight`]: one deputy flying a reference on the truth model (J2 + drag), free or
 //!   controlled;
 //! - [`scenario`], [`campaign`], [`summary`]: the `swarm-cli track` scenario, its run and its
-//!   summary.json.
+//!   summary.json; [`columns`]: the output tables' columns.
 
 pub mod campaign;
+pub mod columns;
 pub mod errors;
 pub mod flight;
 pub mod fourier;
@@ -24,7 +25,9 @@ pub mod reference;
 pub mod scenario;
 pub mod summary;
 
-pub use campaign::{run_tracking, CaseRun, DeputyReferences, TrackingError, TrackingOutput};
+pub use campaign::{
+    run_tracking, CaseRun, DeputyReferences, FlightFailure, TrackingError, TrackingOutput,
+};
 pub use errors::{ErrorModel, ErrorStream};
 pub use flight::{
     fly, FlightError, FlightMetrics, FlightResult, FlightSettings, HistoryRow, Pilot,

@@ -18,6 +18,7 @@ use super::natural::J2NaturalReference;
 use crate::dynamics::{
     hcw_closed_form, ChiefDynamics, ChiefFrame, DynamicsError, GravityField, Hcw,
 };
+use crate::error::ErrorKind;
 use crate::guidance::{burn_velocity, GuidanceLaw, GuidanceOptions};
 use serde::{Deserialize, Serialize};
 
@@ -93,6 +94,19 @@ pub enum ReferenceError {
     /// The Fourier fit failed.
     #[error(transparent)]
     Fit(#[from] super::fourier::FitError),
+}
+
+impl ReferenceError {
+    /// The class of the error: a reference that cannot be built from its inputs is an input
+    /// error, a dynamics failure while following it is the dynamics' kind.
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            ReferenceError::Chief(e) => crate::propagation::FailureKind::from(*e).error_kind(),
+            ReferenceError::Integration(_) => ErrorKind::NonFiniteState,
+            ReferenceError::OutsideCoverage { .. } => ErrorKind::Internal,
+            _ => ErrorKind::Input,
+        }
+    }
 }
 
 /// A reference's state at one instant.

@@ -431,7 +431,7 @@ impl TrackingSummary {
             free_drift,
             tracking,
             cases,
-            failures: out.failures.clone(),
+            failures: out.failures.iter().map(ToString::to_string).collect(),
             wall_time_s: out.wall_time_s,
         }
     }

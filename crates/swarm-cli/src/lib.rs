@@ -1,0 +1,45 @@
+//! `swarm-cli`: propagate spacecraft swarms from TOML scenario files. The binary is
+//! [`run_cli`] on the process arguments; the exit codes are [`error::exit_code`]'s.
+
+pub mod args;
+pub mod error;
+mod formation;
+mod input;
+mod output;
+mod propagate;
+mod run;
+mod sweep;
+mod track;
+
+use clap::Parser;
+use std::ffi::OsString;
+
+/// Runs the command line `args` (the program name first) and returns the exit code: 0 on
+/// success, else the code of the failure's kind, after printing `error: <message>`.
+pub fn run_cli<I, T>(args: I) -> i32
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = match args::Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return e.exit_code();
+        }
+    };
+    let result = match &cli.command {
+        args::Command::Propagate(a) => propagate::run(a),
+        args::Command::Run(a) => run::run(a),
+        args::Command::Sweep(a) => sweep::run(a),
+        args::Command::Formation(a) => formation::run(a),
+        args::Command::Track(a) => track::run(a),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("error: {e}");
+            e.exit_code()
+        }
+    }
+}
