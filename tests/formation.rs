@@ -630,6 +630,7 @@ fn paper_simulation(inc_deg: f64, phase_rate: PhaseRate, orbits: f64) -> Formati
         control_step_s: period / 100.0,
         sample_every: 25,
         history_s: 0.0,
+        method: swarm_core::integrate::Method::Dop853,
         rtol: 1e-12,
         atol: 1e-6,
         parallel_min_deputies: swarm_core::control::simulation::DEFAULT_PARALLEL_MIN_DEPUTIES,

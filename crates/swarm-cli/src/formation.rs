@@ -31,7 +31,7 @@ pub fn run(args: &FormationArgs) -> Result<(), CliError> {
         write_cost(&args.out, &result, period).map_err(&io_err)?;
         write_controls(&args.out, &result, period).map_err(&io_err)?;
     }
-    if scenario.output.states {
+    if scenario.output.states == Some(true) {
         write_states(&args.out, &result, period).map_err(&io_err)?;
     }
     let summary = FormationSummary::new(&scenario, &result);

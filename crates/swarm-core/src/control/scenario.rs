@@ -29,9 +29,9 @@
 //! control_weight = 1.0
 //! updates_per_orbit = 100
 //! bias_refresh_orbits = 1.0
-//! [integrator]
+//! [integrator]                  # the shared table: method, rtol and atol apply
 //! rtol = 1e-12
-//! atol = 1e-6
+//! atol = 1e-6                   # the formation default (ECI truth states)
 //! [output]
 //! orbits = 1500.0               # in periods 2 pi / n0 of the chief's mean orbit
 //! samples_per_orbit = 4         # rows of cost.csv (and states.csv); divides updates_per_orbit
@@ -48,7 +48,9 @@ use crate::formation::brouwer::{check_brouwer_domain, J2Model};
 use crate::formation::pco::MAX_CHIEF_ECCENTRICITY;
 use crate::formation::{OrbitElements, PcoDesign, RateMatching};
 use crate::scenario::check::in_range;
-use crate::scenario::{deserialize_toml, ScenarioError};
+use crate::scenario::{
+    deserialize_toml, FormationKind, IntegratorConfig, OutputConfig, ScenarioError,
+};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 
@@ -63,12 +65,13 @@ pub struct FormationScenario {
     /// `[control]` (absent: free flight).
     #[serde(default)]
     pub control: Option<ControlConfig>,
-    /// `[integrator]`.
+    /// `[integrator]`: the shared table; `method`, `rtol` and `atol` apply (default atol 1e-6,
+    /// [`FormationKind`]).
     #[serde(default)]
-    pub integrator: TruthIntegratorConfig,
-    /// `[output]`.
+    pub integrator: IntegratorConfig<FormationKind>,
+    /// `[output]`: the shared table with `history_orbits` and `states`.
     #[serde(default)]
-    pub output: FormationOutputConfig,
+    pub output: OutputConfig<FormationKind>,
 }
 
 /// `[chief]`: the chief's mean classical elements at t = 0.
@@ -183,70 +186,6 @@ fn one() -> f64 {
 }
 fn default_updates() -> u32 {
     100
-}
-
-/// `[integrator]` of the truth model (DOP853).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TruthIntegratorConfig {
-    /// Relative tolerance (default 1e-12).
-    #[serde(default = "default_rtol")]
-    pub rtol: f64,
-    /// Absolute tolerance [m, m/s] (default 1e-6).
-    #[serde(default = "default_atol")]
-    pub atol: f64,
-}
-
-fn default_rtol() -> f64 {
-    1e-12
-}
-fn default_atol() -> f64 {
-    1e-6
-}
-
-impl Default for TruthIntegratorConfig {
-    fn default() -> Self {
-        TruthIntegratorConfig {
-            rtol: default_rtol(),
-            atol: default_atol(),
-        }
-    }
-}
-
-/// `[output]`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FormationOutputConfig {
-    /// Length of the run in mean periods `2 pi / n0` (default 15).
-    #[serde(default = "default_orbits")]
-    pub orbits: f64,
-    /// Samples per orbit of cost.csv and states.csv (default 4).
-    #[serde(default = "default_samples")]
-    pub samples_per_orbit: u32,
-    /// controls.csv covers the run up to this many orbits (default 15).
-    #[serde(default = "default_orbits")]
-    pub history_orbits: f64,
-    /// Write states.csv (default false).
-    #[serde(default)]
-    pub states: bool,
-}
-
-fn default_orbits() -> f64 {
-    15.0
-}
-fn default_samples() -> u32 {
-    4
-}
-
-impl Default for FormationOutputConfig {
-    fn default() -> Self {
-        FormationOutputConfig {
-            orbits: default_orbits(),
-            samples_per_orbit: default_samples(),
-            history_orbits: default_orbits(),
-            states: false,
-        }
-    }
 }
 
 /// Parses and validates a formation scenario from TOML text.
@@ -406,26 +345,16 @@ impl FormationScenario {
                 "> 0 and <= 1e4",
             )?;
         }
-        let i = &self.integrator;
-        in_range(
-            "integrator.rtol",
-            i.rtol,
-            (1e-15..=1e-6).contains(&i.rtol),
-            "1e-15 to 1e-6",
-        )?;
-        in_range(
-            "integrator.atol",
-            i.atol,
-            i.atol > 0.0 && i.atol <= 1.0,
-            "> 0 and <= 1",
-        )?;
+        self.integrator.validate()?;
+        if self.integrator.method == crate::integrate::Method::Rk4 {
+            return Err(ScenarioError::new(
+                "integrator.method",
+                "= \"rk4\" needs a fixed step, which `swarm-cli formation` does not take \
+                 (allowed here: \"dop853\", \"rk45\")",
+            ));
+        }
         let o = &self.output;
-        in_range(
-            "output.orbits",
-            o.orbits,
-            o.orbits > 0.0 && o.orbits <= 1e5,
-            "> 0 and <= 1e5",
-        )?;
+        o.validate()?;
         let upo = self.updates_per_orbit();
         if o.samples_per_orbit == 0
             || o.samples_per_orbit > upo
@@ -439,12 +368,6 @@ impl FormationScenario {
                 ),
             ));
         }
-        in_range(
-            "output.history_orbits",
-            o.history_orbits,
-            o.history_orbits >= 0.0,
-            ">= 0",
-        )?;
         Ok(())
     }
 
@@ -498,7 +421,8 @@ impl FormationScenario {
             duration_s: self.output.orbits * period,
             control_step_s: period / f64::from(upo),
             sample_every: (upo / self.output.samples_per_orbit) as usize,
-            history_s: self.output.history_orbits * period,
+            history_s: self.output.history_orbits.unwrap_or(0.0) * period,
+            method: self.integrator.method,
             rtol: self.integrator.rtol,
             atol: self.integrator.atol,
             parallel_min_deputies: super::simulation::DEFAULT_PARALLEL_MIN_DEPUTIES,

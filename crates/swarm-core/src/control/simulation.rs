@@ -92,6 +92,8 @@ pub struct FormationSimulation {
     pub sample_every: usize,
     /// Every control step up to this time is recorded in the control history [s].
     pub history_s: f64,
+    /// Method of the truth integration (`integrator.method`, default DOP853).
+    pub method: Method,
     /// Relative tolerance of the truth integration.
     pub rtol: f64,
     /// Absolute tolerance of the truth integration [m, m/s].
@@ -430,10 +432,10 @@ impl FormationSimulation {
             },
             controls: vec![[0.0; 3]; n],
         };
-        let mut opts = IntegratorOptions::new(Method::Dop853, self.rtol, self.atol);
+        let mut opts = IntegratorOptions::new(self.method, self.rtol, self.atol);
         opts.norm = ErrorNorm::MaxGroupRms { group: 6 };
         opts.h_max_s = self.control_step_s;
-        let mut integ = Integrator::new(system, Method::Dop853, opts)
+        let mut integ = Integrator::new(system, self.method, opts)
             .map_err(|e| SimulationError::Config(e.to_string()))?;
         let body = Body::Deputies {
             first: 0,

@@ -10,8 +10,8 @@ use crate::propagation::{
     sample_times, DeputyDynamics, DeputyStepper, Formulation, PropagationSettings,
 };
 use crate::scenario::{
-    ChiefConfig, DeputyStepperName, DragConfig, DynamicsConfig, IntegratorConfig, OutputConfig,
-    ScenarioError,
+    ChiefConfig, DeputyStepperName, DragConfig, DynamicsConfig, IntegratorConfig, Kind,
+    OutputConfig, ScenarioError,
 };
 use std::f64::consts::TAU;
 
@@ -66,12 +66,12 @@ impl SharedPlan {
     /// # Errors
     /// A combination of values that is out of range (RK4's step above the largest step, the
     /// Adams steps below the stability limit).
-    pub fn new(
+    pub fn new<K: Kind>(
         chief: &ChiefConfig,
         dynamics: &DynamicsConfig,
-        integrator: &IntegratorConfig,
+        integrator: &IntegratorConfig<K>,
         drag: &DragConfig,
-        output: &OutputConfig,
+        output: &OutputConfig<K>,
         n_deputies: usize,
         chief_half_b: f64,
     ) -> Result<Self, ScenarioError> {
@@ -150,8 +150,8 @@ impl SharedPlan {
 /// checked against (or, by default, chosen from) the stability limit of the order: the step
 /// times the chief's angular rate at perigee, the fastest rate of the relative motion, stays
 /// within 3/4 of [`adams::stability_limit`] (the margin covers the J2 and drag terms).
-fn deputy_stepper(
-    i: &IntegratorConfig,
+fn deputy_stepper<K: Kind>(
+    i: &IntegratorConfig<K>,
     el: &ClassicalElements,
     period_s: f64,
     samples_per_orbit: u32,

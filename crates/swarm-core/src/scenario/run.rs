@@ -6,10 +6,10 @@ use super::check::{finite, in_range};
 use super::error::ScenarioError;
 use super::tables::DeputyStepperName;
 use super::tables::{
-    check_drag, ChiefConfig, DragConfig, DynamicsConfig, IntegratorConfig, OutputConfig,
+    check_drag, validate_shared, ChiefConfig, DragConfig, DynamicsConfig, IntegratorConfig,
+    OutputConfig,
 };
 use crate::deploy::Spacing;
-use crate::dynamics::Model;
 use crate::metrics::{CollisionCheck, DeltaVConvention, DriftConvention};
 use crate::propagation::Formulation;
 use serde::{Deserialize, Serialize};
@@ -427,12 +427,13 @@ impl Scenario {
     /// The first offending key.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         crate::instrument::count_validation();
-        self.chief.validate()?;
-        self.integrator.validate()?;
-        self.output.validate()?;
-        if let Some(d) = &self.drag {
-            d.validate()?;
-        }
+        validate_shared(
+            &self.chief,
+            &self.dynamics,
+            &self.integrator,
+            &self.output,
+            self.drag.as_ref(),
+        )?;
         for (j, d) in self.deputies.iter().enumerate() {
             d.validate(j)?;
         }
@@ -511,12 +512,6 @@ impl Scenario {
                     ),
                 ));
             }
-        }
-        if self.dynamics.model == Model::Hcw && self.dynamics.formulation == Formulation::Inertial {
-            return Err(ScenarioError::new(
-                "dynamics.formulation",
-                "\"inertial\" needs a nonlinear model (kepler, j2 or j2_drag), not hcw",
-            ));
         }
         Ok(())
     }

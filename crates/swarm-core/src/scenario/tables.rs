@@ -10,6 +10,7 @@ use crate::dynamics::{DragVelocity, Model};
 use crate::integrate::{adams, DenseOutput, Method};
 use crate::propagation::Formulation;
 use serde::{Deserialize, Serialize};
+use std::marker::PhantomData;
 
 /// Chief altitude used when neither `altitude_km` nor `semi_major_axis_km` is given (the paper's
 /// nominal chief) [km].
@@ -153,25 +154,125 @@ pub struct DynamicsConfig {
     pub formulation: Formulation,
 }
 
-/// `[integrator]`.
+/// The scenario kinds, for the defaults and the keys of the shared `[integrator]` and
+/// `[output]` tables that differ between them (docs/ARCHITECTURE.md, "One schema"):
+/// - `run` and `propagate` ([`RunKind`]): 10 orbits at 60 samples per orbit;
+/// - `track` ([`TrackKind`]): 20 orbits at 100 samples per orbit (the paper's Section V.C
+///   horizon), `output.history`; the flights use `method`, the tolerances and the steps, not
+///   the block and Adams keys of the swarm propagator;
+/// - `formation` ([`FormationKind`]): 15 mean orbits at 4 samples per orbit (samples divide
+///   the control updates), `output.history_orbits` and `output.states`, and `atol = 1e-6`:
+///   its truth model integrates the ECI states of the chief and the deputies (positions of
+///   7e6 m, speeds of 7.5 km/s), where 1e-9 would ask for about 1e-16 of each, below double
+///   precision; only `method`, `rtol` and `atol` apply.
+pub trait Kind:
+    Clone + Copy + std::fmt::Debug + Default + PartialEq + Send + Sync + 'static
+{
+    /// The command.
+    const NAME: &'static str;
+    /// Default `output.orbits`.
+    fn orbits() -> f64;
+    /// Default `output.samples_per_orbit`.
+    fn samples_per_orbit() -> u32;
+    /// Default `integrator.atol` [m, m/s].
+    fn atol() -> f64 {
+        1e-9
+    }
+    /// Default `output.history` (`None`: the key does not apply).
+    fn history() -> Option<bool> {
+        None
+    }
+    /// Default `output.history_orbits` (`None`: the key does not apply).
+    fn history_orbits() -> Option<f64> {
+        None
+    }
+    /// Default `output.states` (`None`: the key does not apply).
+    fn states() -> Option<bool> {
+        None
+    }
+    /// True if the swarm propagator's own `[integrator]` keys apply (`block_size`,
+    /// `dense_output`, `deputy_stepper`, `adams_*`).
+    const SWARM_KEYS: bool = false;
+    /// True if the chief-and-steps keys apply (`chief_tol`, `step_s`, `h_max_s`).
+    const STEP_KEYS: bool = true;
+}
+
+/// `swarm-cli run` and `propagate`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RunKind;
+/// `swarm-cli track`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TrackKind;
+/// `swarm-cli formation`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FormationKind;
+
+impl Kind for RunKind {
+    const NAME: &'static str = "run";
+    const SWARM_KEYS: bool = true;
+    fn orbits() -> f64 {
+        10.0
+    }
+    fn samples_per_orbit() -> u32 {
+        60
+    }
+}
+
+impl Kind for TrackKind {
+    const NAME: &'static str = "track";
+    fn orbits() -> f64 {
+        20.0
+    }
+    fn samples_per_orbit() -> u32 {
+        100
+    }
+    fn history() -> Option<bool> {
+        Some(false)
+    }
+}
+
+impl Kind for FormationKind {
+    const NAME: &'static str = "formation";
+    const STEP_KEYS: bool = false;
+    fn orbits() -> f64 {
+        15.0
+    }
+    fn samples_per_orbit() -> u32 {
+        4
+    }
+    fn atol() -> f64 {
+        1e-6
+    }
+    fn history_orbits() -> Option<f64> {
+        Some(15.0)
+    }
+    fn states() -> Option<bool> {
+        Some(false)
+    }
+}
+
+/// `[integrator]`, with the defaults of kind `K`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct IntegratorConfig {
+#[serde(deny_unknown_fields, bound = "")]
+pub struct IntegratorConfig<K: Kind = RunKind> {
     /// Method (default `dop853`).
     #[serde(default = "default_method")]
     pub method: Method,
     /// Relative tolerance (default 1e-12).
     #[serde(default = "default_rtol")]
     pub rtol: f64,
-    /// Absolute tolerance in state units, m and m/s (default 1e-9).
-    #[serde(default = "default_atol")]
+    /// Absolute tolerance in state units, m and m/s (default 1e-9; 1e-6 for `formation`).
+    #[serde(default = "K::atol")]
     pub atol: f64,
     /// Chief tolerance, relative to its initial r, v, h and in rad for its angles
     /// (default: `min(rtol, 1e-13)`).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub chief_tol: Option<f64>,
     /// Fixed step of `rk4` [s] (default: period / 200).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub step_s: Option<f64>,
     /// Largest step [s] (default: period / 4).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub h_max_s: Option<f64>,
     /// Deputies integrated together in one block (default 64: the chief's frame, computed once
     /// per block stage, is shared by more deputies; docs/BENCHMARKS.md section 4). Results do not depend on the
@@ -191,10 +292,15 @@ pub struct IntegratorConfig {
     pub adams_order: usize,
     /// Steps of `adams_pece` per sample interval (default: the fewest that keep the step within
     /// 3/4 of the method's stability limit at the chief's perigee rate).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub adams_steps_per_sample: Option<usize>,
+    #[serde(skip)]
+    kind: PhantomData<K>,
 }
 
-/// `integrator.deputy_stepper`.
+/// `integrator.deputy_stepper` (a name: the stepper's own settings are the sibling keys
+/// `adams_order` and `adams_steps_per_sample`; [`crate::propagation::DeputyStepper`] is what
+/// the plan makes of them).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DeputyStepperName {
@@ -215,9 +321,6 @@ fn default_method() -> Method {
 fn default_rtol() -> f64 {
     1e-12
 }
-fn default_atol() -> f64 {
-    1e-9
-}
 fn default_block_size() -> usize {
     64
 }
@@ -225,12 +328,12 @@ fn default_dense_output() -> DenseOutput {
     DenseOutput::SecondOrderHermite
 }
 
-impl Default for IntegratorConfig {
+impl<K: Kind> Default for IntegratorConfig<K> {
     fn default() -> Self {
         IntegratorConfig {
             method: default_method(),
             rtol: default_rtol(),
-            atol: default_atol(),
+            atol: K::atol(),
             chief_tol: None,
             step_s: None,
             h_max_s: None,
@@ -239,11 +342,20 @@ impl Default for IntegratorConfig {
             deputy_stepper: DeputyStepperName::default(),
             adams_order: default_adams_order(),
             adams_steps_per_sample: None,
+            kind: PhantomData,
         }
     }
 }
 
-impl IntegratorConfig {
+/// The error of a shared-table key that the kind `K` does not use.
+fn not_for<K: Kind>(key: &str, why: &str) -> ScenarioError {
+    ScenarioError::new(
+        key,
+        format!("does not apply to `swarm-cli {}` ({why})", K::NAME),
+    )
+}
+
+impl<K: Kind> IntegratorConfig<K> {
     pub(crate) fn validate(&self) -> Result<(), ScenarioError> {
         let tol_range = "1e-15 to 1e-2";
         let tol_ok = |v: f64| (1e-15..=1e-2).contains(&v);
@@ -287,39 +399,100 @@ impl IntegratorConfig {
                 ));
             }
         }
+        self.validate_keys_of_kind()
+    }
+
+    /// Refuses the keys kind `K` does not use (given, or other than their defaults).
+    fn validate_keys_of_kind(&self) -> Result<(), ScenarioError> {
+        if !K::STEP_KEYS {
+            let why = "its truth model integrates the chief and the deputies together with \
+                       `method`, `rtol` and `atol`";
+            for (key, given) in [
+                ("integrator.chief_tol", self.chief_tol.is_some()),
+                ("integrator.step_s", self.step_s.is_some()),
+                ("integrator.h_max_s", self.h_max_s.is_some()),
+            ] {
+                if given {
+                    return Err(not_for::<K>(key, why));
+                }
+            }
+        }
+        if !K::SWARM_KEYS {
+            let why = "a key of the swarm propagator's deputy blocks";
+            let d = IntegratorConfig::<K>::default();
+            for (key, other) in [
+                ("integrator.block_size", self.block_size != d.block_size),
+                (
+                    "integrator.dense_output",
+                    self.dense_output != d.dense_output,
+                ),
+                (
+                    "integrator.deputy_stepper",
+                    self.deputy_stepper != d.deputy_stepper,
+                ),
+                ("integrator.adams_order", self.adams_order != d.adams_order),
+                (
+                    "integrator.adams_steps_per_sample",
+                    self.adams_steps_per_sample.is_some(),
+                ),
+            ] {
+                if other {
+                    return Err(not_for::<K>(key, why));
+                }
+            }
+        }
         Ok(())
     }
 }
 
-/// `[output]`.
+/// `[output]`, with the defaults and keys of kind `K`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct OutputConfig {
-    /// Length of the run in periods of the initial osculating chief orbit (default 10).
-    #[serde(default = "default_orbits")]
+#[serde(deny_unknown_fields, bound = "")]
+pub struct OutputConfig<K: Kind = RunKind> {
+    /// Length of the run in orbits (default 10; 20 for `track`, 15 for `formation`): periods
+    /// of the initial osculating chief orbit, or of the mean orbit `2 pi / n0` for
+    /// `formation`.
+    #[serde(default = "K::orbits")]
     pub orbits: f64,
-    /// Output samples per orbit (default 60).
-    #[serde(default = "default_samples_per_orbit")]
+    /// Output samples per orbit (default 60; 100 for `track`, 4 for `formation`).
+    #[serde(default = "K::samples_per_orbit")]
     pub samples_per_orbit: u32,
+    /// Write history.csv (`track` only; default false).
+    #[serde(default = "K::history", skip_serializing_if = "Option::is_none")]
+    pub history: Option<bool>,
+    /// controls.csv covers the run up to this many orbits (`formation` only; default 15).
+    #[serde(default = "K::history_orbits", skip_serializing_if = "Option::is_none")]
+    pub history_orbits: Option<f64>,
+    /// Write states.csv (`formation` only; default false).
+    #[serde(default = "K::states", skip_serializing_if = "Option::is_none")]
+    pub states: Option<bool>,
+    #[serde(skip)]
+    kind: PhantomData<K>,
 }
 
-fn default_orbits() -> f64 {
-    10.0
-}
-fn default_samples_per_orbit() -> u32 {
-    60
-}
-
-impl Default for OutputConfig {
+impl<K: Kind> Default for OutputConfig<K> {
     fn default() -> Self {
         OutputConfig {
-            orbits: default_orbits(),
-            samples_per_orbit: default_samples_per_orbit(),
+            orbits: K::orbits(),
+            samples_per_orbit: K::samples_per_orbit(),
+            history: K::history(),
+            history_orbits: K::history_orbits(),
+            states: K::states(),
+            kind: PhantomData,
         }
     }
 }
 
-impl OutputConfig {
+impl<K: Kind> OutputConfig<K> {
+    /// `orbits` and `samples_per_orbit`, the other keys at kind `K`'s defaults.
+    pub fn new(orbits: f64, samples_per_orbit: u32) -> Self {
+        OutputConfig {
+            orbits,
+            samples_per_orbit,
+            ..OutputConfig::default()
+        }
+    }
+
     pub(crate) fn validate(&self) -> Result<(), ScenarioError> {
         let o = self.orbits;
         in_range("output.orbits", o, o > 0.0 && o <= 1e6, "> 0 and <= 1e6")?;
@@ -335,6 +508,30 @@ impl OutputConfig {
                 "output.samples_per_orbit",
                 "orbits x samples_per_orbit exceeds 1e8 samples",
             ));
+        }
+        if let Some(h) = self.history_orbits {
+            in_range("output.history_orbits", h, h >= 0.0, ">= 0")?;
+        }
+        for (key, given, applies) in [
+            (
+                "output.history",
+                self.history.is_some(),
+                K::history().is_some(),
+            ),
+            (
+                "output.history_orbits",
+                self.history_orbits.is_some(),
+                K::history_orbits().is_some(),
+            ),
+            (
+                "output.states",
+                self.states.is_some(),
+                K::states().is_some(),
+            ),
+        ] {
+            if given && !applies {
+                return Err(not_for::<K>(key, "a key of another command's outputs"));
+            }
         }
         Ok(())
     }
@@ -471,4 +668,31 @@ impl DragConfig {
         }
         Ok(())
     }
+}
+
+/// Checks the shared tables of a scenario of kind `K`: each against its ranges, and the rules
+/// between them that hold for every kind.
+///
+/// # Errors
+/// The first offending key.
+pub fn validate_shared<K: Kind>(
+    chief: &ChiefConfig,
+    dynamics: &DynamicsConfig,
+    integrator: &IntegratorConfig<K>,
+    output: &OutputConfig<K>,
+    drag: Option<&DragConfig>,
+) -> Result<(), ScenarioError> {
+    chief.validate()?;
+    integrator.validate()?;
+    output.validate()?;
+    if let Some(d) = drag {
+        d.validate()?;
+    }
+    if dynamics.model == Model::Hcw && dynamics.formulation == Formulation::Inertial {
+        return Err(ScenarioError::new(
+            "dynamics.formulation",
+            "\"inertial\" needs a nonlinear model (kepler, j2 or j2_drag), not hcw",
+        ));
+    }
+    Ok(())
 }

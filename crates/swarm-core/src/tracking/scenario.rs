@@ -48,8 +48,8 @@ use crate::plan::SharedPlan;
 use crate::propagation::Formulation;
 use crate::scenario::check::in_range;
 use crate::scenario::{
-    deserialize_toml, ChiefConfig, DragConfig, DynamicsConfig, IntegratorConfig, OutputConfig,
-    Scenario, ScenarioError,
+    deserialize_toml, validate_shared, ChiefConfig, DragConfig, DynamicsConfig, IntegratorConfig,
+    OutputConfig, ScenarioError, TrackKind,
 };
 use serde::{Deserialize, Serialize};
 
@@ -68,7 +68,7 @@ pub struct TrackingScenario {
     pub dynamics: DynamicsConfig,
     /// `[integrator]`.
     #[serde(default)]
-    pub integrator: IntegratorConfig,
+    pub integrator: IntegratorConfig<TrackKind>,
     /// `[drag]`.
     #[serde(default)]
     pub drag: Option<DragConfig>,
@@ -86,7 +86,7 @@ pub struct TrackingScenario {
     pub cases: CasesConfig,
     /// `[output]`.
     #[serde(default)]
-    pub output: TrackingOutputConfig,
+    pub output: OutputConfig<TrackKind>,
 }
 
 fn default_dynamics() -> DynamicsConfig {
@@ -288,38 +288,6 @@ impl Default for CasesConfig {
     }
 }
 
-/// `[output]`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TrackingOutputConfig {
-    /// Length of every flight in periods of the initial osculating chief orbit (default 20).
-    #[serde(default = "default_orbits")]
-    pub orbits: f64,
-    /// Metric samples per orbit (default 100).
-    #[serde(default = "default_samples")]
-    pub samples_per_orbit: u32,
-    /// Write history.csv (default false).
-    #[serde(default)]
-    pub history: bool,
-}
-
-fn default_orbits() -> f64 {
-    20.0
-}
-fn default_samples() -> u32 {
-    100
-}
-
-impl Default for TrackingOutputConfig {
-    fn default() -> Self {
-        TrackingOutputConfig {
-            orbits: default_orbits(),
-            samples_per_orbit: default_samples(),
-            history: false,
-        }
-    }
-}
-
 /// What a flight is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 pub struct CaseSpec {
@@ -390,30 +358,6 @@ fn positive(key: &str, v: f64) -> Result<(), ScenarioError> {
 }
 
 impl TrackingScenario {
-    /// The shared tables as a plain scenario, so that they are checked exactly as `run` and
-    /// `propagate` check them.
-    fn base(&self) -> Scenario {
-        Scenario {
-            chief: self.chief.clone(),
-            dynamics: self.dynamics.clone(),
-            integrator: self.integrator.clone(),
-            output: self.output_table(),
-            drag: self.drag.clone(),
-            deputies: Vec::new(),
-            swarm: None,
-            guidance: None,
-            metrics: None,
-            maneuvers: None,
-        }
-    }
-
-    fn output_table(&self) -> OutputConfig {
-        OutputConfig {
-            orbits: self.output.orbits,
-            samples_per_orbit: self.output.samples_per_orbit,
-        }
-    }
-
     /// The drag settings to fly.
     pub fn drag_cases(&self) -> Vec<bool> {
         self.cases
@@ -430,7 +374,20 @@ impl TrackingScenario {
     /// # Errors
     /// The first offending key.
     pub fn validate(&self) -> Result<(), ScenarioError> {
-        self.base().validate()?;
+        validate_shared(
+            &self.chief,
+            &self.dynamics,
+            &self.integrator,
+            &self.output,
+            self.drag.as_ref(),
+        )?;
+        if self.drag.as_ref().is_some_and(DragConfig::is_heterogeneous) {
+            return Err(ScenarioError::new(
+                "drag",
+                "cd_sigma, area_sigma_m2 and mass_sigma_kg draw the drag of a deployed [swarm] \
+                 (`run`); every tracked deputy has the [drag] table's properties",
+            ));
+        }
         match self.dynamics.model {
             Model::J2 | Model::J2Drag => {}
             m => {
@@ -616,7 +573,7 @@ impl TrackingScenario {
                 "output.orbits x impulses_per_orbit exceeds 1e7 control instants",
             ));
         }
-        if o.history {
+        if o.history == Some(true) {
             let deputies = match (&r.positions_m, &r.swarm) {
                 (Some(p), _) => p.len(),
                 (None, Some(s)) => s.deputies,
@@ -675,7 +632,7 @@ impl TrackingScenario {
             &self.dynamics,
             &self.integrator,
             &d,
-            &self.output_table(),
+            &self.output,
             1,
             chief_half_b,
         )?;
@@ -755,7 +712,7 @@ impl TrackingScenario {
                 h_max_s: st.h_max_s,
                 fixed_step_s: st.fixed_step_s,
                 deadband_m_s: c.deadband_m_s,
-                keep_history: self.output.history,
+                keep_history: self.output.history.unwrap_or(false),
             },
             weights: ImpulsiveLqrWeights {
                 position_m: c.position_weight_m,
