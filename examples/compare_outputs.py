@@ -401,10 +401,17 @@ def load_json(path: Path) -> Any:
         )
 
 
+#: JSON keys that the after side may add (``--allow-added-keys``): an additive API change of a
+#: summary, not a moved number. Every other key and value must match.
+ADDED_KEYS: set[str] = set()
+
+
 def json_difference(a: Any, b: Any, where: str) -> str | None:
     """The first difference between two parsed JSON values, or None."""
     if isinstance(a, JsonObject) and isinstance(b, JsonObject):
-        keys_a, keys_b = [k for k, _ in a], [k for k, _ in b]
+        keys_a = [k for k, _ in a]
+        b = JsonObject((k, v) for k, v in b if k in keys_a or k not in ADDED_KEYS)
+        keys_b = [k for k, _ in b]
         if keys_a != keys_b:
             return f"{where or '/'}: {key_difference(keys_a, keys_b)}"
         for (key, va), (_, vb) in zip(a, b):
@@ -621,6 +628,13 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
         "--only", metavar="NAME", nargs="+", help="only these examples (stem or file name)"
     )
     parser.add_argument(
+        "--allow-added-keys",
+        metavar="KEY",
+        nargs="+",
+        default=[],
+        help="JSON keys the after side may add (an additive change of a summary)",
+    )
+    parser.add_argument(
         "--scratch",
         metavar="DIR",
         type=Path,
@@ -656,6 +670,7 @@ def select_examples(source: Path, only: list[str] | None) -> list[Path]:
 
 
 def run_all(args: argparse.Namespace) -> int:
+    ADDED_KEYS.update(args.allow_added_keys)
     scratch = args.scratch.resolve()
     sides = prepare_sides(args, scratch)
     examples = select_examples(sides[1].source, args.only)

@@ -47,6 +47,17 @@ pub struct Summary {
     pub adams_order: Option<usize>,
     /// Steps of `adams_pece` per sample interval, as used (absent with `method`).
     pub adams_steps_per_sample: Option<usize>,
+    /// The chief's tolerance, as used (`integrator.chief_tol`, default `min(rtol, 1e-13)`).
+    pub chief_tol: f64,
+    /// The largest step of any integrator [s], as used (`integrator.h_max_s`, default a
+    /// quarter period, never beyond the run).
+    pub h_max_s: f64,
+    /// RK4's fixed step [s], as used (`integrator.step_s`, default period / 200; absent with
+    /// the adaptive methods).
+    pub rk4_step_s: Option<f64>,
+    /// Samples per output window (one orbit, fewer for very large swarms): what a failure
+    /// loses at most.
+    pub window_samples: usize,
     /// Deployment seed.
     pub seed: u64,
     /// Deployment standard deviation [m].
@@ -281,6 +292,11 @@ impl Summary {
                     steps_per_sample, ..
                 } => Some(steps_per_sample),
             },
+            chief_tol: settings.chief_tol,
+            h_max_s: settings.h_max_s.min(shared.t_end_s()),
+            rk4_step_s: (settings.method == crate::integrate::Method::Rk4)
+                .then_some(settings.fixed_step_s),
+            window_samples: settings.window_samples,
             seed: swarm.seed,
             sigma_m: swarm.sigma_m,
             spacing: match swarm.spacing {
