@@ -12,7 +12,7 @@ import numpy as np
 
 from . import _swarmrs
 from ._arrays import Array, IntArray
-from .errors import IntegrationError, ScenarioError
+from .errors import IntegrationError
 from .scenario import Scenario, _drop_none
 
 __all__ = ["SWEEP_METRICS", "PropagationResult", "RunResult", "propagate", "run", "sweep"]
@@ -99,10 +99,6 @@ def run(
     ``.partial``.
     """
     s = scenario if isinstance(scenario, Scenario) else Scenario.load(scenario)
-    if s.kind != "run":
-        raise ScenarioError(
-            "swarm: run() needs a [swarm] table; use propagate() for [[deputy]] tables"
-        )
     try:
         d = _swarmrs.run(s._native, keep_trajectories)
     except IntegrationError as e:
