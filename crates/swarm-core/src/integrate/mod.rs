@@ -6,7 +6,8 @@
 //! - [`tableau`]: the Butcher tableaus with their error estimators and dense-output rows;
 //! - [`options`]: tolerances, controller parameters and limits ([`IntegratorOptions`]);
 //! - [`controller`]: the PI step-size controller of Hairer's codes;
-//! - [`solver`]: the stepper ([`Integrator`]), dense output and the driver loop;
+//! - [`solver`]: the stepper ([`Integrator`]): one step, dense output, the driver loop and the
+//!   vectorised kernels, each in its own file;
 //! - [`event`]: zero-crossing location on the dense output;
 //! - [`outcome`]: run outcomes and statistics, returned as values, never panics.
 //!
