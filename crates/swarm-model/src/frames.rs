@@ -196,6 +196,23 @@ pub fn elements_to_hybrid(el: &ClassicalElements, mu: f64) -> [f64; 6] {
 /// [m, m/s], to its ECI state, given the chief's ECI state, the LVLH-to-ECI rotation `c` and
 /// the frame's angular velocity `omega` in LVLH coordinates [rad/s]:
 /// `r_d = r + C l`, `v_d = v + C (l' + omega x l)`.
+///
+/// ```
+/// use swarm_model::frames::{eci_to_lvlh, hybrid_to_eci, lvlh_to_eci, lvlh_to_eci_rotation};
+/// use swarm_model::nalgebra::Vector3;
+///
+/// // A chief at r = 7000 km on a circular orbit (h = sqrt(mu r)), i = 0.9 rad, theta = 1.2 rad.
+/// let r_m: f64 = 7.0e6;
+/// let x = [r_m, 0.0, (3.986_004_418e14 * r_m).sqrt(), 0.4, 0.9, 1.2];
+/// let chief = hybrid_to_eci(&x);
+/// let c = lvlh_to_eci_rotation(x[3], x[4], x[5]);
+/// let omega = Vector3::new(0.0, 0.0, x[2] / (r_m * r_m));
+/// let rel = [120.0, -40.0, 15.0, 0.01, -0.2, 0.003];
+/// let back = eci_to_lvlh(&chief, &c, &omega, &lvlh_to_eci(&chief, &c, &omega, &rel));
+/// for (a, b) in rel.iter().zip(&back) {
+///     assert!((a - b).abs() < 1e-8);
+/// }
+/// ```
 pub fn lvlh_to_eci(
     chief: &CartesianState,
     c: &Matrix3<f64>,

@@ -9,9 +9,9 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 use std::sync::Arc;
 use swarm_core::plan::{PropagatePlan, RunPlan};
+use swarm_core::scenario::sweep::{sweep_of_table, value_text};
 use swarm_core::scenario::{
-    deserialize_from, deserialize_toml, sweep::sweep_of_table, sweep::value_text, Scenario,
-    ScenarioError,
+    deserialize_from, deserialize_toml, parse_sweep, Scenario, ScenarioError,
 };
 
 /// What the engine makes of a scenario, built once when it is loaded.
@@ -116,13 +116,11 @@ pub fn sweep_points(
     py: Python<'_>,
     spec: &Bound<'_, PyAny>,
 ) -> PyResult<(Vec<String>, Vec<PointTexts>)> {
-    let table: toml::Table = match spec.extract::<String>() {
-        Ok(text) => text.parse().map_err(|e: toml::de::Error| {
-            errors::scenario(py, &ScenarioError::new("", e.message().to_string()))
-        })?,
-        Err(_) => tables_of(spec).map_err(|e| errors::scenario(py, &e))?,
-    };
-    let sweep = sweep_of_table(table).map_err(|e| errors::scenario(py, &e))?;
+    let sweep = match spec.extract::<String>() {
+        Ok(text) => parse_sweep(&text),
+        Err(_) => tables_of(spec).and_then(sweep_of_table),
+    }
+    .map_err(|e| errors::scenario(py, &e))?;
     let mut points = Vec::with_capacity(sweep.points.len());
     for p in &sweep.points {
         let texts = p.values.iter().map(value_text).collect();

@@ -98,17 +98,6 @@ pub struct MeanChiefConfig {
     pub mean_anomaly_deg: f64,
 }
 
-/// Names of [`RateMatching`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum RateMatchingName {
-    /// Eq. 31.
-    #[default]
-    Eq31,
-    /// The full first-order secular rates.
-    Secular,
-}
-
 /// `[formation]`: the PCO.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -119,10 +108,11 @@ pub struct FormationConfig {
     pub phases_deg: Vec<f64>,
     /// Semi-major-axis matching (default `eq31`).
     #[serde(default)]
-    pub rate_matching: RateMatchingName,
+    pub rate_matching: RateMatching,
 }
 
-/// Names of [`PhaseRate`].
+/// `control.phase_rate`, a name: the fixed rate's value is the sibling key
+/// `phase_rate_deg_day`; [`PhaseRate`] is what the scenario makes of the two.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PhaseRateName {
@@ -413,10 +403,7 @@ impl FormationScenario {
                     alpha0_rad: p.to_radians(),
                 })
                 .collect(),
-            rate_matching: match self.formation.rate_matching {
-                RateMatchingName::Eq31 => RateMatching::Eq31,
-                RateMatchingName::Secular => RateMatching::Secular,
-            },
+            rate_matching: self.formation.rate_matching,
             control,
             duration_s: self.output.orbits * period,
             control_step_s: period / f64::from(upo),

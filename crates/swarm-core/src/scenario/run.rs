@@ -50,7 +50,9 @@ pub struct Scenario {
     pub maneuvers: Option<ManeuversConfig>,
 }
 
-/// Burn schedule names.
+/// `maneuvers.schedule`, a name: each schedule's settings are sibling keys (`theta_deg`,
+/// `every_orbits`; `interval_orbits`); [`crate::guidance::BurnSchedule`] is what the plan makes
+/// of them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ScheduleName {

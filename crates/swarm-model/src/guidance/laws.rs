@@ -210,6 +210,36 @@ impl Default for GuidanceOptions {
 /// with velocity `v_before` [m/s], for a chief in frame state `f` and the model's gravity
 /// `field` (the J2 energy of Eq. 41 uses `field`; Eqs. 13 and 17 use its point mass only, with
 /// the frame rotation `frame`). Returns `None` when an energy law has no real solution.
+///
+/// ```
+/// use swarm_model::dynamics::{ChiefDynamics, Gravity, GravityField};
+/// use swarm_model::frames::{elements_to_hybrid, ClassicalElements};
+/// use swarm_model::guidance::{burn_velocity, GuidanceLaw, GuidanceOptions};
+///
+/// let field = GravityField::earth(Gravity::Kepler);
+/// let circular = ClassicalElements {
+///     a_m: 7_000_000.0,
+///     e: 0.0,
+///     inc_rad: 0.5,
+///     raan_rad: 0.0,
+///     argp_rad: 0.0,
+///     nu_rad: 0.0,
+/// };
+/// let x = elements_to_hybrid(&circular, field.mu_m3_s2);
+/// let chief = ChiefDynamics { field, drag: None }.frame(&x).unwrap();
+/// // HCW period matching (Eq. 5): y' = -2 n x, the other components unchanged.
+/// let v = burn_velocity(
+///     GuidanceLaw::HcwPeriodMatching,
+///     &field,
+///     &chief,
+///     &[100.0, 0.0, 0.0],
+///     &[0.01, 0.0, 0.02],
+///     &GuidanceOptions::default(),
+/// )
+/// .unwrap();
+/// let n_rad_s = (field.mu_m3_s2 / 7_000_000f64.powi(3)).sqrt();
+/// assert!((v[1] + 2.0 * n_rad_s * 100.0).abs() < 1e-12);
+/// ```
 pub fn burn_velocity(
     law: GuidanceLaw,
     field: &GravityField,
