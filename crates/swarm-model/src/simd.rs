@@ -2,7 +2,7 @@
 //! integrators' kernels in `swarm-core`).
 //!
 //! The build targets baseline x86-64 (SSE2), so one binary or wheel runs on every x86-64
-//! machine. Each kernel named with [`avx2_dispatch!`] is compiled twice, as baseline code and
+//! machine. Each kernel named with [`avx2_dispatch!`](crate::avx2_dispatch) is compiled twice, as baseline code and
 //! with AVX2 enabled, and the AVX2 copy runs when the CPU has it. Both copies perform the same
 //! IEEE operations in the same order (AVX2 without FMA: Rust never contracts `a * b + c`), so a
 //! run gives bit-identical numbers whichever copy executes; the kernels' tests compare the two.

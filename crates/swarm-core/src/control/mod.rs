@@ -1,7 +1,7 @@
 //! Formation control after Vadali, Sengupta, Yan and Alfriend (equation numbers are theirs):
 //! - [`model`]: the chief's rates that every law uses (n0, M0', omega0', k);
 //! - [`modified_hcw`]: HCW with the J2 accelerations of a PCO deputy (Eqs. 41-49, 58);
-//! - [`reference`]: reference motion and feed-forward (Eqs. 50-55, 59-61);
+//! - [`reference`](mod@reference): reference motion and feed-forward (Eqs. 50-55, 59-61);
 //! - [`fuel`]: fuel minimisation and balancing (Eqs. 56-57, 65-71);
 //! - [`care`]: the continuous algebraic Riccati solver;
 //! - [`lqr`]: the LQR on the HCW model with the paper's weights (Eq. 72);

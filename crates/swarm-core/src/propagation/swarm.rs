@@ -1,5 +1,5 @@
 //! The swarm propagator: one chief, integrated once into a [`ChiefTrack`], and the deputies
-//! in fixed blocks ([`super::block`]), each block an independent adaptive integration of its
+//! in fixed blocks (`block`), each block an independent adaptive integration of its
 //! deputies' LVLH states relative to that chief, run in parallel with rayon.
 //!
 //! Design (an equivalent of integrating "one chief plus n deputies together", chosen for

@@ -39,7 +39,7 @@
 //! - [`run`]: the `run`/`propagate` file (`[swarm]`, `[guidance]`, `[metrics]`, `[maneuvers]`,
 //!   `[[deputy]]`);
 //! - [`sweep`]: sweeps over any key of a `run` file;
-//! - [`check`]: the shared range checks; [`error`]: the one-line, key-naming error.
+//! - [`check`]: the shared range checks; `error`: the one-line, key-naming error.
 
 pub mod check;
 mod error;

@@ -4,7 +4,7 @@
 //!   integrated under J2, closed by a Fourier series in the argument of latitude), its
 //!   closure error and why it is metres, not the paper's "few mm";
 //! - [`natural`]: the same J2 orbit over the whole mission, not closed;
-//! - [`reference`]: the references' common interface and the HCW concentric PRO (Eq. 14);
+//! - [`reference`](mod@reference): the references' common interface and the HCW concentric PRO (Eq. 14);
 //! - [`fourier`]: truncated Fourier series fitted by least squares (periodic and secular);
 //! - [`impulsive`]: the discrete LQR with impulsive delta-V on the HCW model, and its DARE;
 //! - [`errors`]: navigation and actuator errors (seeded ChaCha20);
