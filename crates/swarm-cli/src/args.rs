@@ -1,6 +1,6 @@
 //! Command-line arguments.
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
 /// Spacecraft-swarm propagation under J2 and drag (Morgan et al.; Vadali et al.).
@@ -21,8 +21,8 @@ pub enum Command {
     /// Deploy a swarm, apply the initial burn of a guidance law, propagate and measure drift
     /// and collisions (summary.json, collision_fraction.csv, deputies.csv).
     Run(RunArgs),
-    /// Run a base scenario over the cartesian product of the values in its [sweep] table
-    /// (sweep.csv, plus one run folder per point).
+    /// Run a base scenario over the points of its [sweep] table (product, zip, replicates):
+    /// sweep.csv and sweep.parquet, plus one run folder per point; resumable.
     Sweep(SweepArgs),
     /// Fly a PCO formation (Vadali et al.) on the inertial J2 truth model, free or with the
     /// fuel-balanced LQR (summary.json; cost.csv and controls.csv with a controller; states.csv
@@ -39,9 +39,9 @@ pub enum Command {
 pub struct TrackArgs {
     /// Tracking scenario file (TOML).
     pub scenario: PathBuf,
-    /// Output directory (created if missing).
-    #[arg(long)]
-    pub out: PathBuf,
+    /// The output folder.
+    #[command(flatten)]
+    pub out: OutArgs,
     /// Print nothing on success.
     #[arg(long, short)]
     pub quiet: bool,
@@ -52,9 +52,9 @@ pub struct TrackArgs {
 pub struct FormationArgs {
     /// Formation scenario file (TOML) with [chief], [formation] and optional [control].
     pub scenario: PathBuf,
-    /// Output directory (created if missing).
-    #[arg(long)]
-    pub out: PathBuf,
+    /// The output folder.
+    #[command(flatten)]
+    pub out: OutArgs,
     /// Print nothing on success.
     #[arg(long, short)]
     pub quiet: bool,
@@ -65,9 +65,9 @@ pub struct FormationArgs {
 pub struct PropagateArgs {
     /// Scenario file (TOML).
     pub scenario: PathBuf,
-    /// Output directory (created if missing).
-    #[arg(long)]
-    pub out: PathBuf,
+    /// The output folder.
+    #[command(flatten)]
+    pub out: OutArgs,
     /// Print nothing on success.
     #[arg(long, short)]
     pub quiet: bool,
@@ -78,13 +78,16 @@ pub struct PropagateArgs {
 pub struct RunArgs {
     /// Scenario file (TOML) with [swarm], [guidance] and [metrics] tables.
     pub scenario: PathBuf,
-    /// Output directory (created if missing).
-    #[arg(long)]
-    pub out: PathBuf,
+    /// The output folder.
+    #[command(flatten)]
+    pub out: OutArgs,
     /// Also write every sample (states.csv, in the format of `propagate`, with the rows at
     /// t = 0 holding the state just after the burn) and the deployment (deployment.csv).
     #[arg(long)]
     pub keep_trajectories: bool,
+    /// Format of the per-sample series (collision_fraction, drift, states and chief).
+    #[arg(long, value_enum, default_value_t = SeriesFormat::Csv)]
+    pub format: SeriesFormat,
     /// Print nothing on success.
     #[arg(long, short)]
     pub quiet: bool,
@@ -95,10 +98,48 @@ pub struct RunArgs {
 pub struct SweepArgs {
     /// Sweep file: a `run` scenario plus a [sweep] table of "dotted.key" = [values].
     pub sweep: PathBuf,
-    /// Output directory (created if missing).
+    /// The output folder.
+    #[command(flatten)]
+    pub out: OutArgs,
+    /// Continue the sweep in --out: keep its finished points, run the others (the input file
+    /// must be the same).
+    #[arg(long, conflicts_with = "force")]
+    pub resume: bool,
+    /// Points run side by side.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub jobs: u32,
+    /// Threads per point (default: the cores divided among the jobs).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=4096))]
+    pub threads: Option<u32>,
+    /// Also write every sample of every point (states, chief, deployment.csv).
     #[arg(long)]
-    pub out: PathBuf,
+    pub keep_trajectories: bool,
+    /// Format of each point's per-sample series (collision_fraction, drift, states, chief).
+    #[arg(long, value_enum, default_value_t = SeriesFormat::Csv)]
+    pub format: SeriesFormat,
     /// Print nothing on success.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// The output folder of a command.
+#[derive(Debug, Args)]
+pub struct OutArgs {
+    /// Output folder: created if missing; refused if it holds files, unless --force (or
+    /// --resume for a sweep).
+    #[arg(long = "out")]
+    pub dir: PathBuf,
+    /// Clear the output folder first (only a swarmrs result folder: one with manifest.json or
+    /// only swarmrs outputs).
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// The file format of per-sample series.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SeriesFormat {
+    /// CSV.
+    Csv,
+    /// Apache Parquet.
+    Parquet,
 }

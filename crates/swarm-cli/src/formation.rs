@@ -4,43 +4,56 @@
 
 use crate::args::FormationArgs;
 use crate::error::CliError;
-use crate::input::{load, prepare_out_dir, scenario_error, write_error};
-use crate::output::{write_whole, PendingFile};
+use crate::input::{load, resolved, scenario_error, write_error};
+use crate::session::{Invocation, Session};
 use std::io::Write;
 use std::path::Path;
 use swarm_core::control::columns::{
     cost_per_year_m2_s3, CONTROLS_COLUMNS, COST_COLUMNS, FORMATION_STATE_COLUMNS,
 };
-use swarm_core::control::scenario::parse_formation_scenario;
+use swarm_core::control::scenario::{parse_formation_scenario, FormationScenario};
+use swarm_core::control::simulation::FormationSimulation;
 use swarm_core::control::simulation::SimulationResult;
 use swarm_core::control::summary::FormationSummary;
+use swarm_results::files::{write_whole, PendingFile};
 
 /// Runs the command.
-pub fn run(args: &FormationArgs) -> Result<(), CliError> {
-    let scenario = load(&args.scenario, parse_formation_scenario)?;
+pub fn run(args: &FormationArgs, invocation: &Invocation) -> Result<(), CliError> {
+    let (scenario, text) = load(&args.scenario, parse_formation_scenario)?;
     let sim = scenario
         .prepare()
         .map_err(|e| scenario_error(&args.scenario, &e))?;
-    prepare_out_dir(&args.out)?;
+    let session = Session::start(
+        "formation",
+        &args.out,
+        invocation,
+        &args.scenario,
+        &text,
+        resolved(&scenario),
+    )?;
+    session.end(execute(args, &scenario, &sim))
+}
+
+fn execute(
+    args: &FormationArgs,
+    scenario: &FormationScenario,
+    sim: &FormationSimulation,
+) -> Result<(), CliError> {
+    let out = args.out.dir.as_path();
     let result = sim
         .run()
         .map_err(|e| CliError::new(e.kind(), format!("formation run failed: {e}")))?;
-    let io_err = write_error(&args.out);
+    let io_err = write_error(out);
     let period = scenario.period_s();
     if scenario.control.is_some() {
-        write_cost(&args.out, &result, period).map_err(&io_err)?;
-        write_controls(&args.out, &result, period).map_err(&io_err)?;
+        write_cost(out, &result, period).map_err(&io_err)?;
+        write_controls(out, &result, period).map_err(&io_err)?;
     }
     if scenario.output.states == Some(true) {
-        write_states(&args.out, &result, period).map_err(&io_err)?;
+        write_states(out, &result, period).map_err(&io_err)?;
     }
-    let summary = FormationSummary::new(&scenario, &result);
-    write_whole(
-        &args.out,
-        "summary.json",
-        (summary.to_json() + "\n").as_bytes(),
-    )
-    .map_err(&io_err)?;
+    let summary = FormationSummary::new(scenario, &result);
+    write_whole(out, "summary.json", (summary.to_json() + "\n").as_bytes()).map_err(&io_err)?;
     if !args.quiet && scenario.control.is_none() {
         let worst = summary
             .deputies
@@ -52,7 +65,7 @@ pub fn run(args: &FormationArgs) -> Result<(), CliError> {
             summary.n_deputies,
             summary.orbits,
             summary.chief_inclination_deg,
-            args.out.join("summary.json").display()
+            out.join("summary.json").display()
         );
     } else if !args.quiet {
         eprintln!(
@@ -65,7 +78,7 @@ pub fn run(args: &FormationArgs) -> Result<(), CliError> {
             summary.formation_cost_per_year_m2_s3,
             summary.predicted_formation_cost_per_year_m2_s3,
             summary.wall_time_s,
-            args.out.join("summary.json").display()
+            out.join("summary.json").display()
         );
     }
     Ok(())

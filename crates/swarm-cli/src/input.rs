@@ -1,5 +1,4 @@
-//! Reading scenario files and preparing output directories: every command's input errors,
-//! worded once.
+//! Reading scenario files: every command's input errors, worded once.
 
 use crate::error::CliError;
 use std::path::Path;
@@ -19,31 +18,25 @@ pub fn scenario_error(path: &Path, e: &ScenarioError) -> CliError {
     CliError::input(format!("{}: {e}", path.display()))
 }
 
-/// Reads `path` and parses it with `parse`.
+/// Reads `path` and parses it with `parse`: the parsed value and the text as given.
 ///
 /// # Errors
 /// An unreadable file or a scenario error, naming the file.
 pub fn load<T>(
     path: &Path,
     parse: impl FnOnce(&str) -> Result<T, ScenarioError>,
-) -> Result<T, CliError> {
-    parse(&read_text(path)?).map_err(|e| scenario_error(path, &e))
-}
-
-/// Creates the output directory.
-///
-/// # Errors
-/// An input error naming the directory.
-pub fn prepare_out_dir(dir: &Path) -> Result<(), CliError> {
-    std::fs::create_dir_all(dir).map_err(|e| {
-        CliError::input(format!(
-            "cannot create output directory {}: {e}",
-            dir.display()
-        ))
-    })
+) -> Result<(T, String), CliError> {
+    let text = read_text(path)?;
+    let value = parse(&text).map_err(|e| scenario_error(path, &e))?;
+    Ok((value, text))
 }
 
 /// The output error of writing into `dir`.
 pub fn write_error(dir: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
     move |e| CliError::output(format!("writing {}: {e}", dir.display()))
+}
+
+/// A scenario as JSON with every default filled in (manifest.json's `resolved`).
+pub fn resolved(value: &impl serde::Serialize) -> serde_json::Value {
+    serde_json::to_value(value).unwrap_or(serde_json::Value::Null)
 }

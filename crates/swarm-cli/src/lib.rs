@@ -5,9 +5,9 @@ pub mod args;
 pub mod error;
 mod formation;
 mod input;
-mod output;
 mod propagate;
 mod run;
+mod session;
 mod sweep;
 mod track;
 
@@ -21,6 +21,13 @@ where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
+    let args: Vec<OsString> = args.into_iter().map(Into::into).collect();
+    let invocation = session::Invocation {
+        argv: args
+            .iter()
+            .map(|a| a.to_string_lossy().into_owned())
+            .collect(),
+    };
     let cli = match args::Cli::try_parse_from(args) {
         Ok(cli) => cli,
         Err(e) => {
@@ -29,11 +36,11 @@ where
         }
     };
     let result = match &cli.command {
-        args::Command::Propagate(a) => propagate::run(a),
-        args::Command::Run(a) => run::run(a),
-        args::Command::Sweep(a) => sweep::run(a),
-        args::Command::Formation(a) => formation::run(a),
-        args::Command::Track(a) => track::run(a),
+        args::Command::Propagate(a) => propagate::run(a, &invocation),
+        args::Command::Run(a) => run::run(a, &invocation),
+        args::Command::Sweep(a) => sweep::run(a, &invocation),
+        args::Command::Formation(a) => formation::run(a, &invocation),
+        args::Command::Track(a) => track::run(a, &invocation),
     };
     match result {
         Ok(()) => 0,

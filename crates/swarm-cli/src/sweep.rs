@@ -1,115 +1,162 @@
-//! `swarm-cli sweep`: a base scenario run over the cartesian product of the `[sweep]` values,
-//! one run folder per point and one row per point in sweep.csv.
+//! `swarm-cli sweep`: a base scenario run over the points of its `[sweep]` table (product,
+//! zip, replicates) into one result folder (swarm_results::sweep: points side by side, each
+//! committed atomically, failures recorded, `--resume` after a crash).
 
 use crate::args::SweepArgs;
 use crate::error::CliError;
-use crate::input::{load, prepare_out_dir, write_error};
-use crate::output::PendingFile;
-use crate::run::{cli_error, write_outputs};
+use crate::input::{load, scenario_error};
+use crate::run::format_of;
+use crate::session::{folder_error, Invocation};
 use indicatif::{ProgressBar, ProgressStyle};
-use std::io::{IsTerminal, Write};
-use swarm_core::experiment::{header, run as run_plan, SWEEP_METRICS};
-use swarm_core::plan::RunPlan;
+use std::io::IsTerminal;
+use std::sync::atomic::AtomicBool;
+use swarm_core::error::ErrorKind;
+use swarm_core::plan::SweepPlan;
 use swarm_core::scenario::parse_sweep;
-use swarm_core::scenario::sweep::value_text;
+use swarm_results::folder::OpenMode;
+use swarm_results::point::PointRecord;
+use swarm_results::run_folder::RunFiles;
+use swarm_results::sweep::{
+    run_local, Progress, SweepEnd, SweepError, SweepFolder, SweepInput, SweepOptions,
+};
+
+/// The open mode of `--force` / `--resume`.
+fn mode_of(args: &SweepArgs) -> OpenMode {
+    if args.resume {
+        OpenMode::Resume
+    } else if args.out.force {
+        OpenMode::Force
+    } else {
+        OpenMode::Fresh
+    }
+}
+
+fn sweep_error(e: &SweepError) -> CliError {
+    match e {
+        SweepError::Folder(f) => folder_error(f),
+        SweepError::NotTheSameSweep(m) => CliError::input(m.clone()),
+        SweepError::Io(io) => CliError::output(format!("writing the sweep folder: {io}")),
+    }
+}
+
+/// The progress bar of the grid on a terminal (points done and failed, ETA), or `None`.
+fn progress_bar(args: &SweepArgs, start: Progress) -> Option<ProgressBar> {
+    if args.quiet || !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let b = ProgressBar::new(start.total as u64);
+    if let Ok(style) = ProgressStyle::with_template(
+        "{bar:40} {pos}/{len} points ({msg}), {elapsed} elapsed, ~{eta} left",
+    ) {
+        b.set_style(style);
+    }
+    b.set_position(start.done as u64);
+    // The ETA counts only the points run now, not those found finished.
+    b.reset_eta();
+    b.set_message(format!("{} failed", start.failed));
+    Some(b)
+}
+
+/// One line for a finished point (when there is no bar).
+fn point_line(r: &PointRecord, keys: &[String], p: Progress) -> String {
+    let label: Vec<String> = keys
+        .iter()
+        .zip(&r.values)
+        .map(|(k, v)| format!("{k}={v}"))
+        .collect();
+    let m = |name: &str| r.metrics.get(name).copied().flatten();
+    let show = |v: Option<f64>, digits: usize| v.map_or("-".into(), |x| format!("{x:.digits$}"));
+    format!(
+        "point {} ({}/{} done, {} failed) {}: {}; drift {} m/orbit, CF {}, total dV {} m/s",
+        r.point,
+        p.done,
+        p.total,
+        p.failed,
+        label.join(" "),
+        r.status,
+        show(m("drift_rate_m_per_orbit"), 5),
+        show(m("collision_fraction_final"), 3),
+        show(m("total_delta_v_m_s"), 3),
+    )
+}
 
 /// Runs the command.
-pub fn run(args: &SweepArgs) -> Result<(), CliError> {
-    let sweep = load(&args.sweep, parse_sweep)?;
+pub fn run(args: &SweepArgs, invocation: &Invocation) -> Result<(), CliError> {
+    let (sweep, text) = load(&args.sweep, parse_sweep)?;
     // Every point is planned (and so checked) before anything runs or is written.
-    let mut plans = Vec::with_capacity(sweep.points.len());
-    for p in &sweep.points {
-        plans.push(RunPlan::new(&p.scenario).map_err(|e| {
-            CliError::input(format!(
-                "{}: {e} (sweep point {})",
-                args.sweep.display(),
-                p.index
-            ))
-        })?);
-    }
-    prepare_out_dir(&args.out)?;
-    let io_err = write_error(&args.out);
-    let mut table = PendingFile::create(&args.out, "sweep.csv").map_err(&io_err)?;
-    writeln!(
-        table.w(),
-        "{},{}",
-        sweep.keys.join(","),
-        header(&SWEEP_METRICS)
-    )
-    .map_err(&io_err)?;
-
-    let total = sweep.points.len() as u64;
-    let bar = if std::io::stderr().is_terminal() && !args.quiet {
-        let b = ProgressBar::new(total);
-        if let Ok(style) = ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} points, {elapsed} elapsed, ~{eta} left  {msg}",
-        ) {
-            b.set_style(style);
-        }
-        Some(b)
-    } else {
-        None
+    let plan = SweepPlan::new(sweep).map_err(|e| scenario_error(&args.sweep, &e))?;
+    let input = SweepInput {
+        text: text.into_bytes(),
+        path: Some(args.sweep.display().to_string()),
+        command: "sweep".into(),
+        argv: invocation.argv.clone(),
     };
-    for (p, plan) in sweep.points.iter().zip(&plans) {
-        let label: Vec<String> = sweep
-            .keys
-            .iter()
-            .zip(&p.values)
-            .map(|(k, v)| format!("{k}={}", value_text(v)))
-            .collect();
-        if let Some(b) = &bar {
-            b.set_message(label.join(" "));
-        }
-        let dir = args.out.join(format!("point_{:04}", p.index));
-        prepare_out_dir(&dir)?;
-        let output = match run_plan(plan, None, &mut |_| true) {
-            Ok(o) => o,
-            Err(e) => {
-                let _ = table.w().flush();
-                let kept = table.abandon();
-                let inner = cli_error(&args.sweep, &e);
-                return Err(CliError::new(
-                    inner.kind,
-                    format!(
-                        "sweep point {} ({}): {}; rows of the finished points are in {}",
-                        p.index,
-                        label.join(" "),
-                        inner.message,
-                        kept.display()
-                    ),
-                ));
-            }
-        };
-        write_outputs(&dir, &output).map_err(&io_err)?;
-        let s = &output.summary;
-        let values: Vec<String> = p.values.iter().map(value_text).collect();
-        let metrics: Vec<String> = s
-            .sweep_metrics()
-            .iter()
-            .map(|m| m.map_or(String::new(), |v| v.to_string()))
-            .collect();
-        writeln!(table.w(), "{},{}", values.join(","), metrics.join(",")).map_err(&io_err)?;
-        table.w().flush().map_err(&io_err)?;
-        match &bar {
-            Some(b) => b.inc(1),
-            None if !args.quiet => eprintln!(
-                "point {}/{total} {}: drift {:.5} m/orbit, CF {:.3}, dV {:.3} m/s ({:.2} s)",
-                p.index + 1,
-                label.join(" "),
-                s.drift_rate_m_per_orbit,
-                s.collision_fraction_final,
-                s.mean_delta_v_m_s,
-                s.wall_time_s
-            ),
-            None => {}
-        }
+    let options = SweepOptions {
+        jobs: args.jobs as usize,
+        threads: args.threads.map(|t| t as usize),
+        files: RunFiles {
+            keep_trajectories: args.keep_trajectories,
+            format: format_of(args.format),
+        },
+    };
+    let folder = SweepFolder::open(&args.out.dir, &plan, &input, &options, mode_of(args))
+        .map_err(|e| sweep_error(&e))?;
+    let start = folder.progress();
+    if !args.quiet && start.resumed > 0 {
+        eprintln!(
+            "resuming: {} of {} points already finished in {}",
+            start.resumed,
+            start.total,
+            args.out.dir.display()
+        );
     }
-    if let Some(b) = bar {
+    let bar = progress_bar(args, start);
+    let keys = &plan.sweep.keys;
+    let on_point = |r: &PointRecord, p: Progress| match &bar {
+        Some(b) => {
+            b.set_position(p.done as u64);
+            b.set_message(format!("{} failed", p.failed));
+            if !r.completed() {
+                b.println(point_line(r, keys, p));
+            }
+        }
+        None if !args.quiet => eprintln!("{}", point_line(r, keys, p)),
+        None => {}
+    };
+    // The CLI is stopped by its signal; a killed sweep is continued with --resume.
+    let never = AtomicBool::new(false);
+    let end = run_local(&folder, &plan, &options, &never, &on_point)
+        .map_err(|e| CliError::output(format!("writing {}: {e}", args.out.dir.display())));
+    if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    let path = table.finish().map_err(&io_err)?;
+    let records = match end? {
+        SweepEnd::Finished(records) => records,
+        SweepEnd::Stopped(_) => return Err(CliError::new(ErrorKind::Cancelled, "sweep stopped")),
+    };
+    let failed: Vec<&PointRecord> = records.iter().filter(|r| !r.completed()).collect();
     if !args.quiet {
-        eprintln!("{} points -> {}", sweep.points.len(), path.display());
+        eprintln!(
+            "{} points ({} failed) -> {}",
+            records.len(),
+            failed.len(),
+            args.out.dir.join("sweep.csv").display()
+        );
     }
-    Ok(())
+    if failed.is_empty() {
+        return Ok(());
+    }
+    let which: Vec<String> = failed
+        .iter()
+        .take(5)
+        .map(|r| format!("{} ({})", r.point, r.status))
+        .collect();
+    Err(CliError::failed_points(format!(
+        "{} of {} sweep points failed: {}{}; their rows in {} hold the errors",
+        failed.len(),
+        records.len(),
+        which.join(", "),
+        if failed.len() > 5 { ", ..." } else { "" },
+        args.out.dir.join("sweep.csv").display()
+    )))
 }

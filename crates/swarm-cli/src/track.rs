@@ -6,25 +6,42 @@
 
 use crate::args::TrackArgs;
 use crate::error::CliError;
-use crate::input::{load, prepare_out_dir, scenario_error, write_error};
-use crate::output::{write_whole, PendingFile};
+use crate::input::{load, resolved, scenario_error, write_error};
+use crate::session::{Invocation, Session};
 use std::io::Write;
 use std::path::Path;
 use swarm_core::tracking::columns::{CASES_COLUMNS, HISTORY_COLUMNS};
 use swarm_core::tracking::{
-    parse_tracking_scenario, run_tracking, ReferenceKind, TrackingError, TrackingOutput,
-    TrackingSummary,
+    parse_tracking_scenario, run_tracking, PreparedTracking, ReferenceKind, TrackingError,
+    TrackingOutput, TrackingScenario, TrackingSummary,
 };
+use swarm_results::files::{write_whole, PendingFile};
 
 /// Runs the command.
-pub fn run(args: &TrackArgs) -> Result<(), CliError> {
-    let scenario = load(&args.scenario, parse_tracking_scenario)?;
+pub fn run(args: &TrackArgs, invocation: &Invocation) -> Result<(), CliError> {
+    let (scenario, text) = load(&args.scenario, parse_tracking_scenario)?;
     let prepared = scenario
         .prepare()
         .map_err(|e| scenario_error(&args.scenario, &e))?;
-    prepare_out_dir(&args.out)?;
-    let io_err = write_error(&args.out);
-    let output = match run_tracking(&prepared) {
+    let session = Session::start(
+        "track",
+        &args.out,
+        invocation,
+        &args.scenario,
+        &text,
+        resolved(&scenario),
+    )?;
+    session.end(execute(args, &scenario, &prepared))
+}
+
+fn execute(
+    args: &TrackArgs,
+    scenario: &TrackingScenario,
+    prepared: &PreparedTracking,
+) -> Result<(), CliError> {
+    let out = args.out.dir.as_path();
+    let io_err = write_error(out);
+    let output = match run_tracking(prepared) {
         Ok(o) => o,
         Err(TrackingError::Incomplete { partial }) => *partial,
         Err(e) if !e.kind().is_runtime() => {
@@ -33,29 +50,24 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
         Err(e) => return Err(CliError::new(e.kind(), format!("track run failed: {e}"))),
     };
     let status = output.status();
-    let summary = TrackingSummary::new(&scenario, &prepared, &output, status);
-    write_cases(&args.out, &summary).map_err(&io_err)?;
+    let summary = TrackingSummary::new(scenario, prepared, &output, status);
+    write_cases(out, &summary).map_err(&io_err)?;
     if prepared.flight.keep_history {
-        write_history(&args.out, &output, prepared.flight.period_s).map_err(&io_err)?;
+        write_history(out, &output, prepared.flight.period_s).map_err(&io_err)?;
     }
-    write_whole(
-        &args.out,
-        "summary.json",
-        (summary.to_json() + "\n").as_bytes(),
-    )
-    .map_err(&io_err)?;
+    write_whole(out, "summary.json", (summary.to_json() + "\n").as_bytes()).map_err(&io_err)?;
     if let Some(first) = output.failures.first() {
         return Err(CliError::new(
             first.error.kind(),
             format!(
                 "track run: {}; the flights that succeeded are in {}",
                 summary.status,
-                args.out.join("summary.json").display()
+                out.join("summary.json").display()
             ),
         ));
     }
     if !args.quiet {
-        eprintln!("{}", console_line(&summary, &args.out));
+        eprintln!("{}", console_line(&summary, out));
     }
     Ok(())
 }

@@ -418,17 +418,17 @@ fn sweep_writes_one_row_per_point() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "chief.inclination_deg,guidance.law,swarm.seed,drift_rate_m_per_orbit,collision_fraction_final,mean_delta_v_m_s,min_pair_distance_m,wall_time_s"
+        "point,status,chief.inclination_deg,guidance.law,swarm.seed,drift_rate_m_per_orbit,collision_fraction_final,initial_delta_v_m_s,total_delta_v_m_s,reburns,min_pair_distance_m,wall_time_s,error"
     );
     let rows: Vec<&str> = lines.collect();
     assert_eq!(rows.len(), 4);
     assert!(
-        rows[0].starts_with("0.0,energy_concentric_pro,1,"),
+        rows[0].starts_with("0,completed,0.0,energy_concentric_pro,1,"),
         "{}",
         rows[0]
     );
     assert!(
-        rows[3].starts_with("90.0,j2_energy_matching,1,"),
+        rows[3].starts_with("3,completed,90.0,j2_energy_matching,1,"),
         "{}",
         rows[3]
     );

@@ -5,11 +5,41 @@ use crate::errors::swarm_error;
 use pyo3::prelude::*;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, PoisonError};
 use std::time::Duration;
+
+/// The engine's thread pool of this process, with the process id it was built in.
+static POOL: Mutex<Option<(u32, Arc<rayon::ThreadPool>)>> = Mutex::new(None);
+
+/// The thread pool the bindings run the engine on. It is built per process: a child forked
+/// from a process that used swarmrs (a `ProcessPoolExecutor` with the `fork` start method)
+/// inherits the parent's pool without its threads, so the child builds its own instead of
+/// waiting on threads that do not exist. `None` if no pool can be built.
+pub fn pool() -> Option<Arc<rayon::ThreadPool>> {
+    let pid = std::process::id();
+    let mut slot = POOL.lock().unwrap_or_else(PoisonError::into_inner);
+    if let Some((owner, p)) = slot.as_ref() {
+        if *owner == pid {
+            return Some(p.clone());
+        }
+    }
+    let p = Arc::new(rayon::ThreadPoolBuilder::new().build().ok()?);
+    *slot = Some((pid, p.clone()));
+    Some(p)
+}
+
+/// Runs `work` on this process's [`pool`] (on the calling thread's pool if none can be built).
+fn on_pool<T: Send>(work: impl FnOnce() -> T + Send) -> T {
+    match pool() {
+        Some(p) => p.install(work),
+        None => work(),
+    }
+}
 
 /// Runs `work` on a worker thread with the GIL released. The calling thread checks for signals
 /// every 20 ms; on Ctrl-C it sets the flag `work` receives (which should stop the work at its
-/// next check), waits for the worker, and raises the signal's exception. A panic in `work`
+/// next check), waits for the worker, and raises the signal's exception. The work runs on
+/// this process's [`pool`]. A panic in `work`
 /// becomes `swarmrs.errors.SwarmError` instead of crossing into Python.
 pub fn detached<T: Send>(
     py: Python<'_>,
@@ -21,7 +51,7 @@ pub fn detached<T: Send>(
             let (done_tx, done_rx) = std::sync::mpsc::channel::<()>();
             let cancel_ref = &cancel;
             let handle = s.spawn(move || {
-                let r = catch_unwind(AssertUnwindSafe(|| work(cancel_ref)));
+                let r = catch_unwind(AssertUnwindSafe(|| on_pool(|| work(cancel_ref))));
                 // Wake the waiting thread at once rather than at its next poll.
                 let _ = done_tx.send(());
                 r
@@ -66,7 +96,7 @@ pub fn detached<T: Send>(
 
 /// Runs short `work` with the GIL released, with panics turned into `SwarmError`.
 pub fn quick<T: Send>(py: Python<'_>, work: impl FnOnce() -> T + Send) -> PyResult<T> {
-    match py.detach(|| catch_unwind(AssertUnwindSafe(work))) {
+    match py.detach(|| catch_unwind(AssertUnwindSafe(|| on_pool(work)))) {
         Ok(v) => Ok(v),
         Err(_) => Err(swarm_error(
             py,

@@ -14,6 +14,7 @@ mod guidance;
 mod metrics;
 mod runs;
 mod scenario;
+mod sweeps;
 mod tracking;
 
 /// The native module.
@@ -35,6 +36,8 @@ fn _swarmrs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     )?;
     m.add_class::<scenario::NativeScenario>()?;
     m.add_function(wrap_pyfunction!(scenario::sweep_points, m)?)?;
+    m.add_class::<sweeps::NativeSweep>()?;
+    m.add_function(wrap_pyfunction!(sweeps::sweep_point, m)?)?;
     m.add_function(wrap_pyfunction!(runs::run, m)?)?;
     m.add_function(wrap_pyfunction!(runs::propagate, m)?)?;
     m.add_class::<formation::NativeFormationScenario>()?;

@@ -43,11 +43,16 @@ pub const BURN_COLUMNS: [&str; 6] = [
     "dvy_m_s",
     "dvz_m_s",
 ];
-/// The metric columns of sweep.csv after the swept keys ([`Summary::sweep_metrics`]).
-pub const SWEEP_METRICS: [&str; 5] = [
+/// The metric columns of the sweep table after the swept keys ([`Summary::sweep_metrics`]):
+/// the drift rate, the final collision fraction, the mean initial burn, the mean total
+/// delta-V per deputy (initial burn plus re-burns), the re-burns of all deputies together, the
+/// closest approach and the wall time.
+pub const SWEEP_METRICS: [&str; 7] = [
     "drift_rate_m_per_orbit",
     "collision_fraction_final",
-    "mean_delta_v_m_s",
+    "initial_delta_v_m_s",
+    "total_delta_v_m_s",
+    "reburns",
     "min_pair_distance_m",
     "wall_time_s",
 ];
@@ -171,17 +176,22 @@ impl RunOutput {
 }
 
 impl Summary {
-    /// The values of [`SWEEP_METRICS`]: the drift rate, the final CF, the mean delta-V per
-    /// deputy (initial burn plus re-burns, in the `[metrics] delta_v` convention), the closest
-    /// approach and the wall time.
-    pub fn sweep_metrics(&self) -> [Option<f64>; 5] {
-        let delta_v = self.maneuvers.as_ref().map_or(self.mean_delta_v_m_s, |m| {
-            m.total_delta_v_per_deputy_mean_m_s
-        });
+    /// The values of [`SWEEP_METRICS`] (`min_pair_distance_m` is `None` without a
+    /// continuous check). Without `[maneuvers]` the total delta-V is the initial burn and the
+    /// re-burn count 0.
+    pub fn sweep_metrics(&self) -> [Option<f64>; 7] {
+        let (total, reburns) = self
+            .maneuvers
+            .as_ref()
+            .map_or((self.mean_delta_v_m_s, 0), |m| {
+                (m.total_delta_v_per_deputy_mean_m_s, m.burns)
+            });
         [
             Some(self.drift_rate_m_per_orbit),
             Some(self.collision_fraction_final),
-            Some(delta_v),
+            Some(self.mean_delta_v_m_s),
+            Some(total),
+            Some(reburns as f64),
             self.min_pair_distance_m,
             Some(self.wall_time_s),
         ]

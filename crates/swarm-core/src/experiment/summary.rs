@@ -260,7 +260,6 @@ impl Summary {
                 .closest_continuous()
                 .or(collisions.closest_sampled()),
         };
-        let el = &shared.chief_elements;
         let period = shared.period_s;
         let dv = metrics.delta_v;
         Summary {
@@ -304,9 +303,10 @@ impl Summary {
                 crate::deploy::Spacing::Eq42 => "eq42".into(),
             },
             redrawn_for_eq42: initial.redrawn,
-            chief_altitude_km: (el.a_m - crate::constants::R_EARTH_M) * 1e-3,
-            chief_eccentricity: el.e,
-            chief_inclination_deg: el.inc_rad.to_degrees(),
+            // The inputs as given: 60.0 stays 60.0.
+            chief_altitude_km: shared.chief.altitude_as_given_km(),
+            chief_eccentricity: shared.chief.eccentricity,
+            chief_inclination_deg: shared.chief.inclination_deg,
             period_s: period,
             drift_convention: convention.name().into(),
             drift_rate_m_per_orbit: mean_drift / orbits,

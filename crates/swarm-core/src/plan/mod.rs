@@ -8,13 +8,16 @@
 //!   Adams steps per sample from the stability limit at the perigee rate, the output windows.
 //!
 //! [`RunPlan`] is a `run` (a deployed swarm), [`PropagatePlan`] a `propagate` (given deputies);
-//! both share [`SharedPlan`] (chief, dynamics, settings, sample times), which `track` builds
+//! [`SweepPlan`] a sweep (a run plan per point); `run` and `propagate`
+//! share [`SharedPlan`] (chief, dynamics, settings, sample times), which `track` builds
 //! from the same tables too.
 
 mod propagate;
 mod run;
 mod shared;
+mod sweep;
 
 pub use propagate::{PropagatePlan, PropagateReport};
 pub use run::{ReburnPlan, RunPlan};
 pub use shared::{window_samples, SharedPlan, DEFAULT_CHIEF_TOL};
+pub use sweep::SweepPlan;

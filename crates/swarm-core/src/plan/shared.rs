@@ -33,6 +33,8 @@ pub fn window_samples(samples_per_orbit: u32, n_deputies: usize) -> usize {
 /// The chief, the dynamics, the integration settings and the sample times of a run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SharedPlan {
+    /// The `[chief]` table as given (what summaries echo).
+    pub chief: ChiefConfig,
     /// The chief's osculating classical elements at t = 0.
     pub chief_elements: ClassicalElements,
     /// Chief hybrid elements at t = 0.
@@ -125,6 +127,7 @@ impl SharedPlan {
         }
         let times = sample_times(period_s, output.orbits, output.samples_per_orbit);
         Ok(SharedPlan {
+            chief: chief.clone(),
             chief_elements: el,
             chief0,
             period_s,

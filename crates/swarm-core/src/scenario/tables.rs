@@ -70,6 +70,16 @@ impl ChiefConfig {
         std::f64::consts::TAU * (a * a * a / crate::constants::MU_EARTH_M3_S2).sqrt()
     }
 
+    /// The altitude as the file gives it (or its default), or `a - Re` of a given semi-major
+    /// axis [km]: what summaries echo.
+    pub fn altitude_as_given_km(&self) -> f64 {
+        match (self.altitude_km, self.semi_major_axis_km) {
+            (Some(h), _) => h,
+            (None, Some(a)) => a - R_EARTH_M * 1e-3,
+            (None, None) => DEFAULT_ALTITUDE_KM,
+        }
+    }
+
     /// The classical elements of this table (SI units). `ChiefConfig::default().elements()` is
     /// the paper's nominal chief.
     pub fn elements(&self) -> crate::frames::ClassicalElements {

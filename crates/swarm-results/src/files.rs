@@ -1,5 +1,5 @@
-//! Output files: CSV writers that stream rows, and files that appear under their final name
-//! only when complete (`NAME.partial` while being written).
+//! Output files: files that appear under their final name only when complete (`NAME.partial`
+//! while being written), and CSV rows of numbers.
 
 use std::fs::File;
 use std::io::{self, BufWriter, Write};

@@ -1,0 +1,18 @@
+//! Result folders of swarmrs, shared by `swarm-cli` and the Python bindings so that both write
+//! the same files:
+//!
+//! - [`folder`]: opening an output folder (fresh, `--force`, `--resume`): never two runs mixed;
+//! - [`manifest`]: manifest.json, what produced a folder and the status of every output;
+//! - [`run_folder`]: the files of one run (what `swarm-cli run` and every sweep point write);
+//! - [`point`], [`sweep`], [`table`]: sweeps whose points commit atomically and resume;
+//! - [`columnar`]: Parquet outputs;
+//! - [`files`]: files that appear under their name only when complete.
+
+pub mod columnar;
+pub mod files;
+pub mod folder;
+pub mod manifest;
+pub mod point;
+pub mod run_folder;
+pub mod sweep;
+pub mod table;

@@ -1,0 +1,362 @@
+//! The files of one `run` in a folder: summary.json, collision_fraction, drift, deputies.csv,
+//! burns.csv (with `[maneuvers]`) and, on request, states, chief and deployment.csv. What the
+//! CLI's `run` writes and what every sweep point writes, in one place.
+
+use crate::columnar::{Column, Format, ParquetSink};
+use crate::files::{write_row, write_whole, PendingFile};
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+use swarm_core::experiment::{
+    header, run as run_plan, BurnColumns, RunError, RunOutput, BURN_COLUMNS,
+    COLLISION_FRACTION_COLUMNS, COLLISION_FRACTION_SAMPLED_COLUMN, DEPLOYMENT_COLUMNS,
+    DEPUTY_COLUMNS, DRIFT_COLUMNS,
+};
+use swarm_core::plan::RunPlan;
+use swarm_core::propagation::{SampleSink, SampleWindow, SinkError, CHIEF_COLUMNS, STATE_COLUMNS};
+
+/// What a run writes besides its metrics.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RunFiles {
+    /// Also every sample (states, chief) and the deployment.
+    pub keep_trajectories: bool,
+    /// The format of the per-sample series (collision_fraction, drift, states, chief).
+    pub format: Format,
+}
+
+/// Streams samples to states.csv and chief.csv.
+pub struct CsvSink {
+    /// states.csv.
+    pub states: PendingFile,
+    /// chief.csv.
+    pub chief: PendingFile,
+}
+
+impl CsvSink {
+    /// Creates both files in `dir` with their headers.
+    ///
+    /// # Errors
+    /// The I/O error.
+    pub fn create(dir: &Path) -> io::Result<Self> {
+        let mut s = CsvSink {
+            states: PendingFile::create(dir, "states.csv")?,
+            chief: PendingFile::create(dir, "chief.csv")?,
+        };
+        writeln!(s.states.w(), "{}", STATE_COLUMNS.join(","))?;
+        writeln!(s.chief.w(), "{}", CHIEF_COLUMNS.join(","))?;
+        Ok(s)
+    }
+
+    /// Leaves both files under their `.partial` names; returns the paths.
+    pub fn abandon(self) -> [PathBuf; 2] {
+        [self.states.abandon(), self.chief.abandon()]
+    }
+
+    /// Finishes both files; returns the path of states.csv.
+    ///
+    /// # Errors
+    /// The I/O error.
+    pub fn finish(self) -> io::Result<PathBuf> {
+        let states = self.states.finish()?;
+        self.chief.finish()?;
+        Ok(states)
+    }
+}
+
+impl SampleSink for CsvSink {
+    fn on_window(&mut self, w: &SampleWindow<'_>) -> Result<(), SinkError> {
+        for k in 0..w.len() {
+            let t = w.t_s[k];
+            write_row(self.chief.w(), t, None, &w.chief[k])?;
+            let out = self.states.w();
+            for j in 0..w.n_deputies() {
+                write_row(out, t, Some(j), w.deputy(k, j))?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The sample streams of states and chief, in either format.
+pub enum TrajectorySink {
+    /// states.csv and chief.csv.
+    Csv(CsvSink),
+    /// states.parquet and chief.parquet.
+    Parquet(ParquetSink),
+}
+
+impl TrajectorySink {
+    /// Creates the files in `dir`.
+    ///
+    /// # Errors
+    /// The I/O error.
+    pub fn create(dir: &Path, format: Format) -> io::Result<Self> {
+        Ok(match format {
+            Format::Csv => TrajectorySink::Csv(CsvSink::create(dir)?),
+            Format::Parquet => TrajectorySink::Parquet(ParquetSink::create(dir)?),
+        })
+    }
+
+    /// Leaves the files under their `.partial` names; returns the paths.
+    pub fn abandon(self) -> Vec<PathBuf> {
+        match self {
+            TrajectorySink::Csv(c) => c.abandon().to_vec(),
+            TrajectorySink::Parquet(p) => p.abandon(),
+        }
+    }
+
+    /// Finishes the files; returns the path of the states file.
+    ///
+    /// # Errors
+    /// The I/O error.
+    pub fn finish(self) -> io::Result<PathBuf> {
+        match self {
+            TrajectorySink::Csv(c) => c.finish(),
+            TrajectorySink::Parquet(p) => p.finish(),
+        }
+    }
+}
+
+impl SampleSink for TrajectorySink {
+    fn on_window(&mut self, w: &SampleWindow<'_>) -> Result<(), SinkError> {
+        match self {
+            TrajectorySink::Csv(c) => c.on_window(w),
+            TrajectorySink::Parquet(p) => p.on_window(w),
+        }
+    }
+}
+
+/// The files a run streams while it integrates: trajectories (on request) and burns (with
+/// `[maneuvers]`).
+struct StreamedFiles {
+    trajectories: Option<TrajectorySink>,
+    burns: Option<PendingFile>,
+}
+
+impl StreamedFiles {
+    fn abandon(self) -> Vec<PathBuf> {
+        let mut kept = self
+            .trajectories
+            .map_or_else(Vec::new, TrajectorySink::abandon);
+        if let Some(b) = self.burns {
+            kept.push(b.abandon());
+        }
+        kept
+    }
+
+    fn finish(self) -> io::Result<()> {
+        if let Some(c) = self.trajectories {
+            c.finish()?;
+        }
+        if let Some(b) = self.burns {
+            b.finish()?;
+        }
+        Ok(())
+    }
+}
+
+impl SampleSink for StreamedFiles {
+    fn on_window(&mut self, w: &SampleWindow<'_>) -> Result<(), SinkError> {
+        if let Some(b) = &mut self.burns {
+            let c = BurnColumns::of(w.burns());
+            for k in 0..c.t_s.len() {
+                let d = c.delta_v_m_s[k];
+                let row = [c.chief_theta_deg[k], d[0], d[1], d[2]];
+                write_row(b.w(), c.t_s[k], Some(c.deputy[k]), &row)?;
+            }
+        }
+        if let Some(c) = &mut self.trajectories {
+            c.on_window(w)?;
+        }
+        Ok(())
+    }
+}
+
+/// Why a run into a folder failed.
+#[derive(Debug)]
+pub enum RunFolderError {
+    /// The run failed. With [`RunError::Incomplete`] the metrics up to the failure are in
+    /// summary.json (and the other metric files); `kept` lists the streamed files left under
+    /// their `.partial` names.
+    Run {
+        /// The run's error.
+        error: Box<RunError>,
+        /// Streamed files left as `NAME.partial`.
+        kept: Vec<PathBuf>,
+    },
+    /// Writing failed.
+    Io(io::Error),
+}
+
+impl From<io::Error> for RunFolderError {
+    fn from(e: io::Error) -> Self {
+        RunFolderError::Io(e)
+    }
+}
+
+/// Runs `plan` and writes its files into `dir` (which exists); `progress` as in
+/// [`swarm_core::experiment::run`]. A run that fails part-way keeps every finished result.
+///
+/// # Errors
+/// The run's error (after writing what it produced), or the I/O error.
+pub fn run_into(
+    dir: &Path,
+    plan: &RunPlan,
+    files: RunFiles,
+    progress: &mut (dyn FnMut(f64) -> bool + Send),
+) -> Result<RunOutput, RunFolderError> {
+    let mut streamed = StreamedFiles {
+        trajectories: if files.keep_trajectories {
+            Some(TrajectorySink::create(dir, files.format)?)
+        } else {
+            None
+        },
+        burns: match plan.reburns {
+            Some(_) => {
+                let mut f = PendingFile::create(dir, "burns.csv")?;
+                writeln!(f.w(), "{}", header(&BURN_COLUMNS))?;
+                Some(f)
+            }
+            None => None,
+        },
+    };
+    let output = match run_plan(plan, Some(&mut streamed), progress) {
+        Ok(o) => o,
+        Err(error) => {
+            let kept = streamed.abandon();
+            if let RunError::Incomplete { partial, .. } = &error {
+                write_outputs(dir, partial, files.format)?;
+            }
+            return Err(RunFolderError::Run {
+                error: Box::new(error),
+                kept,
+            });
+        }
+    };
+    if files.keep_trajectories {
+        write_deployment(dir, &output)?;
+    }
+    streamed.finish()?;
+    write_outputs(dir, &output, files.format)?;
+    Ok(output)
+}
+
+/// Writes a run's collision_fraction, drift, deputies.csv and summary.json into `dir`.
+///
+/// # Errors
+/// The I/O error.
+pub fn write_outputs(dir: &Path, o: &RunOutput, format: Format) -> io::Result<()> {
+    match format {
+        Format::Csv => write_curves_csv(dir, o)?,
+        Format::Parquet => write_curves_parquet(dir, o)?,
+    }
+    write_deputies(dir, o)?;
+    write_whole(dir, "summary.json", (o.summary.to_json() + "\n").as_bytes()).map(|_| ())
+}
+
+fn write_curves_csv(dir: &Path, o: &RunOutput) -> io::Result<()> {
+    let curves = o.curves();
+    let mut f = PendingFile::create(dir, "collision_fraction.csv")?;
+    match &curves.collision_fraction_continuous {
+        Some(continuous) => {
+            writeln!(
+                f.w(),
+                "{},{COLLISION_FRACTION_SAMPLED_COLUMN}",
+                header(&COLLISION_FRACTION_COLUMNS)
+            )?;
+            for k in 0..curves.t_s.len() {
+                let (orbit, t) = (curves.orbit[k], curves.t_s[k]);
+                let sampled = curves.collision_fraction_sampled[k];
+                writeln!(f.w(), "{orbit},{t},{},{sampled}", continuous[k])?;
+            }
+        }
+        None => {
+            writeln!(f.w(), "{}", header(&COLLISION_FRACTION_COLUMNS))?;
+            for k in 0..curves.t_s.len() {
+                let (orbit, t) = (curves.orbit[k], curves.t_s[k]);
+                writeln!(f.w(), "{orbit},{t},{}", curves.collision_fraction[k])?;
+            }
+        }
+    }
+    f.finish()?;
+
+    let mut f = PendingFile::create(dir, "drift.csv")?;
+    writeln!(f.w(), "{}", header(&DRIFT_COLUMNS))?;
+    for ((orbit, t), d) in curves
+        .orbit
+        .iter()
+        .zip(&curves.t_s)
+        .zip(&curves.mean_drift_m)
+    {
+        writeln!(f.w(), "{orbit},{t},{d}")?;
+    }
+    f.finish().map(|_| ())
+}
+
+/// The same columns as the CSVs, in Parquet.
+fn write_curves_parquet(dir: &Path, o: &RunOutput) -> io::Result<()> {
+    let curves = o.curves();
+    let [c_orbit, c_t, c_cf] = COLLISION_FRACTION_COLUMNS;
+    let mut cf = vec![
+        (c_orbit, Column::F64(curves.orbit.clone())),
+        (c_t, Column::F64(curves.t_s.clone())),
+    ];
+    match &curves.collision_fraction_continuous {
+        Some(continuous) => {
+            cf.push((c_cf, Column::F64(continuous.clone())));
+            cf.push((
+                COLLISION_FRACTION_SAMPLED_COLUMN,
+                Column::F64(curves.collision_fraction_sampled.clone()),
+            ));
+        }
+        None => cf.push((c_cf, Column::F64(curves.collision_fraction.clone()))),
+    }
+    crate::columnar::write_parquet(dir, "collision_fraction.parquet", &cf)?;
+    let [d_orbit, d_t, d_drift] = DRIFT_COLUMNS;
+    let drift = [
+        (d_orbit, Column::F64(curves.orbit.clone())),
+        (d_t, Column::F64(curves.t_s.clone())),
+        (d_drift, Column::F64(curves.mean_drift_m.clone())),
+    ];
+    crate::columnar::write_parquet(dir, "drift.parquet", &drift)
+}
+
+fn write_deployment(dir: &Path, o: &RunOutput) -> io::Result<()> {
+    let mut f = PendingFile::create(dir, "deployment.csv")?;
+    writeln!(f.w(), "{}", header(&DEPLOYMENT_COLUMNS))?;
+    for (j, p) in o.initial.deployment_m.iter().enumerate() {
+        writeln!(f.w(), "{j},{},{},{}", p[0], p[1], p[2])?;
+    }
+    f.finish().map(|_| ())
+}
+
+fn write_deputies(dir: &Path, o: &RunOutput) -> io::Result<()> {
+    let c = o.deputy_columns();
+    let mut f = PendingFile::create(dir, "deputies.csv")?;
+    writeln!(f.w(), "{}", header(&DEPUTY_COLUMNS))?;
+    for (j, p) in o.initial.deployment_m.iter().enumerate() {
+        let dv = c.delta_v_vector_m_s[j];
+        let first = o.first_collision_s[j];
+        let first = if first.is_finite() {
+            first.to_string()
+        } else {
+            String::new()
+        };
+        writeln!(
+            f.w(),
+            "{j},{},{},{},{},{},{},{},{},{first},{},{},{},{}",
+            p[0],
+            p[1],
+            p[2],
+            dv[0],
+            dv[1],
+            dv[2],
+            c.initial_delta_v_m_s[j],
+            o.drift_m[j],
+            c.reburns[j],
+            c.reburn_delta_v_m_s[j],
+            c.total_delta_v_m_s[j],
+            o.deputy_half_cd_a_over_m_m2_kg[j],
+        )?;
+    }
+    f.finish().map(|_| ())
+}
