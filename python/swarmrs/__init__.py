@@ -53,8 +53,9 @@ from .errors import (
     SwarmError,
 )
 from .formation import FormationResult, run_formation
-from .runs import SWEEP_METRICS, PropagationResult, RunResult, propagate, run, sweep
+from .runs import PropagationResult, RunResult, propagate, run
 from .scenario import FormationScenario, Scenario, TrackingScenario
+from .sweeps import SWEEP_METRICS, sweep
 from .tracking import TrackingResult, run_tracking
 
 __all__ = [

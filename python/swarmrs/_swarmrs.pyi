@@ -1,5 +1,6 @@
 """Type stubs of the native module (written by hand; the public API is the pure-Python layer)."""
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -45,9 +46,37 @@ class NativeTrackingScenario:
     def positions_m(self) -> list[list[float]]: ...
     def cases(self) -> list[tuple[str, bool, bool, bool]]: ...
 
-def sweep_points(
-    spec: str | dict[str, Any],
-) -> tuple[list[str], list[tuple[list[str], str, str]]]: ...
+class NativeSweep:
+    def __init__(
+        self,
+        spec: str | dict[str, Any],
+        grid: dict[str, Any] | None,
+        out: str,
+        mode: str,
+        jobs: int,
+        threads: int | None,
+        keep_trajectories: bool,
+        format: str,
+        argv: list[str],
+    ) -> None: ...
+    @property
+    def input_text(self) -> str: ...
+    def pending(self) -> list[int]: ...
+    def progress(self) -> tuple[int, int, int, int]: ...
+    def run_local(self, progress: Callable[[int, int, int], object] | None = None) -> bool: ...
+    def commit(
+        self, index: int, record_json: str, files: list[tuple[str, bytes]]
+    ) -> tuple[int, int, int, int]: ...
+    def finish(self) -> list[tuple[str, Any]]: ...
+    def abort(self, kind: str, message: str) -> None: ...
+
+def sweep_point(
+    input_text: str,
+    index: int,
+    keep_trajectories: bool = False,
+    format: str = "csv",
+    threads: int | None = None,
+) -> tuple[str, list[tuple[str, bytes]]]: ...
 
 # run() returns the fields of swarmrs.RunResult (and "summary_json"): float64 arrays, int64 for
 # "reburns" and "burn_deputy", None for the trajectory entries without keep_trajectories.

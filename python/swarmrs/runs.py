@@ -1,26 +1,18 @@
-"""Running scenarios: the swarm experiment, plain propagations and sweeps."""
+"""Running scenarios: the swarm experiment and plain propagations (sweeps: ``sweeps``)."""
 
 from __future__ import annotations
 
 import json
 import os
-from concurrent.futures import Executor
 from dataclasses import dataclass, field
 from typing import Any
-
-import numpy as np
 
 from . import _swarmrs
 from ._arrays import Array, IntArray
 from .errors import IntegrationError
-from .scenario import Scenario, _drop_none
+from .scenario import Scenario
 
-__all__ = ["SWEEP_METRICS", "PropagationResult", "RunResult", "propagate", "run", "sweep"]
-
-
-#: The metric columns of a sweep result after the swept keys (the core's, as in the CLI's
-#: sweep.csv); ``mean_delta_v_m_s`` includes the re-burns of a multi-burn run.
-SWEEP_METRICS: tuple[str, ...] = tuple(_swarmrs.SWEEP_METRICS)
+__all__ = ["PropagationResult", "RunResult", "propagate", "run"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -47,7 +39,7 @@ class RunResult:
       (n_b,) int, ``burn_orbits`` (n_b,) the times in orbits, ``burn_chief_theta_deg`` (n_b,)
       the chief's argument of latitude in [0, 360) and ``burn_delta_v_m_s`` (n_b, 3) the LVLH
       velocity change. A sample at the time of a burn holds the state before it;
-    - ``sweep_metrics``: the row of sweep.csv (:data:`SWEEP_METRICS`).
+    - ``sweep_metrics``: the row of sweep.csv (``swarmrs.SWEEP_METRICS``).
 
     Every column is the core's; nothing is recomputed here.
     """
@@ -126,61 +118,3 @@ def propagate(scenario: Scenario | str | os.PathLike[str]) -> PropagationResult:
     s = scenario if isinstance(scenario, Scenario) else Scenario.load(scenario)
     d = _swarmrs.propagate(s._native)
     return PropagationResult(**d)
-
-
-def _run_point(toml_text: str) -> tuple[dict[str, Any], list[float | None]]:
-    """Runs one sweep point (module level, so that process pools can pickle it): its summary
-    and its sweep.csv metrics."""
-    r = run(Scenario.from_toml(toml_text))
-    return r.summary, r.sweep_metrics
-
-
-def sweep(
-    spec: str | os.PathLike[str] | dict[str, Any],
-    *,
-    executor: Executor | None = None,
-    as_dataframe: bool = False,
-) -> Any:
-    """Runs a sweep: a ``run`` scenario plus a ``[sweep]`` table of ``"dotted.key" = [values]``,
-    over the cartesian product (first key slowest), like ``swarm-cli sweep``.
-
-    ``spec`` is TOML text, a path, or a dict with a ``"sweep"`` entry. Points are mapped over
-    ``executor`` if given (any ``concurrent.futures.Executor``: a process pool, or a
-    ``dask.distributed`` client's ``get_executor()``), else run in turn. Process pools must
-    start their workers with ``spawn`` or ``forkserver``
-    (``ProcessPoolExecutor(mp_context=multiprocessing.get_context("spawn"))``): a worker
-    forked from a process that has already run swarmrs inherits a thread pool without
-    threads and hangs. Returns a dict of
-    columns (the swept keys, then :data:`SWEEP_METRICS`, then ``"summary"``: the list of
-    summaries), or a pandas DataFrame with ``as_dataframe=True`` (pandas needed).
-    """
-    source: str | dict[str, Any]
-    if isinstance(spec, dict):
-        source = _drop_none(spec)
-    elif isinstance(spec, os.PathLike) or (
-        isinstance(spec, str) and "\n" not in spec and os.path.exists(spec)
-    ):
-        with open(spec, encoding="utf-8") as f:
-            source = f.read()
-    else:
-        source = str(spec)
-    keys, points = _swarmrs.sweep_points(source)
-    tomls = [p[2] for p in points]
-    results = list(executor.map(_run_point, tomls)) if executor else [_run_point(t) for t in tomls]
-    summaries = [r[0] for r in results]
-    columns: dict[str, Any] = {}
-    for i, key in enumerate(keys):
-        values = [json.loads(p[1])[i] for p in points]
-        columns[key] = np.array(
-            values, dtype=object if any(isinstance(v, str) for v in values) else np.float64
-        )
-    for k, m in enumerate(SWEEP_METRICS):
-        columns[m] = np.array(
-            [np.nan if r[1][k] is None else r[1][k] for r in results], dtype=np.float64
-        )
-    columns["summary"] = summaries
-    if as_dataframe:
-        import pandas as pd  # type: ignore[import-untyped]
-
-        return pd.DataFrame({k: (list(v) if k == "summary" else v) for k, v in columns.items()})
-    return columns

@@ -201,13 +201,17 @@ def _sweep_spec() -> str:
 def test_sweep_runs_every_point_and_executors_agree(tmp_path: Path) -> None:
     spec = _sweep_spec()
     seq = swarmrs.sweep(spec)
-    assert list(seq)[:3] == ["chief.inclination_deg", "guidance.law", "swarm.seed"]
+    assert list(seq)[:5] == [
+        "point",
+        "status",
+        "chief.inclination_deg",
+        "guidance.law",
+        "swarm.seed",
+    ]
     assert len(seq["drift_rate_m_per_orbit"]) == 4
     assert list(seq["guidance.law"]) == ["energy_concentric_pro", "j2_energy_matching"] * 2
     with ThreadPoolExecutor(2) as ex:
         threaded = swarmrs.sweep(spec, executor=ex)
-    # Worker processes must be spawned (or forkserver), not forked from a process whose rayon
-    # pool is already running: a forked child inherits a pool without threads.
     with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as ex:
         processes = swarmrs.sweep(spec, executor=ex)
     for m in swarmrs.SWEEP_METRICS[:-1]:

@@ -35,7 +35,6 @@ fn _swarmrs(m: &Bound<'_, PyModule>) -> PyResult<()> {
             .collect::<Vec<_>>(),
     )?;
     m.add_class::<scenario::NativeScenario>()?;
-    m.add_function(wrap_pyfunction!(scenario::sweep_points, m)?)?;
     m.add_class::<sweeps::NativeSweep>()?;
     m.add_function(wrap_pyfunction!(sweeps::sweep_point, m)?)?;
     m.add_function(wrap_pyfunction!(runs::run, m)?)?;

@@ -9,10 +9,7 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 use std::sync::Arc;
 use swarm_core::plan::{PropagatePlan, RunPlan};
-use swarm_core::scenario::sweep::{sweep_of_table, value_text};
-use swarm_core::scenario::{
-    deserialize_from, deserialize_toml, parse_sweep, Scenario, ScenarioError,
-};
+use swarm_core::scenario::{deserialize_from, deserialize_toml, Scenario, ScenarioError};
 
 /// What the engine makes of a scenario, built once when it is loaded.
 #[derive(Clone)]
@@ -107,31 +104,6 @@ impl NativeScenario {
 }
 
 /// One sweep point for Python: the values as text, the values as JSON, the scenario as TOML.
-type PointTexts = (Vec<String>, String, String);
-
-/// Expands a sweep (TOML text, or a dict of tables, with a `[sweep]` table): `(keys,
-/// [(values_as_text, values_as_json, scenario_toml)])`, validating every point.
-#[pyfunction]
-pub fn sweep_points(
-    py: Python<'_>,
-    spec: &Bound<'_, PyAny>,
-) -> PyResult<(Vec<String>, Vec<PointTexts>)> {
-    let sweep = match spec.extract::<String>() {
-        Ok(text) => parse_sweep(&text),
-        Err(_) => tables_of(spec).and_then(sweep_of_table),
-    }
-    .map_err(|e| errors::scenario(py, &e))?;
-    let mut points = Vec::with_capacity(sweep.points.len());
-    for p in &sweep.points {
-        let texts = p.values.iter().map(value_text).collect();
-        let json = serde_json::to_string(&p.values)
-            .map_err(|e| errors::swarm_error(py, "SwarmError", e.to_string()))?;
-        let toml_text = toml_text_of(py, &p.scenario)?;
-        points.push((texts, json, toml_text));
-    }
-    Ok((sweep.keys, points))
-}
-
 /// A dict of tables read straight into the schema type `T` (no range checks: the plan, or the
 /// kind's validation, does those); errors name the key as a file's would.
 pub fn tables_of<T: DeserializeOwned>(tables: &Bound<'_, PyAny>) -> Result<T, ScenarioError> {

@@ -280,20 +280,40 @@ fn column_object(py: Python<'_>, c: Column, n: usize) -> PyResult<Bound<'_, PyAn
     })
 }
 
+/// A point run elsewhere: its record as JSON and its files, name and bytes.
+type ShippedPoint<'py> = (String, Vec<(String, Bound<'py, PyBytes>)>);
+
 /// Runs point `index` of the sweep `input_text` (a [`NativeSweep`]'s `input_text`) in a
 /// scratch folder of this machine and returns `(record_json, [(file, bytes)])` for
 /// [`NativeSweep::commit`]: the task a Dask worker runs. Only this point is planned; the plan
-/// is the one the CLI builds for it.
+/// is the one the CLI builds for it. With `threads` the point runs on a pool of that many
+/// threads (a worker process that runs several tasks at once), else on the process's pool.
 #[pyfunction]
-#[pyo3(signature = (input_text, index, keep_trajectories = false, format = "csv"))]
+#[pyo3(signature = (input_text, index, keep_trajectories = false, format = "csv", threads = None))]
 pub fn sweep_point<'py>(
     py: Python<'py>,
     input_text: &str,
     index: usize,
     keep_trajectories: bool,
     format: &str,
-) -> PyResult<(String, Vec<(String, Bound<'py, PyBytes>)>)> {
+    threads: Option<usize>,
+) -> PyResult<ShippedPoint<'py>> {
     let files = files_of(keep_trajectories, format)?;
+    let own_pool = match threads {
+        Some(0) => {
+            return Err(errors::argument(
+                "threads",
+                "0; allowed: 1 or more, or None",
+            ))
+        }
+        Some(n) => Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| errors::swarm_error(py, "SwarmError", e.to_string()))?,
+        ),
+        None => None,
+    };
     let sweep = parse_sweep(input_text).map_err(|e| errors::scenario(py, &e))?;
     let Some(point) = sweep.points.get(index) else {
         return Err(errors::argument(
@@ -311,8 +331,12 @@ pub fn sweep_point<'py>(
     ));
     let outcome = detached(py, |cancel| {
         std::fs::create_dir_all(&scratch)?;
-        let r = run_point(&scratch, point, &plan, files, cancel)
-            .and_then(|r| Ok((r, folder_files(&scratch)?)));
+        let work = || run_point(&scratch, point, &plan, files, cancel);
+        let r = match &own_pool {
+            Some(p) => p.install(work),
+            None => work(),
+        }
+        .and_then(|r| Ok((r, folder_files(&scratch)?)));
         let _ = std::fs::remove_dir_all(&scratch);
         r
     })?;

@@ -190,10 +190,12 @@ impl ParquetSink {
 impl SampleSink for ParquetSink {
     fn on_window(&mut self, w: &SampleWindow<'_>) -> Result<(), SinkError> {
         let (n_t, n) = (w.len(), w.n_deputies());
-        let mut chief: Vec<Vec<f64>> = vec![Vec::with_capacity(n_t); CHIEF_COLUMNS.len()];
+        let mut chief: Vec<Vec<f64>> = (0..CHIEF_COLUMNS.len())
+            .map(|_| Vec::with_capacity(n_t))
+            .collect();
         let mut t_s = Vec::with_capacity(n_t * n);
         let mut deputy = Vec::with_capacity(n_t * n);
-        let mut state: Vec<Vec<f64>> = vec![Vec::with_capacity(n_t * n); 6];
+        let mut state: Vec<Vec<f64>> = (0..6).map(|_| Vec::with_capacity(n_t * n)).collect();
         for k in 0..n_t {
             chief[0].push(w.t_s[k]);
             for (c, v) in chief[1..].iter_mut().zip(&w.chief[k]) {

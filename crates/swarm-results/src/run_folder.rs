@@ -80,8 +80,8 @@ impl SampleSink for CsvSink {
 pub enum TrajectorySink {
     /// states.csv and chief.csv.
     Csv(CsvSink),
-    /// states.parquet and chief.parquet.
-    Parquet(ParquetSink),
+    /// states.parquet and chief.parquet (boxed: the writers are large).
+    Parquet(Box<ParquetSink>),
 }
 
 impl TrajectorySink {
@@ -92,7 +92,7 @@ impl TrajectorySink {
     pub fn create(dir: &Path, format: Format) -> io::Result<Self> {
         Ok(match format {
             Format::Csv => TrajectorySink::Csv(CsvSink::create(dir)?),
-            Format::Parquet => TrajectorySink::Parquet(ParquetSink::create(dir)?),
+            Format::Parquet => TrajectorySink::Parquet(Box::new(ParquetSink::create(dir)?)),
         })
     }
 
