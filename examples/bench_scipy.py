@@ -152,6 +152,7 @@ def main() -> None:
                 "--out",
                 "/tmp/bench-cli",
                 "--quiet",
+                "--force",
             ],
             check=True,
         ),

@@ -45,7 +45,9 @@ point_NNNN/ folders) with identical bytes, except: in *.json files, object keys 
 "_time_s" (wall_time_s, metrics_time_s) are dropped at any depth and the rest is compared
 value by value, keys in order, numbers as their text (the bare key "time_s" of the tracking
 summary is a simulated time and is compared); in CSV files, columns whose header ends in
-"_time_s" (sweep.csv's wall_time_s) are ignored. A run that fails on both sides with the same
+"_time_s" (sweep.csv's wall_time_s) are ignored; manifest.json (what produced the folder: times,
+host, command line) is run metadata and never compared; files the after side adds are allowed
+with --allow-added-files (by name, at any depth). A run that fails on both sides with the same
 exit code and the same stderr counts as the same. Per example the script prints "same" or the
 first differing file, line and column/key, and the wall time of each side (informational).
 """
@@ -526,13 +528,25 @@ def compare_file(a: Path, b: Path) -> str | None:
     return compare_bytes(a, b)
 
 
+#: Run metadata (times, host, command line): present on both sides or not, never compared.
+METADATA_FILES = {"manifest.json"}
+
+#: File names the after side may add (``--allow-added-files``): an additive change of a folder.
+ADDED_FILES: set[str] = set()
+
+
 def files_under(root: Path) -> set[str]:
-    return {p.relative_to(root).as_posix() for p in root.rglob("*") if p.is_file()}
+    return {
+        p.relative_to(root).as_posix()
+        for p in root.rglob("*")
+        if p.is_file() and p.name not in METADATA_FILES
+    }
 
 
 def compare_dirs(a: Path, b: Path) -> str | None:
     """The first difference between two output folders, or None."""
     files_a, files_b = files_under(a), files_under(b)
+    files_b = {f for f in files_b if f in files_a or Path(f).name not in ADDED_FILES}
     if files_a != files_b:
         only_a = ", ".join(sorted(files_a - files_b)[:5]) or "-"
         only_b = ", ".join(sorted(files_b - files_a)[:5]) or "-"
@@ -635,6 +649,13 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
         help="JSON keys the after side may add (an additive change of a summary)",
     )
     parser.add_argument(
+        "--allow-added-files",
+        metavar="NAME",
+        nargs="+",
+        default=[],
+        help="file names the after side may add (an additive change of a result folder)",
+    )
+    parser.add_argument(
         "--scratch",
         metavar="DIR",
         type=Path,
@@ -671,6 +692,7 @@ def select_examples(source: Path, only: list[str] | None) -> list[Path]:
 
 def run_all(args: argparse.Namespace) -> int:
     ADDED_KEYS.update(args.allow_added_keys)
+    ADDED_FILES.update(args.allow_added_files)
     scratch = args.scratch.resolve()
     sides = prepare_sides(args, scratch)
     examples = select_examples(sides[1].source, args.only)

@@ -53,7 +53,9 @@ def run(name: str, text: str, reuse: bool) -> Path:
     spec = OUT / f"{name}.toml"
     spec.write_text(text)
     print(f"run {name} ...", file=sys.stderr, flush=True)
-    subprocess.run([swarm_cli(), "run", str(spec), "--out", str(out), "--quiet"], check=True)
+    subprocess.run(
+        [swarm_cli(), "run", str(spec), "--out", str(out), "--quiet", "--force"], check=True
+    )
     return out
 
 

@@ -84,7 +84,9 @@ def run_sweep(name: str, quick: bool, reuse: bool = False) -> list[dict[str, str
         print(f"sweep {name}: reusing {out}", file=sys.stderr, flush=True)
     else:
         print(f"sweep {name} ...", file=sys.stderr, flush=True)
-        subprocess.run([swarm_cli(), "sweep", str(spec), "--out", str(out), "--quiet"], check=True)
+        subprocess.run(
+            [swarm_cli(), "sweep", str(spec), "--out", str(out), "--quiet", "--force"], check=True
+        )
     with open(out / "sweep.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     for i, row in enumerate(rows):
@@ -169,7 +171,7 @@ def headline(all_rows: list[dict[str, str]]) -> list[str]:
         )
         lines.append(
             f"| {eq} `{law}` | {p_drift} | {stats(col(rs, 'drift_rate_m_per_orbit'))} | {p_dv} | "
-            f"{stats(col(rs, 'mean_delta_v_m_s'))} | {stats(euclid)} | {p_cf} | {cf_text} | {ccf_text} |"
+            f"{stats([s['mean_delta_v_m_s'] for s in summaries])} | {stats(euclid)} | {p_cf} | {cf_text} | {ccf_text} |"
         )
     return lines
 

@@ -67,7 +67,7 @@ section 9, has the benchmark: 2.0 s on a quiet machine)."""
 def run(example, out):
     target = out / example
     cmd = [swarm_cli(), "formation", str(ROOT / "examples" / f"{example}.toml")]
-    subprocess.run(cmd + ["--out", str(target), "--quiet"], check=True)
+    subprocess.run(cmd + ["--out", str(target), "--quiet", "--force"], check=True)
     return target
 
 

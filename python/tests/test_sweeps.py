@@ -228,7 +228,8 @@ FORKED = textwrap.dedent(
     from concurrent.futures import ProcessPoolExecutor
     import swarmrs
     text = open(sys.argv[1]).read()
-    swarmrs.sweep(text)  # the parent's thread pool is now running
+    base = text[: text.index("[sweep]")]
+    swarmrs.run(swarmrs.Scenario.from_toml(base))  # the parent's thread pool is now running
     with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("fork")) as ex:
         t = swarmrs.sweep(text, executor=ex)
     print("ok", list(t["status"]))
@@ -238,14 +239,15 @@ FORKED = textwrap.dedent(
 
 def test_a_forked_process_pool_does_not_hang(tmp_path: Path) -> None:
     spec = tmp_path / "s.toml"
-    spec.write_text(short_nominal(deputies=15, orbits=1.0) + '[sweep]\n"swarm.seed" = [1, 2, 3]\n')
-    # Bounded: a hang fails the test after 120 s instead of stalling CI.
+    spec.write_text(short_nominal(deputies=300, orbits=2.0) + '[sweep]\n"swarm.seed" = [1, 2, 3]\n')
+    # 300 deputies: several blocks, so the engine runs in parallel. Bounded: a hang fails the
+    # test after 60 s instead of stalling CI.
     p = subprocess.run(
         [sys.executable, "-c", FORKED, str(spec)],
         check=False,
         capture_output=True,
         text=True,
-        timeout=120,
+        timeout=60,
     )
     assert p.returncode == 0, p.stderr
     assert p.stdout.strip() == "ok ['completed', 'completed', 'completed']"
