@@ -321,3 +321,20 @@ def test_killing_a_dask_worker_mid_sweep_still_completes_it(
     assert killed, "no worker was busy to kill"
     same_table(as_frame(table), read_table(cli_out))
     assert json.loads((out / "manifest.json").read_text())["status"] == "completed"
+    # It resumes like the CLI: a point removed is the only one run again, on the cluster.
+    kept = (out / "point_0000" / "point.json").read_bytes()
+    for p in (out / "point_0004").iterdir():
+        p.unlink()
+    (out / "point_0004").rmdir()
+    seen: list[tuple[int, int, int]] = []
+    resumed = swarmrs.sweep(
+        DASK_SWEEP,
+        out=out,
+        client=dask_client,
+        threads=1,
+        resume=True,
+        progress=lambda *p: seen.append(p),
+    )
+    assert seen == [(6, 6, 0)]
+    assert (out / "point_0000" / "point.json").read_bytes() == kept
+    same_table(as_frame(resumed), read_table(cli_out))

@@ -563,3 +563,38 @@ fn a_sweep_killed_at_random_times_resumes_to_the_uninterrupted_table_running_no_
     );
     assert_eq!(manifest(&out)["status"], "completed");
 }
+
+#[test]
+fn inputs_are_echoed_as_given() {
+    let dir = tempfile::tempdir().unwrap();
+    // 60 deg through radians and back is 59.99999999999999; 450 km through metres and back
+    // can move by an ulp too: the summary and the manifest echo the file's numbers.
+    let text = nominal(1.0, 10)
+        .replace("inclination_deg = 45.0", "inclination_deg = 60.0")
+        .replace("altitude_km = 500.0", "altitude_km = 450.3");
+    let input = write(dir.path(), "s.toml", &text);
+    let out = dir.path().join("o");
+    let o = cli(&[
+        "run",
+        input.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(
+        summary.contains("\"chief_inclination_deg\": 60.0,"),
+        "{summary}"
+    );
+    assert!(
+        summary.contains("\"chief_altitude_km\": 450.3,"),
+        "{summary}"
+    );
+    let m = manifest(&out);
+    assert_eq!(
+        m["resolved"]["chief"]["inclination_deg"].as_f64(),
+        Some(60.0)
+    );
+    assert_eq!(m["resolved"]["chief"]["altitude_km"].as_f64(), Some(450.3));
+}
