@@ -3,9 +3,10 @@
 ``swarm-cli sweep --jobs 1`` against ``--jobs 2``, Python's local ``sweep(jobs=2)``, and a Dask
 ``LocalCluster`` with two single-threaded worker processes (``client=``), on this machine.
 
-    python3 examples/bench_sweep.py [--repeat 3] [--points 24] [--orbits 100]
+    python3 examples/bench_sweep.py [--repeat 5] [--points 24] [--orbits 100]
 
-Prints, per way, the best wall time of ``--repeat`` runs, the sum of the points' own run times
+Prints, per way, the best wall time of ``--repeat`` rounds (the ways taken in turn, so that a
+slow spell of the machine falls on all of them), the sum of the points' own run times
 (sweep.csv's wall_time_s) and the overhead per point: (wall time x jobs - the points' run
 times) / points, the time a point costs beyond its run (planning, writing, committing,
 scheduling, and the contention of two jobs on two cores). The cluster's start-up is not
@@ -41,21 +42,17 @@ def point_seconds(out: Path) -> float:
         return sum(float(r["wall_time_s"]) for r in csv.DictReader(f))
 
 
-def best(repeat: int, work: Callable[[Path], None], scratch: Path) -> tuple[float, float]:
-    """The best wall time of `repeat` runs into a fresh folder, and its points' run times."""
-    results = []
-    for k in range(repeat):
-        out = scratch / f"run{k}"
-        shutil.rmtree(out, ignore_errors=True)
-        start = time.perf_counter()
-        work(out)
-        results.append((time.perf_counter() - start, point_seconds(out)))
-    return min(results)
+def timed(work: Callable[[Path], None], out: Path) -> tuple[float, float]:
+    """The wall time of one run into a fresh folder, and its points' run times."""
+    shutil.rmtree(out, ignore_errors=True)
+    start = time.perf_counter()
+    work(out)
+    return time.perf_counter() - start, point_seconds(out)
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--points", type=int, default=24)
     parser.add_argument("--orbits", type=float, default=100.0)
     args = parser.parse_args()
@@ -77,37 +74,32 @@ def main() -> int:
 
             return work
 
-        rows: list[tuple[str, int, float, float]] = []
-        rows.append(("swarm-cli sweep --jobs 1", 1, *best(args.repeat, cli_jobs(1), scratch)))
-        rows.append(("swarm-cli sweep --jobs 2", 2, *best(args.repeat, cli_jobs(2), scratch)))
-        rows.append(
-            (
-                "swarmrs.sweep(jobs=2)",
-                2,
-                *best(args.repeat, lambda out: swarmrs.sweep(text, out=out, jobs=2), scratch),
-            )
-        )
         cluster = LocalCluster(
             n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
         )
         client = Client(cluster)
+        ways: list[tuple[str, int, Callable[[Path], None]]] = [
+            ("swarm-cli sweep --jobs 1", 1, cli_jobs(1)),
+            ("swarm-cli sweep --jobs 2", 2, cli_jobs(2)),
+            ("swarmrs.sweep(jobs=2)", 2, lambda out: swarmrs.sweep(text, out=out, jobs=2)),
+            (
+                "swarmrs.sweep(client=LocalCluster(2 workers), threads=1)",
+                2,
+                lambda out: swarmrs.sweep(text, out=out, client=client, threads=1),
+            ),
+        ]
         try:
             # Warm the workers (import swarmrs) before timing.
             swarmrs.sweep(spec(2, 1.0), client=client, threads=1)
-            rows.append(
-                (
-                    "swarmrs.sweep(client=LocalCluster(2 workers), threads=1)",
-                    2,
-                    *best(
-                        args.repeat,
-                        lambda out: swarmrs.sweep(text, out=out, client=client, threads=1),
-                        scratch,
-                    ),
-                )
-            )
+            # Round-robin over the ways, so that a slow spell of the machine falls on all.
+            times: list[list[tuple[float, float]]] = [[] for _ in ways]
+            for _ in range(args.repeat):
+                for k, (_, _, work) in enumerate(ways):
+                    times[k].append(timed(work, scratch / f"way{k}"))
         finally:
             client.close()
             cluster.close()
+        rows = [(name, jobs, *min(t)) for (name, jobs, _), t in zip(ways, times)]
 
     print(
         f"{args.points} points, nominal scenario at {args.orbits:g} orbits, best of {args.repeat}"

@@ -17,6 +17,13 @@ mod scenario;
 mod sweeps;
 mod tracking;
 
+/// The extension's own allocations go to mimalloc, not the host process's malloc: a Dask
+/// worker sets `MALLOC_TRIM_THRESHOLD_=65536`, which fixes glibc's mmap threshold and makes
+/// every large buffer of a run a fresh mapping (10x the page faults; docs/BENCHMARKS.md
+/// section 12). Python's and numpy's allocations are unaffected.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// The native module.
 #[pymodule]
 fn _swarmrs(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -229,15 +229,23 @@ impl NativeSweep {
                 ),
             ));
         }
-        commit_point_files(self.folder.dir(), index, &files).map_err(|e| io_error(py, &e))?;
-        let p = self.folder.record(record).map_err(|e| io_error(py, &e))?;
+        // The GIL is released while the files are written and synced: on a Dask LocalCluster
+        // the scheduler and the client's event loop share this process.
+        let folder = &self.folder;
+        let p = py
+            .detach(|| {
+                commit_point_files(folder.dir(), index, &files)?;
+                folder.record(record)
+            })
+            .map_err(|e| io_error(py, &e))?;
         Ok(progress_tuple(p))
     }
 
     /// Writes sweep.csv and sweep.parquet and ends the manifest; returns the table as
     /// `[(column, values)]` (numbers as numpy arrays, NaN where absent; text as lists).
     fn finish<'py>(&self, py: Python<'py>) -> PyResult<Vec<(String, Bound<'py, PyAny>)>> {
-        let records = self.folder.finish(&self.plan).map_err(|e| {
+        let (folder, plan) = (&self.folder, &self.plan);
+        let records = py.detach(|| folder.finish(plan)).map_err(|e| {
             let _ = self.folder.abort("output", e.to_string());
             io_error(py, &e)
         })?;
