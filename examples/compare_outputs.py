@@ -45,7 +45,8 @@ point_NNNN/ folders) with identical bytes, except: in *.json files, object keys 
 "_time_s" (wall_time_s, metrics_time_s) are dropped at any depth and the rest is compared
 value by value, keys in order, numbers as their text (the bare key "time_s" of the tracking
 summary is a simulated time and is compared); in CSV files, columns whose header ends in
-"_time_s" (sweep.csv's wall_time_s) are ignored; manifest.json (what produced the folder: times,
+"_time_s" (sweep.csv's wall_time_s) are ignored; a *.parquet file beside a *.csv of the same
+name (sweep.parquet) is compared through that CSV; manifest.json (what produced the folder: times,
 host, command line) is run metadata and never compared; files the after side adds are allowed
 with --allow-added-files (by name, at any depth). A run that fails on both sides with the same
 exit code and the same stderr counts as the same. Per example the script prints "same" or the
@@ -519,6 +520,10 @@ def compare_bytes(a: Path, b: Path) -> str | None:
 
 
 def compare_file(a: Path, b: Path) -> str | None:
+    if a.suffix == ".parquet" and a.with_suffix(".csv").exists() and b.with_suffix(".csv").exists():
+        # Compared through its CSV twin (same table; the Python tests check Parquet == CSV):
+        # its bytes hold the wall times, which this standard-library script cannot mask.
+        return None
     if a.suffix == ".json":
         return compare_json(a, b)
     if a.suffix == ".csv":

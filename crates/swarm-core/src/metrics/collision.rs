@@ -6,9 +6,9 @@
 //!   from the first sample at which it is within X of any other.
 //! - **Continuous**: between consecutive samples each deputy follows the cubic Hermite
 //!   interpolant of its sampled positions and velocities, and every pair whose interpolants come
-//!   within X is found: candidate pairs by sort-and-sweep over the chord midpoints' intervals
-//!   inflated by each deputy's motion bound, an exact exclusion test on the pair's relative
-//!   motion, then the minimum of the pair's distance on the interpolants (a 17-point scan
+//!   within X is found: candidate pairs from a grid of the deputies' swept boxes
+//!   ([`super::swept`], linear in n), an exact exclusion test on the pair's relative motion,
+//!   then the minimum of the pair's distance on the interpolants (a 17-point scan
 //!   refined by golden section: exact for the near-straight relative motion over one interval;
 //!   a dip narrower than 1/16 of an interval between two scan points could be missed). With 60 samples per orbit the Hermite
 //!   interpolant of LEO relative motion is accurate to about `(n dt)^4 / 384 |l|`, 3e-4 m for
@@ -18,6 +18,7 @@
 //! so they do not depend on the thread count.
 
 use super::grid::{min_pair_distance, sweep_pairs_within, SweepScratch};
+use super::swept::{for_each_candidate, SweptScratch};
 use crate::samples::Samples;
 use rayon::prelude::*;
 
@@ -208,7 +209,7 @@ impl CollisionAccumulator {
         let intervals: Vec<Option<IntervalResult>> = if self.continuous {
             (0..w.len())
                 .into_par_iter()
-                .map(|k| {
+                .map_init(SweptScratch::default, |scratch, k| {
                     let (t0, s0) = if k == 0 {
                         match &self.previous {
                             Some((t, s)) => (*t, s.as_slice()),
@@ -217,7 +218,9 @@ impl CollisionAccumulator {
                     } else {
                         (w.t_s[k - 1], states[k - 1].as_slice())
                     };
-                    Some(continuous_check(s0, &states[k], t0, w.t_s[k], x, cbound))
+                    Some(continuous_check(
+                        s0, &states[k], t0, w.t_s[k], x, cbound, scratch,
+                    ))
                 })
                 .collect()
         } else {
@@ -346,6 +349,38 @@ fn motion_bound(dp: [f64; 3], v0: [f64; 3], v1: [f64; 3], dt: f64) -> f64 {
     0.5 * norm(dp) + 4.0 / 27.0 * dt * (norm(v0) + norm(v1))
 }
 
+/// Distance from the origin to the segment from `a` to `b`, less a relative 1e-12 for the
+/// rounding of this and of the curve's evaluation (the test that uses it stays conservative).
+#[inline]
+fn chord_distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    let ab = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+    let len2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
+    let s = if len2 > 0.0 {
+        (-(a[0] * ab[0] + a[1] * ab[1] + a[2] * ab[2]) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let p = [a[0] + s * ab[0], a[1] + s * ab[1], a[2] + s * ab[2]];
+    norm(p) - 1e-12 * (norm(a) + norm(b))
+}
+
+/// Bound on the distance of a cubic Hermite curve (end points `a`, `b`, end velocities `v0`,
+/// `v1`, interval `dt`) from its chord: as a Bezier curve its inner control points depart from
+/// the chord's by `e1 = dt v0 / 3 - (b - a) / 3` and `e2 = (b - a) / 3 - dt v1 / 3`, weighted by
+/// `3 s (1 - s) <= 3/4` in all; a relative 1e-12 covers rounding.
+#[inline]
+fn departure_from_chord(a: [f64; 3], b: [f64; 3], v0: [f64; 3], v1: [f64; 3], dt: f64) -> f64 {
+    let third = 1.0 / 3.0;
+    let mut e1 = [0.0; 3];
+    let mut e2 = [0.0; 3];
+    for d in 0..3 {
+        let chord = (b[d] - a[d]) * third;
+        e1[d] = dt * v0[d] * third - chord;
+        e2[d] = chord - dt * v1[d] * third;
+    }
+    0.75 * norm(e1).max(norm(e2)) * (1.0 + 1e-12) + 1e-12 * (norm(a) + norm(b))
+}
+
 /// Closest approach of the relative Hermite curve of a pair: (distance [m], fraction of the
 /// interval). Samples 17 points, then refines the best bracket by golden section.
 fn closest_approach(d0: [f64; 3], d1: [f64; 3], w0: [f64; 3], w1: [f64; 3], dt: f64) -> (f64, f64) {
@@ -390,7 +425,9 @@ fn closest_approach(d0: [f64; 3], d1: [f64; 3], w0: [f64; 3], w1: [f64; 3], dt: 
     }
 }
 
-/// Every pair whose interpolated motion over `[t0, t1]` comes within `x`.
+/// Every pair whose interpolated motion over `[t0, t1]` comes within `x`, and the closest
+/// approach if it is within `max(x, bound)` (`bound`: the closest approach seen so far): candidate pairs from [`for_each_candidate`] (linear in the number
+/// of deputies), then the exact exclusion test and the pair's closest approach.
 fn continuous_check(
     s0: &[[f64; 6]],
     s1: &[[f64; 6]],
@@ -398,106 +435,357 @@ fn continuous_check(
     t1: f64,
     x: f64,
     bound: f64,
+    scratch: &mut SweptScratch,
 ) -> IntervalResult {
-    let n = s0.len();
     let dt = t1 - t0;
-    let mids: Vec<[f64; 3]> = (0..n)
-        .map(|j| {
-            [
-                0.5 * (s0[j][0] + s1[j][0]),
-                0.5 * (s0[j][1] + s1[j][1]),
-                0.5 * (s0[j][2] + s1[j][2]),
-            ]
-        })
-        .collect();
-    let bounds: Vec<f64> = (0..n)
-        .map(|j| {
-            motion_bound(
-                sub(&s1[j][..3], &s0[j][..3]),
-                [s0[j][3], s0[j][4], s0[j][5]],
-                [s1[j][3], s1[j][4], s1[j][5]],
-                dt,
-            )
-        })
-        .collect();
     // A pair matters if it can come within `reach`: X for the collision fraction, or the
     // closest approach seen so far, so that the closest approach is exact too.
     let reach = x.max(bound);
     let mut collided = Vec::new();
     let mut closest: Option<Closest> = None;
-    let mut test_pair = |i: usize, j: usize| {
-        let (i, j) = (i.min(j), i.max(j));
-        let d0 = sub(&s0[i][..3], &s0[j][..3]);
-        let d1 = sub(&s1[i][..3], &s1[j][..3]);
-        let w0 = sub(&s0[i][3..], &s0[j][3..]);
-        let w1 = sub(&s1[i][3..], &s1[j][3..]);
-        let mid = [
-            0.5 * (d0[0] + d1[0]),
-            0.5 * (d0[1] + d1[1]),
-            0.5 * (d0[2] + d1[2]),
-        ];
-        // Exact exclusion on the relative curve.
-        if norm(mid) - motion_bound(sub(&d1, &d0), w0, w1, dt) > reach {
-            return;
-        }
-        let (dist, s) = closest_approach(d0, d1, w0, w1, dt);
-        let t = t0 + s * dt;
-        if dist <= x {
-            collided.push((i, t));
-            collided.push((j, t));
-        }
-        let c = Closest {
-            distance_m: dist,
-            t_s: t,
-            pair: (i, j),
-        };
-        closest = Some(c.better(closest));
-    };
-    // Sort-and-sweep on intervals inflated by each deputy's motion bound, along the axis of
-    // largest spread of the chord midpoints: a pair can come within `reach` only if its
-    // intervals overlap there.
-    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-    for m in &mids {
-        for d in 0..3 {
-            lo[d] = lo[d].min(m[d]);
-            hi[d] = hi[d].max(m[d]);
-        }
-    }
-    let axis = (0..3)
-        .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
-        .unwrap_or(0);
-    let mut spans: Vec<(f64, f64, usize)> = (0..n)
-        .map(|j| {
-            let half = bounds[j] + 0.5 * reach;
-            (mids[j][axis] - half, mids[j][axis] + half, j)
-        })
-        .collect();
-    spans.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
-    for a in 0..n {
-        let (_, hi_a, i) = spans[a];
-        for &(lo_b, _, j) in &spans[a + 1..] {
-            if lo_b > hi_a {
-                break;
+    for_each_candidate(s0, s1, dt, reach, scratch, |i, j| {
+        if let Some((dist, t)) = pair_approach(&s0[i], &s0[j], &s1[i], &s1[j], t0, dt, reach) {
+            if dist <= x {
+                collided.push((i, t));
+                collided.push((j, t));
             }
-            if norm(sub(&mids[i], &mids[j])) <= reach + bounds[i] + bounds[j] {
-                test_pair(i, j);
+            // A pair farther than `reach` cannot beat the closest approach seen so far.
+            if dist <= reach {
+                let c = Closest {
+                    distance_m: dist,
+                    t_s: t,
+                    pair: (i, j),
+                };
+                closest = Some(c.better(closest));
             }
         }
+    });
+    earliest_per_deputy(&mut collided);
+    IntervalResult { collided, closest }
+}
+
+/// The closest approach (distance [m], time [s]) of deputies `i` and `j` on their interpolants
+/// over `[t0, t0 + dt]`, or `None` when the exact exclusion test shows they stay farther
+/// apart than `reach`.
+#[inline]
+fn pair_approach(
+    s0_i: &[f64; 6],
+    s0_j: &[f64; 6],
+    s1_i: &[f64; 6],
+    s1_j: &[f64; 6],
+    t0: f64,
+    dt: f64,
+    reach: f64,
+) -> Option<(f64, f64)> {
+    let d0 = sub(&s0_i[..3], &s0_j[..3]);
+    let d1 = sub(&s1_i[..3], &s1_j[..3]);
+    let w0 = sub(&s0_i[3..], &s0_j[3..]);
+    let w1 = sub(&s1_i[3..], &s1_j[3..]);
+    let mid = [
+        0.5 * (d0[0] + d1[0]),
+        0.5 * (d0[1] + d1[1]),
+        0.5 * (d0[2] + d1[2]),
+    ];
+    // Exact exclusion on the relative curve: first a ball about the chord's midpoint, then the
+    // chord itself with the curve's largest departure from it.
+    if norm(mid) - motion_bound(sub(&d1, &d0), w0, w1, dt) > reach
+        || chord_distance(d0, d1) - departure_from_chord(d0, d1, w0, w1, dt) > reach
+    {
+        return None;
     }
+    let (dist, s) = closest_approach(d0, d1, w0, w1, dt);
+    Some((dist, t0 + s * dt))
+}
+
+/// Sorts (deputy, time) by deputy and keeps each deputy's earliest time.
+fn earliest_per_deputy(collided: &mut Vec<(usize, f64)>) {
     collided.sort_unstable_by(|a, b| {
         (a.0, a.1)
             .partial_cmp(&(b.0, b.1))
             .unwrap_or(std::cmp::Ordering::Equal)
     });
-    // Keep the earliest time per deputy.
     collided.dedup_by_key(|c| c.0);
-    IntervalResult { collided, closest }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::samples::Samples;
+
+    /// The continuous check as it was before the swept-box grid (one-axis sort-and-sweep over
+    /// the chord midpoints' intervals, quadratic in n): the reference of the equivalence tests.
+    fn sort_and_sweep_reference(
+        s0: &[[f64; 6]],
+        s1: &[[f64; 6]],
+        t0: f64,
+        t1: f64,
+        x: f64,
+        bound: f64,
+    ) -> IntervalResult {
+        let n = s0.len();
+        let dt = t1 - t0;
+        let mids: Vec<[f64; 3]> = (0..n)
+            .map(|j| {
+                [
+                    0.5 * (s0[j][0] + s1[j][0]),
+                    0.5 * (s0[j][1] + s1[j][1]),
+                    0.5 * (s0[j][2] + s1[j][2]),
+                ]
+            })
+            .collect();
+        let bounds: Vec<f64> = (0..n)
+            .map(|j| {
+                motion_bound(
+                    sub(&s1[j][..3], &s0[j][..3]),
+                    [s0[j][3], s0[j][4], s0[j][5]],
+                    [s1[j][3], s1[j][4], s1[j][5]],
+                    dt,
+                )
+            })
+            .collect();
+        // A pair matters if it can come within `reach`: X for the collision fraction, or the
+        // closest approach seen so far, so that the closest approach is exact too.
+        let reach = x.max(bound);
+        let mut collided = Vec::new();
+        let mut closest: Option<Closest> = None;
+        let mut test_pair = |i: usize, j: usize| {
+            let (i, j) = (i.min(j), i.max(j));
+            let d0 = sub(&s0[i][..3], &s0[j][..3]);
+            let d1 = sub(&s1[i][..3], &s1[j][..3]);
+            let w0 = sub(&s0[i][3..], &s0[j][3..]);
+            let w1 = sub(&s1[i][3..], &s1[j][3..]);
+            let mid = [
+                0.5 * (d0[0] + d1[0]),
+                0.5 * (d0[1] + d1[1]),
+                0.5 * (d0[2] + d1[2]),
+            ];
+            // Exact exclusion on the relative curve.
+            if norm(mid) - motion_bound(sub(&d1, &d0), w0, w1, dt) > reach {
+                return;
+            }
+            let (dist, s) = closest_approach(d0, d1, w0, w1, dt);
+            let t = t0 + s * dt;
+            if dist <= x {
+                collided.push((i, t));
+                collided.push((j, t));
+            }
+            let c = Closest {
+                distance_m: dist,
+                t_s: t,
+                pair: (i, j),
+            };
+            closest = Some(c.better(closest));
+        };
+        // Sort-and-sweep on intervals inflated by each deputy's motion bound, along the axis of
+        // largest spread of the chord midpoints: a pair can come within `reach` only if its
+        // intervals overlap there.
+        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for m in &mids {
+            for d in 0..3 {
+                lo[d] = lo[d].min(m[d]);
+                hi[d] = hi[d].max(m[d]);
+            }
+        }
+        let axis = (0..3)
+            .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
+            .unwrap_or(0);
+        let mut spans: Vec<(f64, f64, usize)> = (0..n)
+            .map(|j| {
+                let half = bounds[j] + 0.5 * reach;
+                (mids[j][axis] - half, mids[j][axis] + half, j)
+            })
+            .collect();
+        spans.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
+        for a in 0..n {
+            let (_, hi_a, i) = spans[a];
+            for &(lo_b, _, j) in &spans[a + 1..] {
+                if lo_b > hi_a {
+                    break;
+                }
+                if norm(sub(&mids[i], &mids[j])) <= reach + bounds[i] + bounds[j] {
+                    test_pair(i, j);
+                }
+            }
+        }
+        collided.sort_unstable_by(|a, b| {
+            (a.0, a.1)
+                .partial_cmp(&(b.0, b.1))
+                .unwrap_or(std::cmp::Ordering::Equal)
+        });
+        // Keep the earliest time per deputy.
+        collided.dedup_by_key(|c| c.0);
+        IntervalResult { collided, closest }
+    }
+
+    /// A random swarm for the equivalence tests: `n` deputies at the two ends of an interval
+    /// of `dt` [s], positions within `size` [m] of the chief, HCW-like motion of about
+    /// `n_rate * size` with a random change of velocity at the second sample (a burn), a few
+    /// near pairs placed to pass close between the samples, and one fast deputy whose box is
+    /// far larger than the others' (the grid's oversize path).
+    fn random_interval(seed: u64, n: usize, size: f64, dt: f64) -> (Vec<[f64; 6]>, Vec<[f64; 6]>) {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let rate = 1.1e-3;
+        let mut s0 = Vec::with_capacity(n);
+        let mut s1 = Vec::with_capacity(n);
+        for k in 0..n {
+            let p: [f64; 3] = std::array::from_fn(|_| rng.gen_range(-size..size));
+            let v = [rate * p[1], -2.0 * rate * p[0], rate * p[2]];
+            let (p, v) = if k % 7 == 1 && k > 0 {
+                // A near pair: close to the previous deputy at mid-interval, crossing it.
+                let q: [f64; 6] = s0[k - 1];
+                let off: [f64; 3] = std::array::from_fn(|_| rng.gen_range(-3.0..3.0));
+                let dv: [f64; 3] = std::array::from_fn(|_| rng.gen_range(-0.2..0.2));
+                (
+                    [
+                        q[0] + off[0] - dv[0] * dt / 2.0,
+                        q[1] + off[1] - dv[1] * dt / 2.0,
+                        q[2] + off[2] - dv[2] * dt / 2.0,
+                    ],
+                    [q[3] + dv[0], q[4] + dv[1], q[5] + dv[2]],
+                )
+            } else if k == n / 2 {
+                (p, [50.0, -30.0, 20.0])
+            } else {
+                (p, v)
+            };
+            let burn: [f64; 3] = if k % 5 == 0 {
+                std::array::from_fn(|_| rng.gen_range(-0.05..0.05))
+            } else {
+                [0.0; 3]
+            };
+            s0.push([p[0], p[1], p[2], v[0], v[1], v[2]]);
+            s1.push([
+                p[0] + v[0] * dt,
+                p[1] + v[1] * dt,
+                p[2] + v[2] * dt,
+                v[0] + burn[0],
+                v[1] + burn[1],
+                v[2] + burn[2],
+            ]);
+        }
+        (s0, s1)
+    }
+
+    /// Brute force: every pair through the exact exclusion and the closest approach.
+    fn brute_force(
+        s0: &[[f64; 6]],
+        s1: &[[f64; 6]],
+        t0: f64,
+        t1: f64,
+        x: f64,
+        bound: f64,
+    ) -> IntervalResult {
+        let reach = x.max(bound);
+        let mut collided = Vec::new();
+        let mut closest: Option<Closest> = None;
+        for i in 0..s0.len() {
+            for j in i + 1..s0.len() {
+                if let Some((dist, t)) =
+                    pair_approach(&s0[i], &s0[j], &s1[i], &s1[j], t0, t1 - t0, reach)
+                {
+                    if dist <= x {
+                        collided.push((i, t));
+                        collided.push((j, t));
+                    }
+                    if dist <= reach {
+                        closest = Some(
+                            Closest {
+                                distance_m: dist,
+                                t_s: t,
+                                pair: (i, j),
+                            }
+                            .better(closest),
+                        );
+                    }
+                }
+            }
+        }
+        earliest_per_deputy(&mut collided);
+        IntervalResult { collided, closest }
+    }
+
+    /// The swept-box grid gives exactly the collided deputies, first-collision times and
+    /// closest approach (within the reach) of the former sort-and-sweep and of brute force
+    /// over all pairs, on
+    /// random swarms of 2 to 600 deputies with near passes between the samples, burns at the
+    /// samples and a fast deputy, for X = 1 m and search bounds from 0 to 80 m.
+    #[test]
+    fn continuous_check_equals_the_sort_and_sweep_reference_and_brute_force() {
+        let mut scratch = SweptScratch::default();
+        let mut hits = 0;
+        for (case, &(n, size)) in [
+            (2, 5.0),
+            (3, 2.0),
+            (40, 30.0),
+            (200, 300.0),
+            (600, 800.0),
+            (600, 150.0),
+        ]
+        .iter()
+        .enumerate()
+        {
+            for seed in 0..4u64 {
+                let dt = 94.0 + seed as f64;
+                let (s0, s1) = random_interval(100 * case as u64 + seed, n, size, dt);
+                for &bound in &[0.0, 1.0, 7.5, 80.0] {
+                    let (t0, t1) = (1000.0, 1000.0 + dt);
+                    let new = continuous_check(&s0, &s1, t0, t1, 1.0, bound, &mut scratch);
+                    let mut old = sort_and_sweep_reference(&s0, &s1, t0, t1, 1.0, bound);
+                    // The reference also reported pairs that passed its exclusion test but
+                    // stayed farther than the reach: those never beat the closest approach
+                    // already seen (the reach is the closest seen so far), so they never
+                    // changed an output; the comparison is on the pairs within the reach.
+                    old.closest = old.closest.filter(|c| c.distance_m <= 1f64.max(bound));
+                    let all = brute_force(&s0, &s1, t0, t1, 1.0, bound);
+                    assert_eq!(
+                        new.collided, old.collided,
+                        "n {n} seed {seed} bound {bound}"
+                    );
+                    assert_eq!(new.closest, old.closest, "n {n} seed {seed} bound {bound}");
+                    assert_eq!(
+                        new.collided, all.collided,
+                        "n {n} seed {seed} bound {bound}"
+                    );
+                    assert_eq!(new.closest, all.closest, "n {n} seed {seed} bound {bound}");
+                    hits += new.collided.len();
+                }
+            }
+        }
+        // The near pairs do collide between the samples: the test compares real events.
+        assert!(hits > 50, "{hits}");
+    }
+
+    /// No pair is a candidate twice, and every pair that comes within `reach` is one.
+    #[test]
+    fn swept_candidates_are_unique_and_hold_every_close_pair() {
+        let mut scratch = SweptScratch::default();
+        for seed in 0..6u64 {
+            let (s0, s1) = random_interval(900 + seed, 400, 400.0, 94.0);
+            let reach = 5.0;
+            let mut seen = std::collections::BTreeSet::new();
+            for_each_candidate(&s0, &s1, 94.0, reach, &mut scratch, |i, j| {
+                assert!(i < j);
+                assert!(seen.insert((i, j)), "({i}, {j}) twice");
+            });
+            let mut close = 0;
+            for i in 0..s0.len() {
+                for j in i + 1..s0.len() {
+                    let d0 = sub(&s0[i][..3], &s0[j][..3]);
+                    let d1 = sub(&s1[i][..3], &s1[j][..3]);
+                    let w0 = sub(&s0[i][3..], &s0[j][3..]);
+                    let w1 = sub(&s1[i][3..], &s1[j][3..]);
+                    if closest_approach(d0, d1, w0, w1, 94.0).0 <= reach {
+                        close += 1;
+                        assert!(seen.contains(&(i, j)), "({i}, {j}) comes within reach");
+                    }
+                }
+            }
+            assert!(close > 10, "{close}");
+            // Linear, not all pairs: a small fraction of the 79,800 pairs are candidates.
+            assert!(seen.len() < 8_000, "{}", seen.len());
+        }
+    }
 
     /// Two deputies on straight lines that cross at 0.5 m separation halfway between samples
     /// 100 s apart, 50 m apart at both samples: the sampled check misses the pass, the
