@@ -756,6 +756,30 @@ mod tests {
         assert!(hits > 50, "{hits}");
     }
 
+    /// Two clusters 1,000 km apart make a grid too sparse to count-sort (the entries are
+    /// sorted instead): the same result as brute force.
+    #[test]
+    fn a_sparse_swarm_gives_the_brute_force_result() {
+        let mut scratch = SweptScratch::default();
+        for seed in 0..3u64 {
+            let (mut s0, mut s1) = random_interval(700 + seed, 300, 60.0, 94.0);
+            for k in 0..150 {
+                s0[k][0] += 1e6;
+                s1[k][0] += 1e6;
+            }
+            for &bound in &[0.0, 5.0] {
+                let new = continuous_check(&s0, &s1, 0.0, 94.0, 1.0, bound, &mut scratch);
+                let all = brute_force(&s0, &s1, 0.0, 94.0, 1.0, bound);
+                assert_eq!(new.collided, all.collided, "seed {seed} bound {bound}");
+                assert_eq!(new.closest, all.closest, "seed {seed} bound {bound}");
+                assert!(
+                    !new.collided.is_empty(),
+                    "seed {seed}: no collision to compare"
+                );
+            }
+        }
+    }
+
     /// No pair is a candidate twice, and every pair that comes within `reach` is one.
     #[test]
     fn swept_candidates_are_unique_and_hold_every_close_pair() {
