@@ -80,7 +80,11 @@ def sweep_point(
 
 # run() returns the fields of swarmrs.RunResult (and "summary_json"): float64 arrays, int64 for
 # "reburns" and "burn_deputy", None for the trajectory entries without keep_trajectories.
-def run(scenario: NativeScenario, keep_trajectories: bool = False) -> dict[str, Any]: ...
+def run(
+    scenario: NativeScenario,
+    keep_trajectories: bool = False,
+    progress: Callable[[float, float], object] | None = None,
+) -> dict[str, Any]: ...
 def propagate(scenario: NativeScenario) -> dict[str, Any]: ...
 
 # run_formation() returns the fields of swarmrs.FormationResult (and "summary_json").

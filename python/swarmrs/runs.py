@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import json
 import os
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Protocol
 
 from . import _swarmrs
 from ._arrays import Array, IntArray
@@ -73,13 +74,45 @@ class RunResult:
     label: str = field(default="", compare=False)
 
 
+class _Bar(Protocol):
+    """What :func:`run` uses of a tqdm bar: ``total``, ``n``, ``update`` and ``refresh``."""
+
+    total: float | None
+    n: float
+
+    def update(self, n: float = 1) -> object: ...
+    def refresh(self) -> object: ...
+
+
+#: ``progress(orbits_done, orbits_total)``, or a tqdm-like bar (``update``/``total``).
+RunProgress = Callable[[float, float], object] | _Bar
+
+
+def _orbit_callback(progress: RunProgress | None) -> Callable[[float, float], object] | None:
+    """The native callback of ``progress``: itself if callable, else a tqdm-like bar's update."""
+    if progress is None or callable(progress):
+        return progress
+    bar = progress
+
+    def update(done: float, total: float) -> None:
+        if bar.total != total:
+            bar.total = total
+            bar.refresh()
+        bar.update(done - bar.n)
+
+    return update
+
+
 def _result(d: dict[str, Any], label: str = "") -> RunResult:
     summary = json.loads(d.pop("summary_json"))
     return RunResult(summary=summary, label=label or summary["law"], **d)
 
 
 def run(
-    scenario: Scenario | str | os.PathLike[str], *, keep_trajectories: bool = False
+    scenario: Scenario | str | os.PathLike[str],
+    *,
+    keep_trajectories: bool = False,
+    progress: RunProgress | None = None,
 ) -> RunResult:
     """Runs the experiment of a ``run`` scenario: deploy, burn, propagate (re-burning on the
     ``[maneuvers]`` schedule, if any), measure; like ``swarm-cli run``.
@@ -89,10 +122,14 @@ def run(
     less). Raises :class:`ScenarioError` for bad input and :class:`IntegrationError` if the
     propagation fails part-way; the latter carries the results up to the failure in
     ``.partial``.
+
+    ``progress`` is ``progress(orbits_done, orbits_total)`` or a tqdm bar (``tqdm()``, whose
+    total is set to the orbits): called about every 20 ms while the run goes on and once at its
+    end, from this thread, while the run holds no GIL. An exception it raises cancels the run.
     """
     s = scenario if isinstance(scenario, Scenario) else Scenario.load(scenario)
     try:
-        d = _swarmrs.run(s._native, keep_trajectories)
+        d = _swarmrs.run(s._native, keep_trajectories, _orbit_callback(progress))
     except IntegrationError as e:
         partial = getattr(e, "partial", None)
         if isinstance(partial, dict):

@@ -18,6 +18,9 @@ TICKS = TICK_COUNTER + textwrap.dedent(
     jobs = {
         "guidance": lambda: [swarmrs.guidance.j2_energy_matching(chief, p) for _ in range(5)],
         "run": lambda: swarmrs.run(s.replace(output__orbits=100.0, swarm__deputies=200)),
+        "run_with_progress": lambda: swarmrs.run(
+            s.replace(output__orbits=100.0, swarm__deputies=200), progress=lambda d, t: None
+        ),
     }
     for name, job in jobs.items():
         print(name, count_ticks(job))
@@ -36,7 +39,7 @@ def test_gil_is_released_while_rust_computes() -> None:
     ticks = {line.split()[0]: int(line.split()[1]) for line in out.stdout.splitlines()}
     # A held GIL would allow at most the one or two ticks before the call enters Rust; each job
     # takes well over 50 ms even on a fast machine, so a released GIL gives dozens of ticks.
-    for name in ("guidance", "run"):
+    for name in ("guidance", "run", "run_with_progress"):
         assert ticks[name] >= 20, f"{name}: only {ticks[name]} ticks while Rust was computing"
 
 

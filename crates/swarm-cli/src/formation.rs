@@ -5,6 +5,7 @@
 use crate::args::FormationArgs;
 use crate::error::CliError;
 use crate::input::{load, resolved, scenario_error, write_error};
+use crate::progress::OrbitBar;
 use crate::session::{Invocation, Session};
 use std::io::Write;
 use std::path::Path;
@@ -40,9 +41,14 @@ fn execute(
     sim: &FormationSimulation,
 ) -> Result<(), CliError> {
     let out = args.out.dir.as_path();
-    let result = sim
-        .run()
-        .map_err(|e| CliError::new(e.kind(), format!("formation run failed: {e}")))?;
+    let bar = OrbitBar::new(args.quiet, sim.duration_s / scenario.period_s());
+    let result = sim.run_with_progress(&mut |fraction| {
+        bar.update(fraction);
+        true
+    });
+    bar.finish();
+    let result =
+        result.map_err(|e| CliError::new(e.kind(), format!("formation run failed: {e}")))?;
     let io_err = write_error(out);
     let period = scenario.period_s();
     if scenario.control.is_some() {

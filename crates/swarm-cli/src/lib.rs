@@ -5,6 +5,7 @@ pub mod args;
 pub mod error;
 mod formation;
 mod input;
+mod progress;
 mod propagate;
 mod run;
 mod session;

@@ -4,6 +4,7 @@
 use crate::args::PropagateArgs;
 use crate::error::CliError;
 use crate::input::{load, resolved, scenario_error, write_error};
+use crate::progress::{OrbitBar, ProgressSink};
 use crate::session::{Invocation, Session};
 use std::time::Instant;
 use swarm_core::plan::PropagatePlan;
@@ -34,10 +35,20 @@ fn execute(args: &PropagateArgs, plan: &PropagatePlan) -> Result<(), CliError> {
 
     let start = Instant::now();
     let p = plan;
-    let result = match p.formulation() {
-        Formulation::Relative => propagate_swarm(&p.problem, p.settings(), p.times(), &mut sink),
-        Formulation::Inertial => propagate_inertial(&p.problem, p.settings(), p.times(), &mut sink),
+    let t_end_s = p.times().last().copied().unwrap_or(0.0);
+    let bar = OrbitBar::new(args.quiet, t_end_s / p.period_s());
+    let mut shown = ProgressSink {
+        inner: &mut sink,
+        bar: &bar,
+        t_end_s,
     };
+    let result = match p.formulation() {
+        Formulation::Relative => propagate_swarm(&p.problem, p.settings(), p.times(), &mut shown),
+        Formulation::Inertial => {
+            propagate_inertial(&p.problem, p.settings(), p.times(), &mut shown)
+        }
+    };
+    bar.finish();
     let wall = start.elapsed().as_secs_f64();
     let report = match result {
         Ok(r) => r,

@@ -4,6 +4,7 @@
 use crate::args::{RunArgs, SeriesFormat};
 use crate::error::CliError;
 use crate::input::{load, resolved, scenario_error, write_error};
+use crate::progress::OrbitBar;
 use crate::session::{Invocation, Session};
 use std::path::Path;
 use swarm_core::experiment::RunError;
@@ -52,7 +53,14 @@ fn execute(args: &RunArgs, plan: &RunPlan) -> Result<(), CliError> {
         keep_trajectories: args.keep_trajectories,
         format: format_of(args.format),
     };
-    let output = match run_into(out, plan, files, &mut |_| true) {
+    let orbits = plan.shared.times.last().copied().unwrap_or(0.0) / plan.shared.period_s;
+    let bar = OrbitBar::new(args.quiet, orbits);
+    let result = run_into(out, plan, files, &mut |fraction| {
+        bar.update(fraction);
+        true
+    });
+    bar.finish();
+    let output = match result {
         Ok(o) => o,
         Err(RunFolderError::Io(e)) => return Err(io_err(e)),
         Err(RunFolderError::Run { error, kept }) => {

@@ -45,6 +45,17 @@ pub fn detached<T: Send>(
     py: Python<'_>,
     work: impl FnOnce(&AtomicBool) -> T + Send,
 ) -> PyResult<T> {
+    detached_reporting(py, work, &mut |_| Ok(()))
+}
+
+/// As [`detached`], and the waiting thread calls `tick` with the GIL at every check (every
+/// 20 ms) and once when the work is done: the place to report progress to Python while the
+/// work runs without the GIL. An error from `tick` stops the work like Ctrl-C and is raised.
+pub fn detached_reporting<T: Send>(
+    py: Python<'_>,
+    work: impl FnOnce(&AtomicBool) -> T + Send,
+    tick: &mut (dyn FnMut(Python<'_>) -> PyResult<()> + Send),
+) -> PyResult<T> {
     let cancel = AtomicBool::new(false);
     let outcome: Result<std::thread::Result<T>, PyErr> = py.detach(|| {
         std::thread::scope(|s| {
@@ -58,15 +69,25 @@ pub fn detached<T: Send>(
             });
             let mut interrupt: Option<PyErr> = None;
             loop {
-                match done_rx.recv_timeout(Duration::from_millis(20)) {
-                    Ok(()) | Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => break,
-                    Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {}
-                }
+                let finished = match done_rx.recv_timeout(Duration::from_millis(20)) {
+                    Ok(()) | Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => true,
+                    Err(std::sync::mpsc::RecvTimeoutError::Timeout) => false,
+                };
                 if interrupt.is_none() {
-                    if let Err(e) = Python::attach(|py| py.check_signals()) {
+                    let checked = Python::attach(|py| {
+                        if finished {
+                            tick(py)
+                        } else {
+                            py.check_signals().and_then(|()| tick(py))
+                        }
+                    });
+                    if let Err(e) = checked {
                         cancel.store(true, Ordering::SeqCst);
                         interrupt = Some(e);
                     }
+                }
+                if finished {
+                    break;
                 }
             }
             let joined = handle.join().unwrap_or_else(Err);

@@ -4,11 +4,11 @@
 
 use crate::arrays::array;
 use crate::errors;
-use crate::gil::detached;
+use crate::gil::{detached, detached_reporting};
 use crate::scenario::NativeScenario;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use std::sync::atomic::Ordering;
+use std::sync::atomic::{AtomicU64, Ordering};
 use swarm_core::experiment::{run as run_plan, BurnColumns, RunError, RunOutput};
 use swarm_core::propagation::{
     propagate_inertial, propagate_swarm, Formulation, SampleSink, SampleWindow, SinkError,
@@ -155,23 +155,51 @@ fn run_error(py: Python<'_>, e: &RunError) -> PyErr {
 /// Runs the experiment of a scenario (its plan, built when it was loaded); with
 /// `keep_trajectories` every sample is returned too. Returns a dict of numpy arrays and the
 /// summary as JSON text.
+///
+/// `progress(orbits_done, orbits_total)`, if given, is called from the calling thread with the
+/// GIL, about every 20 ms while the run goes on and once at its end, while the run itself holds
+/// no GIL; an exception from it cancels the run and is raised.
 #[pyfunction]
-#[pyo3(signature = (scenario, keep_trajectories = false))]
+#[pyo3(signature = (scenario, keep_trajectories = false, progress = None))]
 pub fn run<'py>(
     py: Python<'py>,
     scenario: &NativeScenario,
     keep_trajectories: bool,
+    progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let plan = scenario.run_plan().map_err(|e| errors::scenario(py, &e))?;
-    let result = detached(py, move |cancel| {
-        let mut streamed = Streamed {
-            burns: BurnColumns::default(),
-            trajectory: keep_trajectories.then(Trajectory::default),
+    let orbits = plan.shared.times.last().copied().unwrap_or(0.0) / plan.shared.period_s;
+    // The fraction done, as f64 bits, written by the run and read by the waiting thread.
+    let fraction = AtomicU64::new(0f64.to_bits());
+    let mut reported = f64::NAN;
+    let mut tick = |py: Python<'_>| -> PyResult<()> {
+        let Some(callback) = &progress else {
+            return Ok(());
         };
-        let mut progress = |_: f64| !cancel.load(Ordering::SeqCst);
-        let r = run_plan(&plan, Some(&mut streamed), &mut progress);
-        (r, streamed)
-    })?;
+        let f = f64::from_bits(fraction.load(Ordering::Relaxed));
+        if f != reported {
+            reported = f;
+            callback.call1(py, (f * orbits, orbits))?;
+        }
+        Ok(())
+    };
+    let fraction_ref = &fraction;
+    let result = detached_reporting(
+        py,
+        move |cancel| {
+            let mut streamed = Streamed {
+                burns: BurnColumns::default(),
+                trajectory: keep_trajectories.then(Trajectory::default),
+            };
+            let mut progress = |f: f64| {
+                fraction_ref.store(f.to_bits(), Ordering::Relaxed);
+                !cancel.load(Ordering::SeqCst)
+            };
+            let r = run_plan(&plan, Some(&mut streamed), &mut progress);
+            (r, streamed)
+        },
+        &mut tick,
+    )?;
     match result {
         (Ok(o), streamed) => output_dict(py, o, streamed),
         (Err(e @ RunError::Incomplete { .. }), streamed) => {

@@ -1,0 +1,79 @@
+//! Progress of `run`, `propagate` and `formation` (issue 13, item 4): a bar with orbits done,
+//! their rate and the time left on a terminal (a pseudo-terminal from util-linux `script`),
+//! nothing when standard error is not a terminal or with `--quiet`.
+
+use std::process::Command;
+
+mod common;
+use common::{bin, example};
+
+/// `swarm-cli args...` under a pseudo-terminal; returns what it printed.
+fn on_a_terminal(args: &[&str]) -> String {
+    let cli = env!("CARGO_BIN_EXE_swarm-cli");
+    let line = std::iter::once(cli)
+        .chain(args.iter().copied())
+        .map(|a| format!("'{a}'"))
+        .collect::<Vec<_>>()
+        .join(" ");
+    let o = Command::new("script")
+        .args(["-qec", &line, "/dev/null"])
+        .output()
+        .expect("util-linux `script` runs the command under a pseudo-terminal");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn commands(dir: &std::path::Path) -> Vec<Vec<String>> {
+    let e = |n: &str| example(n).to_str().unwrap().to_string();
+    let out = |n: &str| dir.join(n).to_str().unwrap().to_string();
+    vec![
+        vec!["run".into(), e("nominal.toml"), "--out".into(), out("run")],
+        vec![
+            "propagate".into(),
+            e("propagate_nominal.toml"),
+            "--out".into(),
+            out("propagate"),
+        ],
+        vec![
+            "formation".into(),
+            e("vadali_fig2.toml"),
+            "--out".into(),
+            out("formation"),
+        ],
+    ]
+}
+
+#[test]
+fn a_terminal_shows_orbits_done_their_rate_and_the_time_left() {
+    let dir = tempfile::tempdir().unwrap();
+    for cmd in commands(dir.path()) {
+        let args: Vec<&str> = cmd.iter().map(String::as_str).collect();
+        let shown = on_a_terminal(&args);
+        assert!(shown.contains(" orbits ("), "{}: {shown}", cmd[0]);
+        assert!(shown.contains("orbits/s"), "{}: {shown}", cmd[0]);
+        assert!(shown.contains("left"), "{}: {shown}", cmd[0]);
+        // --quiet: no bar, on a terminal too.
+        let mut quiet = args.clone();
+        quiet.extend(["--force", "--quiet"]);
+        let shown = on_a_terminal(&quiet);
+        assert!(!shown.contains("orbits/s"), "{} --quiet: {shown}", cmd[0]);
+    }
+}
+
+#[test]
+fn no_bar_when_standard_error_is_not_a_terminal() {
+    let dir = tempfile::tempdir().unwrap();
+    for cmd in commands(dir.path()) {
+        let o = bin().args(&cmd).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!err.contains("orbits/s"), "{}: {err}", cmd[0]);
+        assert!(
+            !err.contains('\r') && !err.contains('\u{1b}'),
+            "{}: {err:?}",
+            cmd[0]
+        );
+        // The final line is still printed.
+        assert!(err.contains("->"), "{}: {err}", cmd[0]);
+    }
+}
