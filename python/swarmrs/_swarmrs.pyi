@@ -88,7 +88,10 @@ def run(
 def propagate(scenario: NativeScenario) -> dict[str, Any]: ...
 
 # run_formation() returns the fields of swarmrs.FormationResult (and "summary_json").
-def run_formation(scenario: NativeFormationScenario) -> dict[str, Any]: ...
+def run_formation(
+    scenario: NativeFormationScenario,
+    progress: Callable[[float, float], object] | None = None,
+) -> dict[str, Any]: ...
 
 # run_tracking() returns "summary_json", "cases" (the columns of cases.csv: numpy arrays, and a
 # list of str for "reference") and, with output.history, the "history_*" arrays of history.csv.

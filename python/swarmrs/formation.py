@@ -13,6 +13,7 @@ import numpy as np
 
 from . import _swarmrs
 from ._arrays import Array
+from .runs import RunProgress, _orbit_callback
 from .scenario import FormationScenario
 
 __all__ = ["YEAR_S", "FormationResult", "run_formation"]
@@ -103,6 +104,7 @@ def run_formation(
     *,
     states: bool | None = None,
     label: str = "",
+    progress: RunProgress | None = None,
 ) -> FormationResult:
     """Runs a formation scenario like ``swarm-cli formation``: the PCO initial conditions
     (Eqs. 24-31), then free flight or the LQR with feed-forward and the averaging filter on the
@@ -112,10 +114,11 @@ def run_formation(
     the per-sample states (default: the scenario's ``output.states``). The GIL is released
     while it runs and Ctrl-C interrupts it within a sample interval. Raises
     :class:`ScenarioError` for bad input and :class:`IntegrationError` if the filter or the
-    truth integration fails.
+    truth integration fails. ``progress`` is as in :func:`swarmrs.run` (a callable
+    ``progress(orbits_done, orbits_total)`` or a tqdm bar).
     """
     s = scenario if isinstance(scenario, FormationScenario) else FormationScenario.load(scenario)
-    d = _swarmrs.run_formation(s._native)
+    d = _swarmrs.run_formation(s._native, _orbit_callback(progress))
     summary: dict[str, Any] = json.loads(d.pop("summary_json"))
     keep = s.to_dict()["output"]["states"] if states is None else states
     if not keep:

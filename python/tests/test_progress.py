@@ -6,7 +6,7 @@ import time
 
 import pytest
 import swarmrs
-from conftest import short_nominal
+from conftest import EXAMPLES, short_nominal
 
 
 def test_progress_reports_orbits_done_up_to_the_total() -> None:
@@ -59,3 +59,13 @@ def test_an_exception_in_the_callback_cancels_the_run() -> None:
         swarmrs.run(s, progress=stop)
     # 100,000 orbits would take minutes; the run stops at its next window.
     assert time.perf_counter() - start < 10.0
+
+
+def test_a_formation_reports_its_orbits_too() -> None:
+    calls: list[tuple[float, float]] = []
+    s = swarmrs.FormationScenario.load(EXAMPLES / "vadali_fig1.toml").replace(output__orbits=3.0)
+    swarmrs.run_formation(s, progress=lambda done, total: calls.append((done, total)))
+    assert calls
+    assert calls[-1][0] == pytest.approx(3.0, rel=1e-9)
+    assert all(total == pytest.approx(3.0, rel=1e-9) for _, total in calls)
+    assert [d for d, _ in calls] == sorted(d for d, _ in calls)

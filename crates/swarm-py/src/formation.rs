@@ -3,7 +3,8 @@
 
 use crate::arrays::array;
 use crate::errors;
-use crate::gil::detached;
+use crate::gil::detached_reporting;
+use crate::progress::OrbitProgress;
 use crate::scenario::{json_text_of, tables_of, toml_text_of};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -143,16 +144,28 @@ fn result_dict<'py>(
 
 /// Runs the closed-loop (or free) simulation of a formation scenario; returns a dict of numpy
 /// arrays and the summary as JSON text.
+///
+/// `progress(orbits_done, orbits_total)`, if given, is called as in [`crate::runs::run`].
 #[pyfunction]
+#[pyo3(signature = (scenario, progress = None))]
 pub fn run_formation<'py>(
     py: Python<'py>,
     scenario: &NativeFormationScenario,
+    progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = scenario.inner.clone();
     let sim = s.prepare().map_err(|e| errors::scenario(py, &e))?;
-    let result = detached(py, move |cancel| {
-        sim.run_with_progress(&mut |_| !cancel.load(Ordering::SeqCst))
-    })?;
+    let shown = OrbitProgress::new(sim.duration_s / s.period_s(), progress);
+    let result = detached_reporting(
+        py,
+        |cancel| {
+            sim.run_with_progress(&mut |f| {
+                shown.store(f);
+                !cancel.load(Ordering::SeqCst)
+            })
+        },
+        &mut |py| shown.tick(py),
+    )?;
     match result {
         Ok(r) => result_dict(py, &s, &r),
         Err(e) => Err(errors::of_kind(py, e.kind(), e.to_string(), e.failure())),

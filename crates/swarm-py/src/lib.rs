@@ -12,6 +12,7 @@ mod frames;
 mod gil;
 mod guidance;
 mod metrics;
+mod progress;
 mod runs;
 mod scenario;
 mod sweeps;

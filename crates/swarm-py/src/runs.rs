@@ -5,10 +5,11 @@
 use crate::arrays::array;
 use crate::errors;
 use crate::gil::{detached, detached_reporting};
+use crate::progress::OrbitProgress;
 use crate::scenario::NativeScenario;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::Ordering;
 use swarm_core::experiment::{run as run_plan, BurnColumns, RunError, RunOutput};
 use swarm_core::propagation::{
     propagate_inertial, propagate_swarm, Formulation, SampleSink, SampleWindow, SinkError,
@@ -169,36 +170,22 @@ pub fn run<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let plan = scenario.run_plan().map_err(|e| errors::scenario(py, &e))?;
     let orbits = plan.shared.times.last().copied().unwrap_or(0.0) / plan.shared.period_s;
-    // The fraction done, as f64 bits, written by the run and read by the waiting thread.
-    let fraction = AtomicU64::new(0f64.to_bits());
-    let mut reported = f64::NAN;
-    let mut tick = |py: Python<'_>| -> PyResult<()> {
-        let Some(callback) = &progress else {
-            return Ok(());
-        };
-        let f = f64::from_bits(fraction.load(Ordering::Relaxed));
-        if f != reported {
-            reported = f;
-            callback.call1(py, (f * orbits, orbits))?;
-        }
-        Ok(())
-    };
-    let fraction_ref = &fraction;
+    let shown = OrbitProgress::new(orbits, progress);
     let result = detached_reporting(
         py,
-        move |cancel| {
+        |cancel| {
             let mut streamed = Streamed {
                 burns: BurnColumns::default(),
                 trajectory: keep_trajectories.then(Trajectory::default),
             };
             let mut progress = |f: f64| {
-                fraction_ref.store(f.to_bits(), Ordering::Relaxed);
+                shown.store(f);
                 !cancel.load(Ordering::SeqCst)
             };
             let r = run_plan(&plan, Some(&mut streamed), &mut progress);
             (r, streamed)
         },
-        &mut tick,
+        &mut |py| shown.tick(py),
     )?;
     match result {
         (Ok(o), streamed) => output_dict(py, o, streamed),
