@@ -174,29 +174,26 @@ def test_parquet_equals_csv_in_pyarrow_pandas_and_polars(cli: str, tmp_path: Pat
     # bit: same seeds, same code.
     csv_point, pq_point = csv_out / "point_0000", pq_out / "point_0000"
     assert not (pq_point / "drift.csv").exists()
-    for name in ("collision_fraction", "drift"):
-        want_s = read_csv(csv_point / f"{name}.csv")
+
+    def same_series(parquet: Path, csv: Path) -> None:
+        want_s = read_csv(csv)
         for got in (
-            pq.read_table(pq_point / f"{name}.parquet").to_pandas(),
-            pd.read_parquet(pq_point / f"{name}.parquet"),
-            pl.read_parquet(pq_point / f"{name}.parquet").to_pandas(),
+            pq.read_table(parquet).to_pandas(),
+            pd.read_parquet(parquet),
+            pl.read_parquet(parquet).to_pandas(),
         ):
             assert list(got.columns) == list(want_s.columns)
             np.testing.assert_array_equal(got.to_numpy(dtype=float), want_s.to_numpy(dtype=float))
+
+    for name in ("collision_fraction", "drift"):
+        same_series(pq_point / f"{name}.parquet", csv_point / f"{name}.csv")
     # states with --keep-trajectories: the CSV run did not keep them, so compare with a CSV
     # run of the same point.
     csv_traj = tmp_path / "csvtraj"
     args = [cli, "sweep", str(spec), "--out", str(csv_traj), "-q", "--keep-trajectories"]
     assert subprocess.run(args, check=False).returncode == 5
     for name in ("states", "chief"):
-        want_s = read_csv(csv_traj / "point_0000" / f"{name}.csv")
-        for got in (
-            pq.read_table(pq_point / f"{name}.parquet").to_pandas(),
-            pd.read_parquet(pq_point / f"{name}.parquet"),
-            pl.read_parquet(pq_point / f"{name}.parquet").to_pandas(),
-        ):
-            assert list(got.columns) == list(want_s.columns)
-            np.testing.assert_array_equal(got.to_numpy(dtype=float), want_s.to_numpy(dtype=float))
+        same_series(pq_point / f"{name}.parquet", csv_traj / "point_0000" / f"{name}.csv")
 
 
 def test_result_folders_refuse_reuse_and_resume(tmp_path: Path) -> None:
