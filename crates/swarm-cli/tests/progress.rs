@@ -1,6 +1,7 @@
 //! Progress of `run`, `propagate` and `formation` (issue 13, item 4): a bar with orbits done,
 //! their rate and the time left on a terminal (a pseudo-terminal from util-linux `script`),
-//! nothing when standard error is not a terminal or with `--quiet`.
+//! nothing when standard error is not a terminal or with `--quiet`; and the bar of `sweep`'s
+//! grid (issue 12): points done and failed, and the time left.
 
 use std::process::Command;
 
@@ -76,4 +77,32 @@ fn no_bar_when_standard_error_is_not_a_terminal() {
         // The final line is still printed.
         assert!(err.contains("->"), "{}: {err}", cmd[0]);
     }
+}
+
+#[test]
+fn a_sweep_on_a_terminal_shows_points_done_and_failed_and_the_time_left() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example("nominal.toml"))
+        .unwrap()
+        .replace("deputies = 500", "deputies = 20")
+        .replace("orbits = 500.0", "orbits = 2.0")
+        + "[sweep]\n\"swarm.seed\" = [1, 2, 3]\n";
+    let spec = dir.path().join("s.toml");
+    std::fs::write(&spec, text).unwrap();
+    let out = dir.path().join("o");
+    let shown = on_a_terminal(&[
+        "sweep",
+        spec.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(shown.contains("3/3 points (0 failed)"), "{shown}");
+    assert!(shown.contains("left"), "{shown}");
+    let o = bin()
+        .args(["sweep", spec.to_str().unwrap(), "--out"])
+        .arg(dir.path().join("piped"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains('\r') && !err.contains('\u{1b}'), "{err:?}");
 }
