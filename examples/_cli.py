@@ -1,5 +1,6 @@
-"""The swarm-cli binary the example scripts run: $SWARM_CLI, or the repository's
-target/release/swarm-cli (built with cargo if missing). Standard library only."""
+"""The swarm-cli binary the example scripts and the Python tests run: $SWARM_CLI, or
+release/swarm-cli under $CARGO_TARGET_DIR (relative to the repository if not absolute) or the
+repository's target/ (built with cargo if missing). Standard library only."""
 
 from __future__ import annotations
 
@@ -15,7 +16,8 @@ def swarm_cli() -> str:
     exe = os.environ.get("SWARM_CLI")
     if exe:
         return exe
-    path = ROOT / "target" / "release" / "swarm-cli"
+    target = Path(os.environ.get("CARGO_TARGET_DIR") or ROOT / "target")
+    path = (target if target.is_absolute() else ROOT / target) / "release" / "swarm-cli"
     if not path.exists():
         subprocess.run(["cargo", "build", "--release", "-p", "swarm-cli"], cwd=ROOT, check=True)
     return str(path)

@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import swarmrs
+from _cli import swarm_cli
 from scipy.integrate import solve_ivp
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -140,7 +141,7 @@ def main() -> None:
     else:
         print("\nNo scipy run reached swarmrs's accuracy at rtol 1e-10.")
 
-    cli = str(ROOT / "target" / "release" / "swarm-cli")
+    cli = swarm_cli()
     t_py, _ = best_of(3, lambda: swarmrs.run(nominal))
     t_cli, _ = best_of(
         3,

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import os
 import signal
 import subprocess
 import sys
@@ -78,14 +77,12 @@ def run_example(script: str, out: Path, *args: str) -> list[str]:
 
 @pytest.fixture(scope="session")
 def cli() -> str:
-    """The swarm-cli binary: $SWARM_CLI, or target/release/swarm-cli (built if missing)."""
-    exe = os.environ.get("SWARM_CLI")
-    if exe:
-        return exe
-    path = ROOT / "target" / "release" / "swarm-cli"
-    if not path.exists():
-        subprocess.run(["cargo", "build", "--release", "-p", "swarm-cli"], cwd=ROOT, check=True)
-    return str(path)
+    """The swarm-cli binary: $SWARM_CLI, or release/swarm-cli under $CARGO_TARGET_DIR or
+    target/ (built if missing): examples/_cli.py."""
+    sys.path.insert(0, str(EXAMPLES))
+    from _cli import swarm_cli
+
+    return swarm_cli()
 
 
 def short_nominal(deputies: int = 60, orbits: float = 5.0, **replace: str) -> str:
