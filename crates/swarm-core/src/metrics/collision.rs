@@ -7,12 +7,13 @@
 //! - **Continuous**: between consecutive samples each deputy follows the cubic Hermite
 //!   interpolant of its sampled positions and velocities, and every pair whose interpolants come
 //!   within X is found: candidate pairs from a grid of the deputies' swept boxes
-//!   ([`super::swept`], linear in n), an exact exclusion test on the pair's relative motion,
-//!   then the minimum of the pair's distance on the interpolants (a 17-point scan
-//!   refined by golden section: exact for the near-straight relative motion over one interval;
-//!   a dip narrower than 1/16 of an interval between two scan points could be missed). With 60 samples per orbit the Hermite
-//!   interpolant of LEO relative motion is accurate to about `(n dt)^4 / 384 |l|`, 3e-4 m for
-//!   |l| = 1 km, far below X = 1 m; a sampled check misses passes that fall between samples.
+//!   ([`super::swept`], linear in n), exact exclusion tests on the pair's relative motion,
+//!   then the minimum of the pair's distance on the interpolants (a 17-point scan refined by
+//!   golden section: exact for the near-straight relative motion over one interval; a dip
+//!   narrower than 1/16 of an interval between two scan points could be missed). With 60
+//!   samples per orbit the Hermite interpolant of LEO relative motion is accurate to about
+//!   `(n dt)^4 / 384 |l|`, 3e-4 m for |l| = 1 km, far below X = 1 m; a sampled check misses
+//!   passes that fall between samples.
 //!
 //! Work is parallel over samples (and intervals) with rayon; results are merged in time order,
 //! so they do not depend on the thread count.
@@ -426,8 +427,9 @@ fn closest_approach(d0: [f64; 3], d1: [f64; 3], w0: [f64; 3], w1: [f64; 3], dt: 
 }
 
 /// Every pair whose interpolated motion over `[t0, t1]` comes within `x`, and the closest
-/// approach if it is within `max(x, bound)` (`bound`: the closest approach seen so far): candidate pairs from [`for_each_candidate`] (linear in the number
-/// of deputies), then the exact exclusion test and the pair's closest approach.
+/// approach if it is within `max(x, bound)` (`bound`: the closest approach seen so far):
+/// candidate pairs from [`for_each_candidate`] (linear in the number of deputies), then the
+/// exact exclusion tests and the pair's closest approach.
 fn continuous_check(
     s0: &[[f64; 6]],
     s1: &[[f64; 6]],
