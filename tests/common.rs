@@ -166,3 +166,59 @@ pub fn settings(method: Method, rtol: f64, atol: f64, period_s: f64) -> Propagat
         deputy_stepper: Default::default(),
     }
 }
+
+/// A multi-burn run of a scenario file's text, on its first `deputies` deputies, with its
+/// plan's settings changed by `adjust` (the deputy stepper, the tolerances): every sample and
+/// re-burn, and the integrators' work. The re-burns are the plan's own (`[maneuvers]`).
+///
+/// # Panics
+/// On an invalid scenario or a failed propagation (a test's error).
+pub fn run_with_reburns(
+    scenario: &str,
+    deputies: usize,
+    adjust: impl FnOnce(&mut PropagationSettings),
+) -> (
+    swarm_core::propagation::Trajectory,
+    swarm_core::propagation::PropagationReport,
+) {
+    use swarm_core::experiment::{initial_swarm, swarm_problem};
+    use swarm_core::propagation::{propagate_swarm_with_impulses, ImpulseHook, Trajectory};
+    let scenario = swarm_core::scenario::parse_scenario(scenario).expect("scenario");
+    let plan = swarm_core::plan::RunPlan::new(&scenario).expect("plan");
+    let initial = initial_swarm(&plan).expect("deployment");
+    let mut problem = swarm_problem(&plan, &initial);
+    problem.deputies0.truncate(deputies);
+    problem.deputy_half_cd_a_over_m_m2_kg.truncate(deputies);
+    let mut settings = plan.shared.settings.clone();
+    adjust(&mut settings);
+    let mut reburns = plan.reburn_hook();
+    let mut t = Trajectory::default();
+    let report = propagate_swarm_with_impulses(
+        &problem,
+        reburns.as_mut().map(|r| r as &mut dyn ImpulseHook),
+        &settings,
+        &plan.shared.times,
+        &mut t,
+    )
+    .expect("propagation");
+    (t, report)
+}
+
+/// The largest distance [m] between the positions of two runs' deputies over all samples.
+///
+/// # Panics
+/// If the runs have different sample counts or deputies.
+pub fn max_position_gap_m(
+    a: &swarm_core::propagation::Trajectory,
+    b: &swarm_core::propagation::Trajectory,
+) -> f64 {
+    assert_eq!(a.t_s.len(), b.t_s.len());
+    assert_eq!(a.n_deputies, b.n_deputies);
+    a.deputies
+        .chunks_exact(6)
+        .zip(b.deputies.chunks_exact(6))
+        .map(|(p, q)| {
+            ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+        })
+        .fold(0.0, f64::max)
+}

@@ -41,12 +41,14 @@ fn main() {
     println!("cargo::rerun-if-changed=src/atmosphere/vallado_law.rs");
     println!("cargo::rerun-if-changed=build.rs");
     let n = (SMOOTH_TABLE_TOP_KM / SMOOTH_TABLE_STEP_KM).round() as usize + 1;
-    let (ln_rho, slope): (Vec<f64>, Vec<f64>) = (0..n)
+    let nodes: Vec<[f64; 2]> = (0..n)
         .map(|i| {
             let h = i as f64 * SMOOTH_TABLE_STEP_KM;
-            smooth_log_density(h, band(h))
+            let (ln_rho, slope_per_km) = smooth_log_density(h, band(h));
+            let rho = m::exp(ln_rho);
+            [rho, rho * slope_per_km * SMOOTH_TABLE_STEP_KM]
         })
-        .unzip();
+        .collect();
     let mut out = String::new();
     array(
         &mut out,
@@ -54,18 +56,22 @@ fn main() {
         "LN_DENSITY",
         &*LN_DENSITY,
     );
-    array(
-        &mut out,
-        "ln(rho) of the smooth model at 0, 0.1, ... 1100 km.",
-        "SMOOTH_LN_RHO",
-        &ln_rho,
+    let _ = writeln!(
+        out,
+        "/// The smooth model's density at the ends of each 0.1 km interval from 0 to 1100 km, \
+         with its change per node step: `[rho_i, rho'_i h, rho_i+1, rho'_i+1 h]` [kg/m^3] \
+         (one load per interval)."
     );
-    array(
-        &mut out,
-        "d ln(rho) / d altitude of the smooth model [1/km] at the same nodes.",
-        "SMOOTH_SLOPE_PER_KM",
-        &slope,
+    let _ = writeln!(
+        out,
+        "pub(crate) static SMOOTH_RHO: [[f64; 4]; {}] = [",
+        n - 1
     );
+    for w in nodes.windows(2) {
+        let ([v0, m0], [v1, m1]) = (w[0], w[1]);
+        let _ = writeln!(out, "    [{v0:?}, {m0:?}, {v1:?}, {m1:?}],");
+    }
+    let _ = writeln!(out, "];");
     let dir = std::env::var_os("OUT_DIR").map(std::path::PathBuf::from);
     let Some(dir) = dir else {
         println!("cargo::error=OUT_DIR is not set");

@@ -149,7 +149,6 @@ pub(super) fn start_blocks(
     settings: &PropagationSettings,
     times: &[f64],
     eph: &ChiefEphemeris,
-    with_impulses: bool,
 ) -> Result<Vec<BlockRun>, PropagationError> {
     let n = problem.deputies0.len();
     let adams = match settings.deputy_stepper {
@@ -158,7 +157,7 @@ pub(super) fn start_blocks(
             order,
             steps_per_sample,
         } => Some((
-            check_adams(order, steps_per_sample, times, with_impulses)?,
+            check_adams(order, steps_per_sample, times)?,
             steps_per_sample,
         )),
     };
@@ -428,6 +427,27 @@ fn integrate_block_adams(
         } else {
             (times[k] + (i + 1) as f64 * h, (k, i + 1))
         };
+        if let Some(hook) = w.impulses {
+            let t_here = times[k] + i as f64 * h;
+            let due = |tb: f64| tb < t_new && tb <= w.t_w;
+            if w.burn_times.get(run.next_burn).is_some_and(|&tb| due(tb)) {
+                let mut burns = AdamsBurns {
+                    att: &mut att,
+                    ab,
+                    next_burn: &mut run.next_burn,
+                    burns: &mut run.burns,
+                    scratch: &mut run.scratch,
+                    first: run.first,
+                    body,
+                };
+                if let Err(f) = burns.apply(hook, eph, w.burn_times, t_here, t_new, due) {
+                    failure = Some(f);
+                    break;
+                }
+                (ab.sample, ab.substep) = next;
+                continue;
+            }
+        }
         let uniform = uniform_interval(times, k, dt);
         if !ab.stepper.is_started() || !uniform {
             // Start-up (or the shorter last interval): the Runge-Kutta integrator, landing on
@@ -480,8 +500,89 @@ fn integrate_block_adams(
         }
         (ab.sample, ab.substep) = next;
     }
+    // A burn at the window's last sample, which holds the state before it (as on the
+    // Runge-Kutta path): applied here, the history restarting at the same point.
+    if let (None, Some(hook)) = (&failure, w.impulses) {
+        let t_here = times[ab.sample] + ab.substep as f64 * h;
+        let due = |tb: f64| tb <= t_here && tb <= w.t_w;
+        if w.burn_times.get(run.next_burn).is_some_and(|&tb| due(tb)) {
+            let mut burns = AdamsBurns {
+                att: &mut att,
+                ab,
+                next_burn: &mut run.next_burn,
+                burns: &mut run.burns,
+                scratch: &mut run.scratch,
+                first: run.first,
+                body,
+            };
+            failure = burns
+                .apply(hook, eph, w.burn_times, t_here, t_here, due)
+                .err();
+        }
+    }
     run.failure = failure;
     run.integrator = Some(att.map_system(|a| a.data));
+}
+
+/// What an Adams block needs to apply burns: its Runge-Kutta integrator (on the chief), its
+/// stepper, and the block's burn bookkeeping.
+struct AdamsBurns<'r, 'e> {
+    att: &'r mut Integrator<AttachedBlock<'e>>,
+    ab: &'r mut AdamsBlock,
+    next_burn: &'r mut usize,
+    burns: &'r mut Vec<Burn>,
+    scratch: &'r mut Vec<f64>,
+    first: usize,
+    body: Body,
+}
+
+impl AdamsBurns<'_, '_> {
+    /// From the stepper's grid point `t_here`: the Runge-Kutta integrator to each burn time
+    /// `tb` with `due(tb)`, the burn applied there, then on to the grid point `t_new`, where
+    /// the Adams history restarts (the burn changed the velocities, so the derivatives before
+    /// it belong to another trajectory). The next `order - 1` grid points then come from the
+    /// start-up, as at t = 0.
+    fn apply(
+        &mut self,
+        hook: &dyn ImpulseHook,
+        eph: &ChiefEphemeris,
+        burn_times: &[f64],
+        t_here: f64,
+        t_new: f64,
+        due: impl Fn(f64) -> bool,
+    ) -> Result<(), Failure> {
+        let body = self.body;
+        let att = &mut *self.att;
+        self.scratch.clear();
+        self.scratch.extend_from_slice(self.ab.stepper.y());
+        att.reset(t_here, self.scratch)
+            .map_err(|o| Failure::of_outcome(&o, body))?;
+        while let Some(&tb) = burn_times.get(*self.next_burn).filter(|&&tb| due(tb)) {
+            while att.t() < tb {
+                att.step(tb).map_err(|o| Failure::of_outcome(&o, body))?;
+            }
+            self.scratch.clear();
+            self.scratch.extend_from_slice(att.y());
+            apply_impulse(hook, eph, tb, self.first, self.scratch, self.burns).map_err(
+                |(kind, deputy)| Failure {
+                    kind,
+                    t_s: tb,
+                    body: body.with_deputy(deputy),
+                },
+            )?;
+            att.reset_state(self.scratch)
+                .map_err(|o| Failure::of_outcome(&o, body))?;
+            *self.next_burn += 1;
+        }
+        while att.t() < t_new {
+            att.step(t_new).map_err(|o| Failure::of_outcome(&o, body))?;
+        }
+        deputy_rhs(&att.system().data, eph, t_new, att.y(), &mut self.ab.f)
+            .map_err(|e| Failure::of_dynamics(e, t_new, body))?;
+        self.ab.stepper.clear();
+        self.ab.stepper.push(att.y(), &self.ab.f);
+        Ok(())
+    }
 }
 
 /// True if the interval from sample `k` to `k + 1` has the grid's length `dt`, to 1e-9 of it
@@ -490,22 +591,16 @@ fn uniform_interval(times: &[f64], k: usize, dt: f64) -> bool {
     ((times[k + 1] - times[k]) - dt).abs() <= 1e-9 * dt + 1e-15 * times[k + 1].abs()
 }
 
-/// Checks that [`DeputyStepper::AdamsPece`] can run on `times` without impulses.
+/// Checks that [`DeputyStepper::AdamsPece`] can run on `times`.
 fn check_adams(
     order: usize,
     steps_per_sample: usize,
     times: &[f64],
-    with_impulses: bool,
 ) -> Result<AdamsPece, PropagationError> {
     let method = AdamsPece::new(order).map_err(PropagationError::Problem)?;
     if steps_per_sample == 0 {
         return Err(PropagationError::Problem(
             "adams steps_per_sample must be >= 1".into(),
-        ));
-    }
-    if with_impulses {
-        return Err(PropagationError::Problem(
-            "the Adams deputy stepper cannot apply re-burns: use the Runge-Kutta method".into(),
         ));
     }
     let dt = times.get(1).map_or(0.0, |t1| t1 - times[0]);

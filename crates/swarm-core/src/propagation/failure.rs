@@ -95,6 +95,17 @@ pub enum Body {
     },
 }
 
+impl Body {
+    /// The same block with the failing deputy `deputy`, where known (the chief unchanged).
+    #[must_use]
+    pub(super) fn with_deputy(self, deputy: Option<usize>) -> Body {
+        match self {
+            Body::Deputies { first, end, .. } => Body::Deputies { first, end, deputy },
+            Body::Chief => Body::Chief,
+        }
+    }
+}
+
 /// A failed propagation: what, when and where.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Failure {

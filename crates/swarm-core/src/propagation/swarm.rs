@@ -100,13 +100,7 @@ pub fn propagate_swarm_with_impulses(
     if let Some(hook) = impulses.as_deref_mut() {
         chief.scan_impulses(hook, &mut burn_times)?;
     }
-    let mut blocks = start_blocks(
-        problem,
-        settings,
-        times,
-        chief.ephemeris(),
-        impulses.is_some(),
-    )?;
+    let mut blocks = start_blocks(problem, settings, times, chief.ephemeris())?;
 
     let block_size = settings.block_size;
     let window_len = settings.window_samples.min(times.len());

@@ -449,9 +449,7 @@ impl Scenario {
             g.validate()?;
         }
         if self.integrator.deputy_stepper == DeputyStepperName::AdamsPece {
-            let why = if self.maneuvers.is_some() {
-                Some("cannot apply the re-burns of [maneuvers] (its history would span a burn)")
-            } else if self.dynamics.formulation == Formulation::Inertial {
+            let why = if self.dynamics.formulation == Formulation::Inertial {
                 Some("applies to dynamics.formulation = \"relative\" only")
             } else {
                 None

@@ -365,7 +365,10 @@ fn adams_settings_are_chosen_and_checked() {
         "j2",
         "[integrator]\ndeputy_stepper = \"adams_pece\"\n[maneuvers]\nlaw = \"eq41\"\n",
     );
-    let e = stepper(&reburns).unwrap_err();
-    assert_eq!(e.key, "integrator.deputy_stepper");
-    assert!(e.to_string().contains("maneuvers"), "{e}");
+    // Re-burns restart the Adams history after each burn (propagation/block.rs).
+    let plan = parse_scenario(&reburns).and_then(|s| crate::plan::RunPlan::new(&s));
+    assert!(matches!(
+        plan.unwrap().shared.settings.deputy_stepper,
+        DeputyStepper::AdamsPece { .. }
+    ));
 }

@@ -10,14 +10,15 @@
 //! its estimate does not see (centimetres over 10 orbits for an eccentric chief; docs/MODELS.md).
 //! [`Atmosphere::ExponentialSmooth`], the default, is the table's ln(rho) convolved with a
 //! Gaussian of 5 km: an entire function of altitude, within 1.5 % of the table above 200 km and
-//! 4 % above 150 km (tests below). Its table is computed by `build.rs` when the crate is
-//! compiled: a density call never allocates or initialises anything.
+//! 4 % above 150 km (tests below). Its density is interpolated from a table computed by
+//! `build.rs` when the crate is compiled: a density call never allocates or initialises
+//! anything, and needs no `exp` (so that a block of deputies evaluates it in SIMD lanes).
 
 mod table;
 mod vallado;
 
 use crate::math;
-use table::{SMOOTH_LN_RHO, SMOOTH_SLOPE_PER_KM};
+use table::SMOOTH_RHO;
 use vallado::{band, smooth_log_density, BASE_ALTITUDE_KM, NOMINAL_DENSITY_KG_M3, SCALE_HEIGHT_KM};
 use vallado::{SMOOTH_TABLE_STEP_KM, SMOOTH_TABLE_TOP_KM};
 
@@ -49,77 +50,136 @@ impl Atmosphere {
                 (rho, -rho / (h * 1e3))
             }
             Atmosphere::ExponentialSmooth => {
-                let (ln_rho, slope_per_km) = smooth_table_eval(alt_km)
-                    .unwrap_or_else(|| smooth_log_density(alt_km, band(alt_km)));
-                let rho = math::exp(ln_rho);
-                (rho, rho * slope_per_km * 1e-3)
+                if in_smooth_table(alt_km) {
+                    smooth_table_density(alt_km)
+                } else {
+                    let (ln_rho, slope_per_km) = smooth_log_density(alt_km, band(alt_km));
+                    let rho = math::exp(ln_rho);
+                    (rho, rho * slope_per_km * 1e-3)
+                }
             }
         }
     }
 }
 
-/// ln(rho) and slope [1/km] of the smooth model at `alt_km` from the compile-time table
-/// ([`table`]), or `None` outside it.
+/// True if the smooth model's table covers `alt_km` (0 to 1100 km, top excluded): there
+/// [`smooth_table_density`] gives its density.
+#[inline(always)]
+pub(crate) fn in_smooth_table(alt_km: f64) -> bool {
+    (0.0..SMOOTH_TABLE_TOP_KM / SMOOTH_TABLE_STEP_KM).contains(&(alt_km / SMOOTH_TABLE_STEP_KM))
+}
+
+/// The smooth model's density rho [kg/m^3] and d rho / d altitude [kg/m^4] at `alt_km`, from
+/// the compile-time table ([`table`]); `alt_km` must be [`in_smooth_table`] (outside, the
+/// nearest interval's polynomial is extrapolated).
 ///
-/// The table holds ln(rho) and its slope at nodes every 0.1 km from 0 to 1100 km, interpolated
-/// by cubic Hermite polynomials: the direct sum costs an `erfc` and two `exp` per edge within
-/// 40 km, several times the J2 relative acceleration it adds to (docs/BENCHMARKS.md). The
-/// interpolation error is `h^4 max|f| / 384` with `|f|` up to
-/// `|dm| |phi''(0)| / s^3 ~ 1e-4 km^-4` for the largest slope change `dm = 0.033 / km`
-/// (110 km) and `2e-5` above 200 km: a density error below 3e-11 relative everywhere (5e-12
-/// above 200 km; tested), far inside the model's own uncertainty. The interpolant is C1: its
-/// curvature jumps at the nodes by a few parts in 1e4 of itself, which moves a drag
-/// acceleration of ~1e-6 m/s^2 by nothing an integrator can see.
-#[inline]
-fn smooth_table_eval(alt_km: f64) -> Option<(f64, f64)> {
+/// The table holds rho and its derivative at nodes every 0.1 km from 0 to 1100 km, interpolated
+/// by cubic Hermite polynomials: no branch and no `exp`, so that the deputies of a block
+/// evaluate it in SIMD lanes (the direct sum costs an `erfc` and two `exp` per edge within
+/// 40 km). The interpolation error is `h^4 max|rho^(4)| / 384`, and `rho^(4) / rho ~ 1/H^4`
+/// for a scale height `H`, plus the curvature of ln(rho) at the smoothed edges (up to
+/// `|dm| |phi''(0)| / s^3 ~ 1e-4 km^-4`): with `H >= 5.4 km` everywhere and `H >= 30 km`
+/// above 200 km, a relative density error below 4e-10 everywhere and 1e-11 above 200 km
+/// (tested), far inside the model's own uncertainty; the derivative within
+/// `sqrt(3) h^3 max|rho^(4)| / 216`, 6e-8 of itself (1.2e-8 above 200 km). The interpolant is
+/// C1: its curvature
+/// jumps at the nodes by about `h^2 rho^(4) / rho`, a part in 1e5 of the curvature itself,
+/// which moves a drag acceleration of ~1e-6 m/s^2 by nothing an integrator can see.
+#[inline(always)]
+pub(crate) fn smooth_table_density(alt_km: f64) -> (f64, f64) {
+    let (i, s) = smooth_table_node(alt_km);
+    let knots = smooth_table_knots(i);
+    (
+        hermite_density(s, &knots),
+        hermite_slope(s, &knots) / (SMOOTH_TABLE_STEP_KM * 1e3),
+    )
+}
+
+/// The table interval holding `alt_km` ([`in_smooth_table`]) and the position `s` in [0, 1)
+/// within it: the first step of [`smooth_table_density`], in floating-point and bit operations
+/// only, so that it vectorises even in baseline x86-64 (no saturating conversion): the floor
+/// by the round-to-integer of adding 2^52 (exact below 2^51), clamped to the table's
+/// intervals (a no-op inside it; outside, and for NaN, any interval).
+#[inline(always)]
+pub(crate) fn smooth_table_node(alt_km: f64) -> (usize, f64) {
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
     let u = alt_km / SMOOTH_TABLE_STEP_KM;
-    if !(0.0..SMOOTH_TABLE_TOP_KM / SMOOTH_TABLE_STEP_KM).contains(&u) {
-        return None;
-    }
-    let i = u as usize;
-    let s = u - i as f64;
-    let (v0, v1) = (*SMOOTH_LN_RHO.get(i)?, *SMOOTH_LN_RHO.get(i + 1)?);
-    let h = SMOOTH_TABLE_STEP_KM;
-    let (m0, m1) = (
-        *SMOOTH_SLOPE_PER_KM.get(i)? * h,
-        *SMOOTH_SLOPE_PER_KM.get(i + 1)? * h,
-    );
-    // Cubic Hermite basis on [0, 1].
+    let rounded = (u + TWO_52) - TWO_52;
+    let floor = rounded - if rounded > u { 1.0 } else { 0.0 };
+    let last = (SMOOTH_RHO.len() - 1) as f64;
+    let node = floor.min(last).max(0.0);
+    // The low bits of node + 2^52 are node itself.
+    let i = ((node + TWO_52).to_bits() & 0xffff_ffff) as usize;
+    (i, u - floor)
+}
+
+/// `[rho_i, rho'_i h, rho_i+1, rho'_i+1 h]`: the two nodes of table interval `i`, slopes per
+/// node step (the second step of [`smooth_table_density`], a lookup).
+#[inline(always)]
+pub(crate) fn smooth_table_knots(i: usize) -> [f64; 4] {
+    SMOOTH_RHO[i.min(SMOOTH_RHO.len() - 1)]
+}
+
+/// The cubic Hermite interpolant of the density at position `s` of an interval with `knots`
+/// (from [`smooth_table_knots`]).
+#[inline(always)]
+pub(crate) fn hermite_density(s: f64, knots: &[f64; 4]) -> f64 {
+    let [v0, m0, v1, m1] = *knots;
     let s2 = s * s;
     let s3 = s2 * s;
-    let value = (2.0 * s3 - 3.0 * s2 + 1.0) * v0
+    (2.0 * s3 - 3.0 * s2 + 1.0) * v0
         + (s3 - 2.0 * s2 + s) * m0
         + (-2.0 * s3 + 3.0 * s2) * v1
-        + (s3 - s2) * m1;
-    let d = (6.0 * s2 - 6.0 * s) * v0
+        + (s3 - s2) * m1
+}
+
+/// The derivative of [`hermite_density`] with respect to `s` (per node step).
+#[inline(always)]
+fn hermite_slope(s: f64, knots: &[f64; 4]) -> f64 {
+    let [v0, m0, v1, m1] = *knots;
+    let s2 = s * s;
+    (6.0 * s2 - 6.0 * s) * v0
         + (3.0 * s2 - 4.0 * s + 1.0) * m0
         + (-6.0 * s2 + 6.0 * s) * v1
-        + (3.0 * s2 - 2.0 * s) * m1;
-    Some((value, d / h))
+        + (3.0 * s2 - 2.0 * s) * m1
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// The interpolated table follows the smooth model to within its error bound,
-    /// `h^4 |f''''| / 384 = 2.6e-7 km^4 x 1e-4 km^-4 ~ 3e-11` in ln(rho) at the sharpest edges
-    /// (110-120 km), and its slope within `h^3 |f''''| / 72 ~ 1.4e-9 / km`, i.e. 1e-6 of the
-    /// smallest slope (1 / 268 km), at 200,000 altitudes between and on the nodes.
+    /// The interpolated table follows the smooth model within its error bound (see
+    /// [`smooth_table_density`]): density within 4e-10 relative everywhere (the bound at the
+    /// smallest scale height, 5.4 km near 90 km; measured 2.9e-10) and 1e-11 above 200 km
+    /// (measured 4.3e-12); its derivative within `sqrt(3) h^3 max|rho^(4)| / 216`, which is
+    /// `0.008 (h/H)^3 ~ 5.1e-8` of itself at `H = 5.4 km` (measured 5.3e-8; bound 6e-8) and,
+    /// with the smoothed edges' curvature, 1.2e-8 above 200 km (measured 9.8e-9); at 200,000
+    /// altitudes between and on the nodes.
     #[test]
     fn smooth_table_reproduces_the_smooth_model() {
-        let mut worst = (0.0f64, 0.0f64);
+        let mut worst = [(0.0f64, 0.0f64); 2];
         for k in 0..200_000 {
             let h = k as f64 * (SMOOTH_TABLE_TOP_KM / 200_000.0) * 0.999_999_7;
-            let (v, m) = smooth_table_eval(h).unwrap();
+            assert!(in_smooth_table(h));
+            let (rho, drho) = smooth_table_density(h);
             let (v0, m0) = smooth_log_density(h, band(h));
-            worst.0 = worst.0.max((v - v0).abs());
-            worst.1 = worst.1.max((m - m0).abs() / m0.abs());
+            let rho0 = math::exp(v0);
+            let drho0 = rho0 * m0 * 1e-3;
+            let w = &mut worst[usize::from(h >= 200.0)];
+            w.0 = w.0.max((rho / rho0 - 1.0).abs());
+            w.1 = w.1.max((drho / drho0 - 1.0).abs());
         }
-        assert!(worst.0 < 5e-11, "ln rho off by {}", worst.0);
-        assert!(worst.1 < 1e-6, "slope off by {} relative", worst.1);
-        assert!(smooth_table_eval(-1.0).is_none());
-        assert!(smooth_table_eval(SMOOTH_TABLE_TOP_KM).is_none());
+        assert!(worst[0].0 < 4e-10, "rho off by {} relative", worst[0].0);
+        assert!(worst[1].0 < 1e-11, "rho above 200 km off by {}", worst[1].0);
+        assert!(worst[0].1 < 6e-8, "slope off by {} relative", worst[0].1);
+        assert!(
+            worst[1].1 < 1.2e-8,
+            "slope above 200 km off by {}",
+            worst[1].1
+        );
+        assert!(!in_smooth_table(-1.0));
+        assert!(!in_smooth_table(SMOOTH_TABLE_TOP_KM));
+        assert!(!in_smooth_table(f64::NAN));
     }
 
     #[test]

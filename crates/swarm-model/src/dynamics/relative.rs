@@ -15,7 +15,9 @@
 use super::chief::ChiefFrame;
 use super::gravity::GravityField;
 use super::DynamicsError;
-use crate::atmosphere::Atmosphere;
+use crate::atmosphere::{
+    hermite_density, in_smooth_table, smooth_table_knots, smooth_table_node, Atmosphere,
+};
 use crate::constants::{OMEGA_EARTH_RAD_S, R_EARTH_M};
 use crate::math;
 
@@ -76,14 +78,17 @@ impl RelativeModel {
     /// LVLH states one after another and `half_b` their `1/2 C_d A/m`; the same numbers, bit for
     /// bit, as [`RelativeModel::acceleration`] deputy by deputy.
     ///
-    /// The gravity and frame terms are evaluated [`LANES`] deputies at a time in
-    /// structure-of-arrays form, so that the compiler keeps them (square root and division
-    /// included) in SIMD registers across deputies (AVX2 where the CPU has it). Drag, if on, is
-    /// then added deputy by deputy. `y` and `dydt` hold `6 * half_b.len()` values; deputies
-    /// beyond the shortest of the three are left alone.
+    /// The deputies are evaluated [`LANES`] at a time in structure-of-arrays form, so that the
+    /// compiler keeps them (square root and division included) in SIMD registers across deputies
+    /// (AVX2 where the CPU has it): gravity and frame terms, and with drag the smoothed
+    /// atmosphere's density (a table lookup without branches or `exp`) and Eq. 64. A group with
+    /// a deputy outside the density table (below the surface, above 1100 km, or the unsmoothed
+    /// table) takes its drag deputy by deputy. `y` and `dydt` hold `6 * half_b.len()` values;
+    /// deputies beyond the shortest of the three are left alone.
     ///
     /// # Errors
-    /// [`DynamicsError::BelowSurface`] if drag is on and a deputy is below the surface.
+    /// [`DynamicsError::BelowSurface`] if drag is on and a deputy is below the surface (the
+    /// first such deputy).
     #[inline(always)]
     pub fn block_derivative(
         &self,
@@ -92,15 +97,113 @@ impl RelativeModel {
         y: &[f64],
         dydt: &mut [f64],
     ) -> Result<(), DynamicsError> {
-        conservative_block(self, f, y, dydt);
-        if let Some(drag) = &self.drag {
-            // Drag deputy by deputy, added to the vectorised rest as in `acceleration`.
-            for ((s, d), b) in y.chunks_exact(6).zip(dydt.chunks_exact_mut(6)).zip(half_b) {
-                let state = [s[0], s[1], s[2], s[3], s[4], s[5]];
-                let (_, _, rj) = deputy_distance(f.x[0], s[0], s[1], s[2]);
-                let mut a = [d[3], d[4], d[5]];
-                self.add_drag(drag, f, *b, &state, rj, &mut a)?;
-                d[3..].copy_from_slice(&a);
+        match &self.drag {
+            None => {
+                conservative_block(self, f, y, dydt);
+                Ok(())
+            }
+            Some(drag) => drag_block(self, drag, f, half_b, y, dydt),
+        }
+    }
+
+    /// [`RelativeModel::block_derivative`] with drag (the baseline copy of `drag_block`).
+    #[inline(always)]
+    fn drag_block_portable(
+        &self,
+        d: &RelativeDrag,
+        f: &ChiefFrame,
+        half_b: &[f64],
+        y: &[f64],
+        dydt: &mut [f64],
+    ) -> Result<(), DynamicsError> {
+        let n = half_b.len().min(y.len() / 6).min(dydt.len() / 6);
+        let (y, dydt, half_b) = (&y[..6 * n], &mut dydt[..6 * n], &half_b[..n]);
+        let mut ys = y.chunks_exact(6 * LANES);
+        let mut ds = dydt.chunks_exact_mut(6 * LANES);
+        let mut bs = half_b.chunks_exact(LANES);
+        for ((yc, dc), bc) in (&mut ys).zip(&mut ds).zip(&mut bs) {
+            self.drag_lanes(d, f, bc, yc, dc)?;
+        }
+        for ((s, dd), b) in ys
+            .remainder()
+            .chunks_exact(6)
+            .zip(ds.into_remainder().chunks_exact_mut(6))
+            .zip(bs.remainder())
+        {
+            let state = [s[0], s[1], s[2], s[3], s[4], s[5]];
+            let a = self.acceleration(f, *b, &state)?;
+            dd[..3].copy_from_slice(&s[3..]);
+            dd[3..].copy_from_slice(&a);
+        }
+        Ok(())
+    }
+
+    /// [`LANES`] deputies' derivatives with drag: as [`RelativeModel::conservative_lanes`],
+    /// then the density from the smooth table and Eq. 64 lane by lane when every deputy of the
+    /// group is inside the table, deputy by deputy through [`RelativeModel::add_drag`] when not.
+    #[inline(always)]
+    fn drag_lanes(
+        &self,
+        d: &RelativeDrag,
+        f: &ChiefFrame,
+        half_b: &[f64],
+        y: &[f64],
+        dydt: &mut [f64],
+    ) -> Result<(), DynamicsError> {
+        let mut s = [[0.0; LANES]; 6];
+        for l in 0..LANES {
+            for c in 0..6 {
+                s[c][l] = y[6 * l + c];
+            }
+        }
+        let mut a = [[0.0; LANES]; 3];
+        let mut rj = [0.0; LANES];
+        for l in 0..LANES {
+            let state = [s[0][l], s[1][l], s[2][l], s[3][l], s[4][l], s[5][l]];
+            let (al, r) = self.conservative_acceleration(f, &state);
+            a[0][l] = al[0];
+            a[1][l] = al[1];
+            a[2][l] = al[2];
+            rj[l] = r;
+        }
+        // The altitude as `add_drag` and `Atmosphere::density` compute it.
+        let alt_km = rj.map(|r| (r - R_EARTH_M) * 1e-3);
+        let tabled = d.atmosphere == Atmosphere::ExponentialSmooth
+            && alt_km.iter().all(|&h| in_smooth_table(h));
+        if tabled {
+            // Three loops, so that the first and last vectorise: the table position, the
+            // lookup (a gather, lane by lane), then the density and Eq. 64.
+            let mut node = [0; LANES];
+            let mut frac = [0.0; LANES];
+            for l in 0..LANES {
+                (node[l], frac[l]) = smooth_table_node(alt_km[l]);
+            }
+            let mut knots = [[0.0; LANES]; 4];
+            for l in 0..LANES {
+                let k = smooth_table_knots(node[l]);
+                for c in 0..4 {
+                    knots[c][l] = k[c];
+                }
+            }
+            if d.velocity == DragVelocity::Exact {
+                tabled_drag_lanes(true, f, half_b, &s, &frac, &knots, &mut a);
+            } else {
+                tabled_drag_lanes(false, f, half_b, &s, &frac, &knots, &mut a);
+            }
+        } else {
+            for l in 0..LANES {
+                let state = [s[0][l], s[1][l], s[2][l], s[3][l], s[4][l], s[5][l]];
+                let mut al = [a[0][l], a[1][l], a[2][l]];
+                self.add_drag(d, f, half_b[l], &state, rj[l], &mut al)?;
+                a[0][l] = al[0];
+                a[1][l] = al[1];
+                a[2][l] = al[2];
+            }
+        }
+        for l in 0..LANES {
+            for c in 0..3 {
+                dydt[6 * l + c] = s[3 + c][l];
+                dydt[6 * l + 3 + c] = a[c][l];
             }
         }
         Ok(())
@@ -217,36 +320,77 @@ impl RelativeModel {
         rj: f64,
         a: &mut [f64; 3],
     ) -> Result<(), DynamicsError> {
-        let (x, y, z) = (s[0], s[1], s[2]);
-        let (xd, yd, zd) = (s[3], s[4], s[5]);
-        let (wx, wz) = (f.omega_x_rad_s, f.omega_z_rad_s);
-        // V_aj = V_a + l' + w x l (- w_e x l).
-        let mut v = [
-            f.v_atm_m_s[0] + xd - wz * y,
-            f.v_atm_m_s[1] + yd + wz * x - wx * z,
-            f.v_atm_m_s[2] + zd + wx * y,
-        ];
-        if d.velocity == DragVelocity::Exact {
-            let we = [
-                OMEGA_EARTH_RAD_S * f.z_hat[0],
-                OMEGA_EARTH_RAD_S * f.z_hat[1],
-                OMEGA_EARTH_RAD_S * f.z_hat[2],
-            ];
-            v[0] -= we[1] * z - we[2] * y;
-            v[1] -= we[2] * x - we[0] * z;
-            v[2] -= we[0] * y - we[1] * x;
-        }
         let alt = rj - R_EARTH_M;
         if alt < 0.0 {
             return Err(DynamicsError::BelowSurface { altitude_m: alt });
         }
         let (rho, _) = d.atmosphere.density(alt);
-        let vn = math::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-        let cj = half_b * rho * vn;
-        for k in 0..3 {
-            a[k] += -cj * v[k] + f.c_va * f.v_atm_m_s[k];
-        }
+        drag_difference(d.velocity == DragVelocity::Exact, f, half_b, s, rho, a);
         Ok(())
+    }
+}
+
+/// Adds Eq. 64 to the accelerations `a` of [`LANES`] deputies with states `s` (one array per
+/// component) whose densities come from the smooth table at positions `frac` of the
+/// intervals with `knots` (one array per knot value): [`drag_difference`] lane by lane, a loop the compiler vectorises
+/// (`exact` is a constant at each call).
+#[inline(always)]
+fn tabled_drag_lanes(
+    exact: bool,
+    f: &ChiefFrame,
+    half_b: &[f64],
+    s: &[[f64; LANES]; 6],
+    frac: &[f64; LANES],
+    knots: &[[f64; LANES]; 4],
+    a: &mut [[f64; LANES]; 3],
+) {
+    for l in 0..LANES.min(half_b.len()) {
+        let k = [knots[0][l], knots[1][l], knots[2][l], knots[3][l]];
+        let rho = hermite_density(frac[l], &k);
+        let state = [s[0][l], s[1][l], s[2][l], s[3][l], s[4][l], s[5][l]];
+        let mut al = [a[0][l], a[1][l], a[2][l]];
+        drag_difference(exact, f, half_b[l], &state, rho, &mut al);
+        a[0][l] = al[0];
+        a[1][l] = al[1];
+        a[2][l] = al[2];
+    }
+}
+
+/// Adds the differential drag of Eq. 64, `-1/2 C_d A/m rho_j |V_aj| V_aj + C |V_a| V_a`, to `a`
+/// for a deputy at state `s` with `1/2 C_d A/m = half_b` [m^2/kg] in air of density `rho`
+/// [kg/m^3], with the exact atmosphere-relative velocity or Eq. 70's (`exact = false`).
+#[inline(always)]
+fn drag_difference(
+    exact: bool,
+    f: &ChiefFrame,
+    half_b: f64,
+    s: &[f64; 6],
+    rho: f64,
+    a: &mut [f64; 3],
+) {
+    let (x, y, z) = (s[0], s[1], s[2]);
+    let (xd, yd, zd) = (s[3], s[4], s[5]);
+    let (wx, wz) = (f.omega_x_rad_s, f.omega_z_rad_s);
+    // V_aj = V_a + l' + w x l (- w_e x l).
+    let mut v = [
+        f.v_atm_m_s[0] + xd - wz * y,
+        f.v_atm_m_s[1] + yd + wz * x - wx * z,
+        f.v_atm_m_s[2] + zd + wx * y,
+    ];
+    if exact {
+        let we = [
+            OMEGA_EARTH_RAD_S * f.z_hat[0],
+            OMEGA_EARTH_RAD_S * f.z_hat[1],
+            OMEGA_EARTH_RAD_S * f.z_hat[2],
+        ];
+        v[0] -= we[1] * z - we[2] * y;
+        v[1] -= we[2] * x - we[0] * z;
+        v[2] -= we[0] * y - we[1] * x;
+    }
+    let vn = math::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    let cj = half_b * rho * vn;
+    for k in 0..3 {
+        a[k] += -cj * v[k] + f.c_va * f.v_atm_m_s[k];
     }
 }
 
@@ -254,6 +398,18 @@ crate::avx2_dispatch! {
     /// [`RelativeModel::block_derivative`] without drag, in AVX2 registers where the CPU has them.
     fn conservative_block(m: &RelativeModel, f: &ChiefFrame, y: &[f64], dydt: &mut [f64])
         = RelativeModel::conservative_block_portable;
+}
+
+crate::avx2_dispatch! {
+    /// [`RelativeModel::block_derivative`] with drag, in AVX2 registers where the CPU has them.
+    fn drag_block(
+        m: &RelativeModel,
+        d: &RelativeDrag,
+        f: &ChiefFrame,
+        half_b: &[f64],
+        y: &[f64],
+        dydt: &mut [f64],
+    ) -> Result<(), DynamicsError> = RelativeModel::drag_block_portable;
 }
 
 /// `(r_j^2 - r^2, r_j^2, r_j)` for a deputy at LVLH `(x, y, z)` [m] from a chief at radius `r`
@@ -366,5 +522,95 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// With drag, groups of [`LANES`] deputies that leave the smooth density table (a chief
+    /// 400 m below its 1100 km top, deputies within 800 m), the unsmoothed table and both
+    /// velocity forms give the deputy-by-deputy numbers bit for bit; a deputy below the
+    /// surface gives the error the deputy-by-deputy loop meets first.
+    #[test]
+    fn drag_block_equals_acceleration_outside_the_table_and_below_the_surface() {
+        let n = 4 * LANES + 1;
+        let y: Vec<f64> = (0..6 * n)
+            .map(|i| {
+                let u = ((i * 4513 + 7) % 1000) as f64 / 500.0 - 1.0;
+                if i % 6 < 3 {
+                    800.0 * u
+                } else {
+                    0.4 * u
+                }
+            })
+            .collect();
+        let half_b: Vec<f64> = (0..n).map(|j| 0.02 + 1e-3 * j as f64).collect();
+        let field = GravityField::earth(Gravity::J2);
+        let chief = ChiefDynamics { field, drag: None };
+        let near_top = R_EARTH_M + 1_099_600.0;
+        for (r, atmosphere, velocity) in [
+            (near_top, Atmosphere::ExponentialSmooth, DragVelocity::Exact),
+            (
+                near_top,
+                Atmosphere::ExponentialSmooth,
+                DragVelocity::PaperEq70,
+            ),
+            (
+                R_EARTH_M + 4e5,
+                Atmosphere::Exponential,
+                DragVelocity::Exact,
+            ),
+            (
+                R_EARTH_M + 4e5,
+                Atmosphere::ExponentialSmooth,
+                DragVelocity::PaperEq70,
+            ),
+        ] {
+            let f = chief.frame(&[r, 3.0, 5.3e10, 0.2, 0.9, 1.3]).unwrap();
+            let drag = Some(RelativeDrag {
+                atmosphere,
+                velocity,
+            });
+            let model = RelativeModel { field, drag };
+            let in_table = (0..n)
+                .filter(|j| {
+                    let s = &y[6 * j..6 * j + 3];
+                    let rj = ((r + s[0]).powi(2) + s[1] * s[1] + s[2] * s[2]).sqrt();
+                    in_smooth_table((rj - R_EARTH_M) * 1e-3)
+                })
+                .count();
+            if r == near_top {
+                assert!(
+                    in_table > 0 && in_table < n,
+                    "{in_table} of {n} in the table"
+                );
+            }
+            let mut d = vec![0.0; 6 * n];
+            model.block_derivative(&f, &half_b, &y, &mut d).unwrap();
+            for j in 0..n {
+                let s: &[f64; 6] = y[6 * j..6 * j + 6].try_into().unwrap();
+                let a = model.acceleration(&f, half_b[j], s).unwrap();
+                for c in 0..3 {
+                    assert_eq!(d[6 * j + 3 + c].to_bits(), a[c].to_bits(), "deputy {j}");
+                }
+            }
+        }
+        // Deputy 6 (second group) 1000 km down from a chief at 500 km.
+        let f = chief
+            .frame(&[R_EARTH_M + 5e5, 3.0, 5.3e10, 0.2, 0.9, 1.3])
+            .unwrap();
+        let model = RelativeModel {
+            field,
+            drag: Some(RelativeDrag {
+                atmosphere: Atmosphere::default(),
+                velocity: DragVelocity::Exact,
+            }),
+        };
+        let mut low = y.clone();
+        low[6 * 6] = -1e6;
+        let mut d = vec![0.0; 6 * n];
+        let e = model
+            .block_derivative(&f, &half_b, &low, &mut d)
+            .unwrap_err();
+        let s: &[f64; 6] = low[36..42].try_into().unwrap();
+        assert_eq!(Err(e), model.acceleration(&f, half_b[6], s));
+        assert!(matches!(e, DynamicsError::BelowSurface { .. }));
     }
 }
