@@ -4,8 +4,10 @@ use super::shared::SharedPlan;
 use crate::deploy::drag_properties;
 use crate::dynamics::DragProperties;
 use crate::guidance::{BurnSchedule, GuidanceLaw, GuidanceOptions, ManeuverPlan, Reburns};
+use crate::propagation::DeputyStepper;
 use crate::scenario::{
-    DragConfig, ManeuversConfig, MetricsConfig, Scenario, ScenarioError, ScheduleName, SwarmConfig,
+    DeputyStepperName, DragConfig, ManeuversConfig, MetricsConfig, Scenario, ScenarioError,
+    ScheduleName, SwarmConfig, AUTO_ADAMS_MAX_BURNS_PER_ORBIT,
 };
 
 /// The re-burns of a multi-burn run (`[maneuvers]`, Morgan et al. Section V.B), as planned.
@@ -21,6 +23,18 @@ pub struct ReburnPlan {
     pub every_orbits: Option<u32>,
     /// Time between burns [orbits] (`interval`).
     pub interval_orbits: Option<f64>,
+}
+
+impl ReburnPlan {
+    /// Re-burns per orbit on average: the burn angles per `every_orbits` crossings, or one per
+    /// interval.
+    pub fn burns_per_orbit(&self) -> f64 {
+        match (&self.theta_deg, self.every_orbits, self.interval_orbits) {
+            (Some(theta), Some(every), _) => theta.len() as f64 / f64::from(every.max(1)),
+            (_, _, Some(orbits)) if orbits > 0.0 => 1.0 / orbits,
+            _ => f64::INFINITY,
+        }
+    }
 }
 
 /// Everything a `run` uses, resolved once from a validated scenario.
@@ -83,6 +97,14 @@ impl RunPlan {
             .maneuvers
             .as_ref()
             .map(|m| reburn_plan(m, guidance_options, &shared));
+        let mut shared = shared;
+        if scenario.integrator.deputy_stepper == DeputyStepperName::Auto
+            && reburns
+                .as_ref()
+                .is_some_and(|r| r.burns_per_orbit() > AUTO_ADAMS_MAX_BURNS_PER_ORBIT)
+        {
+            shared.settings.deputy_stepper = DeputyStepper::Method;
+        }
         Ok(RunPlan {
             shared,
             swarm,

@@ -114,7 +114,13 @@ impl SharedPlan {
             block_size: i.block_size,
             dense_output: i.dense_output,
             window_samples: window_samples(output.samples_per_orbit, n_deputies),
-            deputy_stepper: deputy_stepper(i, &el, period_s, output.samples_per_orbit)?,
+            deputy_stepper: deputy_stepper(
+                i,
+                dynamics.formulation,
+                &el,
+                period_s,
+                output.samples_per_orbit,
+            )?,
         };
         if settings.method == Method::Rk4 && settings.fixed_step_s > settings.h_max_s {
             return Err(ScenarioError::new(
@@ -149,17 +155,31 @@ impl SharedPlan {
     }
 }
 
-/// The deputy stepper of `[integrator]`. For `adams_pece`, the steps per sample interval are
+/// The Adams error guard's ratio (Milne's estimate over the tolerance) times `rtol`, for
+/// order 10 at one step per 1/60 of the orbit's perigee period: measured 3.43 at rtol 1e-12,
+/// atol 1e-10 on the nominal swarm (9.5 at rtol 1e-13; below 1 at rtol 1e-10 with atol down
+/// to 1e-9). The relative motion's errors scale with the offsets, as does `rtol` times them,
+/// so the ratio is at most this over `rtol` whatever the swarm's size; it scales with the step
+/// as `h^(order + 1)`. `auto` takes steps that hold it to 0.1: one per sample at 60 samples
+/// per orbit for rtol >= 1e-10, two at 1e-12 and 1e-13, three at 1e-14.
+const AUTO_ADAMS_ERROR_AT_NOMINAL_STEP: f64 = 3.4e-12;
+
+/// The deputy stepper of `[integrator]` (`auto` resolved as far as the shared keys tell: the
+/// run plan also looks at the re-burns). For `adams_pece`, the steps per sample interval are
 /// checked against (or, by default, chosen from) the stability limit of the order: the step
 /// times the chief's angular rate at perigee, the fastest rate of the relative motion, stays
 /// within 3/4 of [`adams::stability_limit`] (the margin covers the J2 and drag terms).
 fn deputy_stepper<K: Kind>(
     i: &IntegratorConfig<K>,
+    formulation: Formulation,
     el: &ClassicalElements,
     period_s: f64,
     samples_per_orbit: u32,
 ) -> Result<DeputyStepper, ScenarioError> {
-    if i.deputy_stepper == DeputyStepperName::Method {
+    let auto = i.deputy_stepper == DeputyStepperName::Auto;
+    if i.deputy_stepper == DeputyStepperName::Method
+        || (auto && (i.method != Method::Dop853 || formulation != Formulation::Relative))
+    {
         return Ok(DeputyStepper::Method);
     }
     let r_p = el.a_m * (1.0 - el.e);
@@ -167,7 +187,13 @@ fn deputy_stepper<K: Kind>(
     let dt_s = period_s / f64::from(samples_per_orbit);
     let h_max_s = 0.75 * adams::stability_limit(i.adams_order) / rate_rad_s;
     let fewest = (dt_s / h_max_s).ceil().max(1.0) as usize;
+    // `auto` also holds the error guard's expected ratio to 1/10 (see the constant).
+    let nominal_step_s = TAU / 60.0 / rate_rad_s;
+    let h_accurate_s = nominal_step_s
+        * (0.1 * i.rtol / AUTO_ADAMS_ERROR_AT_NOMINAL_STEP).powf(1.0 / (i.adams_order + 1) as f64);
+    let fewest_auto = (dt_s / h_max_s.min(h_accurate_s)).ceil().max(1.0) as usize;
     let steps_per_sample = match i.adams_steps_per_sample {
+        None if auto => fewest_auto,
         None => fewest,
         Some(m) if m >= fewest => m,
         Some(m) => {

@@ -293,8 +293,10 @@ pub struct IntegratorConfig<K: Kind = RunKind> {
     /// `second_order_hermite`; `method` for the method's own, DOP853's 7th-order polynomial).
     #[serde(default = "default_dense_output")]
     pub dense_output: DenseOutput,
-    /// How the deputies step (default `method`: `method` with error control and dense output;
-    /// `adams_pece`: fixed-step Adams-Bashforth-Moulton on the sample grid, docs/MODELS.md).
+    /// How the deputies step (default `auto`: `adams_pece` where it is the faster accurate
+    /// stepper, `method` elsewhere, [`DeputyStepperName::Auto`]; `method`: `method` with error
+    /// control and dense output; `adams_pece`: fixed-step Adams-Bashforth-Moulton on the sample
+    /// grid, docs/MODELS.md).
     #[serde(default)]
     pub deputy_stepper: DeputyStepperName,
     /// Order of `adams_pece` (default 10; allowed 5 to 11).
@@ -314,12 +316,26 @@ pub struct IntegratorConfig<K: Kind = RunKind> {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DeputyStepperName {
-    /// `integrator.method` with error control.
+    /// The faster of the two where both are accurate (the default; docs/BENCHMARKS.md
+    /// section 6): `adams_pece` for relative dynamics with `method = "dop853"` and re-burns no
+    /// more often than [`AUTO_ADAMS_MAX_BURNS_PER_ORBIT`]; `method` otherwise (an inertial
+    /// formulation, a method chosen for itself, frequent re-burns, each of which restarts the
+    /// Adams history at the cost of about two orbits of its savings). Its steps per sample
+    /// are the fewest that meet both the stability limit of `adams_pece` and the tolerance
+    /// with a factor 10 to spare (`plan::shared`, `AUTO_ADAMS_ERROR_AT_NOMINAL_STEP`).
     #[default]
+    Auto,
+    /// `integrator.method` with error control.
     Method,
     /// Fixed-step Adams-Bashforth-Moulton PECE.
     AdamsPece,
 }
+
+/// The most re-burns per orbit for which [`DeputyStepperName::Auto`] takes the Adams stepper:
+/// each restart of its history costs about 180 right-hand-side evaluations per block against
+/// a saving of about 90 per orbit (120 instead of 210), so Adams is the faster below one burn
+/// per two orbits; one per three keeps a margin (docs/BENCHMARKS.md section 6).
+pub const AUTO_ADAMS_MAX_BURNS_PER_ORBIT: f64 = 1.0 / 3.0;
 
 fn default_adams_order() -> usize {
     10

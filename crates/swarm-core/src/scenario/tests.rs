@@ -313,7 +313,32 @@ fn adams_settings_are_chosen_and_checked() {
             steps_per_sample: 1
         }
     );
-    assert_eq!(stepper(MINIMAL).unwrap(), DeputyStepper::Method);
+    // The default, `auto`: Adams at DOP853 with relative dynamics, with steps that meet the
+    // tolerance (two per sample at rtol 1e-12, one at 1e-10); the method otherwise.
+    assert_eq!(
+        stepper(MINIMAL).unwrap(),
+        DeputyStepper::AdamsPece {
+            order: 10,
+            steps_per_sample: 2
+        }
+    );
+    assert_eq!(
+        stepper(&MINIMAL.replace("rtol = 1e-12", "rtol = 1e-10")).unwrap(),
+        DeputyStepper::AdamsPece {
+            order: 10,
+            steps_per_sample: 1
+        }
+    );
+    for other in [
+        MINIMAL.replace("atol = 1e-9", "atol = 1e-9\ndeputy_stepper = \"method\""),
+        MINIMAL.replace("method = \"dop853\"", "method = \"rk45\""),
+        MINIMAL.replace(
+            "model = \"j2\"",
+            "model = \"j2\"\nformulation = \"inertial\"",
+        ),
+    ] {
+        assert_eq!(stepper(&other).unwrap(), DeputyStepper::Method, "{other}");
+    }
     // h omega = 2 pi / 20 = 0.31 needs 3 steps of order 10 (limit 0.144, 3/4 of it 0.108).
     let coarse = adams("").replace("samples_per_orbit = 60", "samples_per_orbit = 20");
     assert_eq!(
@@ -365,6 +390,24 @@ fn adams_settings_are_chosen_and_checked() {
         "j2",
         "[integrator]\ndeputy_stepper = \"adams_pece\"\n[maneuvers]\nlaw = \"eq41\"\n",
     );
+    // `auto` keeps the method for re-burns every orbit, takes Adams for one per 3 orbits.
+    let run_stepper = |extra: &str| {
+        parse_scenario(&swarm_run(
+            "j2",
+            &format!("[integrator]\nrtol = 1e-10\n{extra}"),
+        ))
+        .and_then(|s| crate::plan::RunPlan::new(&s))
+        .map(|p| p.shared.settings.deputy_stepper)
+        .unwrap()
+    };
+    let every = |m: u32| format!("[maneuvers]\nlaw = \"eq41\"\nevery_orbits = {m}\n");
+    assert_eq!(run_stepper(&every(1)), DeputyStepper::Method);
+    assert_eq!(run_stepper(&every(2)), DeputyStepper::Method);
+    assert!(matches!(
+        run_stepper(&every(3)),
+        DeputyStepper::AdamsPece { .. }
+    ));
+    assert!(matches!(run_stepper(""), DeputyStepper::AdamsPece { .. }));
     // Re-burns restart the Adams history after each burn (propagation/block.rs).
     let plan = parse_scenario(&reburns).and_then(|s| crate::plan::RunPlan::new(&s));
     assert!(matches!(
