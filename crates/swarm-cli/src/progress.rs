@@ -1,5 +1,5 @@
-//! The progress bar of a long command (`run`, `propagate`, `formation`) on a terminal: orbits
-//! done, their rate and the time left. Nothing is drawn with `--quiet` or when standard error
+//! The progress bar of a long command on a terminal: orbits done, their rate and the time left
+//! (`run`, `propagate`, `formation`), or flights done and the time left (`track`). Nothing is drawn with `--quiet` or when standard error
 //! is not a terminal (a log file or a pipe gets the final line only).
 
 use indicatif::{ProgressBar, ProgressStyle};
@@ -58,6 +58,42 @@ impl OrbitBar {
 impl Drop for OrbitBar {
     fn drop(&mut self) {
         self.finish();
+    }
+}
+
+/// A bar over `total` flights of `track`, or nothing (quiet, or not a terminal).
+pub struct FlightBar {
+    bar: Option<ProgressBar>,
+}
+
+impl FlightBar {
+    /// A bar for `total` flights; drawn only on a terminal and when not `quiet`.
+    pub fn new(quiet: bool, total: usize) -> Self {
+        let show = !quiet && std::io::stderr().is_terminal() && total > 0;
+        let bar = show.then(|| {
+            let b = ProgressBar::new(total as u64);
+            if let Ok(style) = ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} flights, {elapsed} elapsed, ~{eta} left",
+            ) {
+                b.set_style(style);
+            }
+            b
+        });
+        FlightBar { bar }
+    }
+
+    /// Shows `done` flights flown.
+    pub fn update(&self, done: usize) {
+        if let Some(b) = &self.bar {
+            b.set_position(done as u64);
+        }
+    }
+
+    /// Removes the bar (before the command's final line).
+    pub fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
     }
 }
 

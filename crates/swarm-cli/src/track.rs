@@ -7,13 +7,14 @@
 use crate::args::TrackArgs;
 use crate::error::CliError;
 use crate::input::{load, resolved, scenario_error, write_error};
+use crate::progress::FlightBar;
 use crate::session::{Invocation, Session};
 use std::io::Write;
 use std::path::Path;
 use swarm_core::tracking::columns::{CASES_COLUMNS, HISTORY_COLUMNS};
 use swarm_core::tracking::{
-    parse_tracking_scenario, run_tracking, PreparedTracking, ReferenceKind, TrackingError,
-    TrackingOutput, TrackingScenario, TrackingSummary,
+    parse_tracking_scenario, run_tracking_with_progress, PreparedTracking, ReferenceKind,
+    TrackingError, TrackingOutput, TrackingScenario, TrackingSummary,
 };
 use swarm_results::files::{write_whole, PendingFile};
 
@@ -41,7 +42,13 @@ fn execute(
 ) -> Result<(), CliError> {
     let out = args.out.dir.as_path();
     let io_err = write_error(out);
-    let output = match run_tracking(prepared) {
+    let bar = FlightBar::new(
+        args.quiet,
+        prepared.cases.len() * prepared.positions_m.len(),
+    );
+    let result = run_tracking_with_progress(prepared, &|done, _| bar.update(done));
+    bar.finish();
+    let output = match result {
         Ok(o) => o,
         Err(TrackingError::Incomplete { partial }) => *partial,
         Err(e) if !e.kind().is_runtime() => {

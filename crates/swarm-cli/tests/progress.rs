@@ -1,4 +1,4 @@
-//! Progress of `run`, `propagate` and `formation` (issue 13, item 4): a bar with orbits done,
+//! Progress of `run`, `propagate`, `formation` and `track` (issue 13, item 4): a bar with orbits done,
 //! their rate and the time left on a terminal (a pseudo-terminal from util-linux `script`),
 //! nothing when standard error is not a terminal or with `--quiet`; and the bar of `sweep`'s
 //! grid (issue 12): points done and failed, and the time left.
@@ -42,6 +42,27 @@ fn commands(dir: &std::path::Path) -> Vec<Vec<String>> {
             out("formation"),
         ],
     ]
+}
+
+/// `track`: a bar of flights (cases times deputies) done and the time left on a terminal,
+/// none with --quiet or on a pipe.
+#[test]
+fn track_on_a_terminal_shows_flights_done_and_the_time_left() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = example("tracking.toml").to_str().unwrap().to_string();
+    let out = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let shown = on_a_terminal(&["track", &spec, "--out", &out("t")]);
+    assert!(shown.contains("/18 flights"), "{shown}");
+    assert!(shown.contains("left"), "{shown}");
+    let quiet = on_a_terminal(&["track", &spec, "--out", &out("q"), "--quiet"]);
+    assert!(!quiet.contains("flights"), "{quiet}");
+    let o = bin()
+        .args(["track", &spec, "--out", &out("p")])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains('\r') && !err.contains('\u{1b}'), "{err:?}");
 }
 
 #[test]

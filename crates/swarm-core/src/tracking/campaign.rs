@@ -196,6 +196,18 @@ fn chief_ephemeris(
 /// [`TrackingError`]: a reference or the controller that cannot be built, a chief that cannot
 /// be integrated, or failed flights ([`TrackingError::Incomplete`], with the others).
 pub fn run_tracking(p: &PreparedTracking) -> Result<TrackingOutput, TrackingError> {
+    run_tracking_with_progress(p, &|_, _| {})
+}
+
+/// [`run_tracking`], calling `progress(flights_done, flights)` after each flight (a case
+/// flown by one deputy), from whichever thread flew it.
+///
+/// # Errors
+/// As [`run_tracking`].
+pub fn run_tracking_with_progress(
+    p: &PreparedTracking,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<TrackingOutput, TrackingError> {
     let start = std::time::Instant::now();
     let f = &p.flight;
     let t_final = f.t_final_s();
@@ -260,6 +272,12 @@ pub fn run_tracking(p: &PreparedTracking) -> Result<TrackingOutput, TrackingErro
     let jobs: Vec<(usize, usize)> = (0..p.cases.len())
         .flat_map(|c| (0..n).map(move |j| (c, j)))
         .collect();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let flown = |r: Result<FlightResult, FlightError>| {
+        let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        progress(k, jobs.len());
+        r
+    };
     let results: Vec<Result<FlightResult, FlightError>> = jobs
         .par_iter()
         .map(|&(c, j)| {
@@ -297,6 +315,7 @@ pub fn run_tracking(p: &PreparedTracking) -> Result<TrackingOutput, TrackingErro
                 f,
             )
         })
+        .map(flown)
         .collect();
 
     let mut cases: Vec<CaseRun> = p

@@ -26,7 +26,8 @@ pub mod scenario;
 pub mod summary;
 
 pub use campaign::{
-    run_tracking, CaseRun, DeputyReferences, FlightFailure, TrackingError, TrackingOutput,
+    run_tracking, run_tracking_with_progress, CaseRun, DeputyReferences, FlightFailure,
+    TrackingError, TrackingOutput,
 };
 pub use errors::{ErrorModel, ErrorStream};
 pub use flight::{
