@@ -85,7 +85,10 @@ def run(
     keep_trajectories: bool = False,
     progress: Callable[[float, float], object] | None = None,
 ) -> dict[str, Any]: ...
-def propagate(scenario: NativeScenario) -> dict[str, Any]: ...
+def propagate(
+    scenario: NativeScenario,
+    progress: Callable[[float, float], object] | None = None,
+) -> dict[str, Any]: ...
 
 # run_formation() returns the fields of swarmrs.FormationResult (and "summary_json").
 def run_formation(

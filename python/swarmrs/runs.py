@@ -150,8 +150,17 @@ class PropagationResult:
     chief_steps: int
 
 
-def propagate(scenario: Scenario | str | os.PathLike[str]) -> PropagationResult:
-    """Propagates the ``[[deputy]]`` states of a scenario (no burn, no metrics)."""
+def propagate(
+    scenario: Scenario | str | os.PathLike[str],
+    *,
+    progress: RunProgress | None = None,
+) -> PropagationResult:
+    """Propagates the ``[[deputy]]`` states of a scenario (no burn, no metrics).
+
+    ``progress`` is called as in :func:`run`: ``progress(orbits_done, orbits_total)`` or a
+    tqdm bar, from this thread while the propagation holds no GIL; an exception it raises
+    cancels the propagation.
+    """
     s = scenario if isinstance(scenario, Scenario) else Scenario.load(scenario)
-    d = _swarmrs.propagate(s._native)
+    d = _swarmrs.propagate(s._native, _orbit_callback(progress))
     return PropagationResult(**d)

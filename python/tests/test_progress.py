@@ -1,4 +1,4 @@
-"""run(progress=): orbits done reported while the run goes on, tqdm-like bars, cancelling."""
+"""run(progress=) and propagate(progress=): orbits done reported while the run goes on, tqdm-like bars, cancelling."""
 
 from __future__ import annotations
 
@@ -69,3 +69,20 @@ def test_a_formation_reports_its_orbits_too() -> None:
     assert calls[-1][0] == pytest.approx(3.0, rel=1e-9)
     assert all(total == pytest.approx(3.0, rel=1e-9) for _, total in calls)
     assert [d for d, _ in calls] == sorted(d for d, _ in calls)
+
+
+def test_propagate_reports_orbits_done_and_keeps_its_numbers() -> None:
+    calls: list[tuple[float, float]] = []
+    s = swarmrs.Scenario.load(EXAMPLES / "propagate_nominal.toml")
+    r = swarmrs.propagate(s, progress=lambda done, total: calls.append((done, total)))
+    assert calls, "no progress reported"
+    total = calls[-1][1]
+    assert total > 0.0 and all(t == total for _, t in calls)
+    dones = [d for d, _ in calls]
+    assert dones == sorted(dones)
+    assert dones[-1] == pytest.approx(total, rel=1e-12)
+    plain = swarmrs.propagate(s)
+    assert (r.states == plain.states).all()
+    bar = FakeTqdm()
+    swarmrs.propagate(s, progress=bar)
+    assert bar.total is not None and bar.n == pytest.approx(bar.total, rel=1e-12)

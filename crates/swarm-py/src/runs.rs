@@ -4,7 +4,7 @@
 
 use crate::arrays::array;
 use crate::errors;
-use crate::gil::{detached, detached_reporting};
+use crate::gil::detached_reporting;
 use crate::progress::OrbitProgress;
 use crate::scenario::NativeScenario;
 use pyo3::prelude::*;
@@ -208,40 +208,64 @@ pub fn run<'py>(
 }
 
 /// Propagates the `[[deputy]]` states of a scenario: `t_s`, `states` `(n_t, n, 6)` in LVLH,
-/// `chief` `(n_t, 6)` hybrid elements.
+/// `chief` `(n_t, 6)` hybrid elements. `progress(orbits_done, orbits_total)`, if given, is
+/// called as in [`run`], after every window.
 #[pyfunction]
-pub fn propagate<'py>(py: Python<'py>, scenario: &NativeScenario) -> PyResult<Bound<'py, PyDict>> {
+#[pyo3(signature = (scenario, progress = None))]
+pub fn propagate<'py>(
+    py: Python<'py>,
+    scenario: &NativeScenario,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
     let prepared = scenario
         .propagate_plan()
         .map_err(|e| errors::scenario(py, &e))?;
-    let result = detached(py, move |cancel| {
-        struct Cancellable<'c> {
-            t: Trajectory,
-            cancel: &'c std::sync::atomic::AtomicBool,
-        }
-        impl SampleSink for Cancellable<'_> {
-            fn on_window(&mut self, w: &SampleWindow<'_>) -> Result<(), SinkError> {
-                if self.cancel.load(Ordering::SeqCst) {
-                    return Err("cancelled".into());
+    let t_end_s = prepared.times().last().copied().unwrap_or(0.0);
+    let shown = OrbitProgress::new(t_end_s / prepared.period_s(), progress);
+    let result = detached_reporting(
+        py,
+        |cancel| {
+            struct Cancellable<'c> {
+                t: Trajectory,
+                cancel: &'c std::sync::atomic::AtomicBool,
+                shown: &'c OrbitProgress,
+                t_end_s: f64,
+            }
+            impl SampleSink for Cancellable<'_> {
+                fn on_window(&mut self, w: &SampleWindow<'_>) -> Result<(), SinkError> {
+                    if self.cancel.load(Ordering::SeqCst) {
+                        return Err("cancelled".into());
+                    }
+                    self.t.on_window(w)?;
+                    if let Some(&t) = w.t_s.last() {
+                        self.shown.store(if self.t_end_s > 0.0 {
+                            t / self.t_end_s
+                        } else {
+                            1.0
+                        });
+                    }
+                    Ok(())
                 }
-                self.t.on_window(w)
             }
-        }
-        let mut sink = Cancellable {
-            t: Trajectory::default(),
-            cancel,
-        };
-        let p = &prepared;
-        let r = match p.formulation() {
-            Formulation::Relative => {
-                propagate_swarm(&p.problem, p.settings(), p.times(), &mut sink)
-            }
-            Formulation::Inertial => {
-                propagate_inertial(&p.problem, p.settings(), p.times(), &mut sink)
-            }
-        };
-        (r, sink.t)
-    })?;
+            let mut sink = Cancellable {
+                t: Trajectory::default(),
+                cancel,
+                shown: &shown,
+                t_end_s,
+            };
+            let p = &prepared;
+            let r = match p.formulation() {
+                Formulation::Relative => {
+                    propagate_swarm(&p.problem, p.settings(), p.times(), &mut sink)
+                }
+                Formulation::Inertial => {
+                    propagate_inertial(&p.problem, p.settings(), p.times(), &mut sink)
+                }
+            };
+            (r, sink.t)
+        },
+        &mut |py| shown.tick(py),
+    )?;
     match result {
         (Ok(report), t) => {
             let d = PyDict::new(py);
