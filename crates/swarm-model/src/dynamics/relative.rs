@@ -478,6 +478,21 @@ mod tests {
         }
     }
 
+    /// `n` deputy states spread over +-800 m and +-0.4 m/s, from the residues of
+    /// `i * mult + add` (no random generator in this crate).
+    fn spread_states(n: usize, mult: usize, add: usize) -> Vec<f64> {
+        (0..6 * n)
+            .map(|i| {
+                let u = ((i * mult + add) % 1000) as f64 / 500.0 - 1.0;
+                if i % 6 < 3 {
+                    800.0 * u
+                } else {
+                    0.4 * u
+                }
+            })
+            .collect()
+    }
+
     /// The block derivative (SIMD lanes, AVX2 where the CPU has it, scalar remainder) gives
     /// `[l', acceleration]` deputy by deputy bit for bit, with and without drag, for a block
     /// that is not a multiple of [`LANES`].
@@ -485,16 +500,7 @@ mod tests {
     fn block_derivative_equals_acceleration_bit_for_bit() {
         let x = [6.9e6, 3.0, 5.25e10, 0.2, 0.9, 1.3];
         let n = 4 * LANES + 3;
-        let y: Vec<f64> = (0..6 * n)
-            .map(|i| {
-                let u = ((i * 7919 + 13) % 1000) as f64 / 500.0 - 1.0;
-                if i % 6 < 3 {
-                    800.0 * u
-                } else {
-                    0.4 * u
-                }
-            })
-            .collect();
+        let y = spread_states(n, 7919, 13);
         let half_b: Vec<f64> = (0..n).map(|j| 0.01 + 1e-3 * j as f64).collect();
         for (gravity, drag) in [
             (Gravity::Kepler, None),
@@ -531,16 +537,7 @@ mod tests {
     #[test]
     fn drag_block_equals_acceleration_outside_the_table_and_below_the_surface() {
         let n = 4 * LANES + 1;
-        let y: Vec<f64> = (0..6 * n)
-            .map(|i| {
-                let u = ((i * 4513 + 7) % 1000) as f64 / 500.0 - 1.0;
-                if i % 6 < 3 {
-                    800.0 * u
-                } else {
-                    0.4 * u
-                }
-            })
-            .collect();
+        let y = spread_states(n, 4513, 7);
         let half_b: Vec<f64> = (0..n).map(|j| 0.02 + 1e-3 * j as f64).collect();
         let field = GravityField::earth(Gravity::J2);
         let chief = ChiefDynamics { field, drag: None };
