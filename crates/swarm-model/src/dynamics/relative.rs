@@ -150,12 +150,7 @@ impl RelativeModel {
         y: &[f64],
         dydt: &mut [f64],
     ) -> Result<(), DynamicsError> {
-        let mut s = [[0.0; LANES]; 6];
-        for l in 0..LANES {
-            for c in 0..6 {
-                s[c][l] = y[6 * l + c];
-            }
-        }
+        let s = to_lanes(y);
         let mut a = [[0.0; LANES]; 3];
         let mut rj = [0.0; LANES];
         for l in 0..LANES {
@@ -200,12 +195,7 @@ impl RelativeModel {
                 a[2][l] = al[2];
             }
         }
-        for l in 0..LANES {
-            for c in 0..3 {
-                dydt[6 * l + c] = s[3 + c][l];
-                dydt[6 * l + 3 + c] = a[c][l];
-            }
-        }
+        from_lanes(&s, &a, dydt);
         Ok(())
     }
 
@@ -235,12 +225,7 @@ impl RelativeModel {
     /// and the result is transposed back.
     #[inline(always)]
     fn conservative_lanes(&self, f: &ChiefFrame, y: &[f64], dydt: &mut [f64]) {
-        let mut s = [[0.0; LANES]; 6];
-        for l in 0..LANES {
-            for c in 0..6 {
-                s[c][l] = y[6 * l + c];
-            }
-        }
+        let s = to_lanes(y);
         let mut a = [[0.0; LANES]; 3];
         for l in 0..LANES {
             let state = [s[0][l], s[1][l], s[2][l], s[3][l], s[4][l], s[5][l]];
@@ -249,12 +234,7 @@ impl RelativeModel {
             a[1][l] = al[1];
             a[2][l] = al[2];
         }
-        for l in 0..LANES {
-            for c in 0..3 {
-                dydt[6 * l + c] = s[3 + c][l];
-                dydt[6 * l + 3 + c] = a[c][l];
-            }
-        }
+        from_lanes(&s, &a, dydt);
     }
 
     /// Gravity difference and frame terms of Eq. 62 (everything but drag) for one deputy state,
@@ -410,6 +390,30 @@ crate::avx2_dispatch! {
         y: &[f64],
         dydt: &mut [f64],
     ) -> Result<(), DynamicsError> = RelativeModel::drag_block_portable;
+}
+
+/// The first [`LANES`] deputy states of `y` (one after another) as one array per component.
+#[inline(always)]
+fn to_lanes(y: &[f64]) -> [[f64; LANES]; 6] {
+    let mut s = [[0.0; LANES]; 6];
+    for l in 0..LANES {
+        for c in 0..6 {
+            s[c][l] = y[6 * l + c];
+        }
+    }
+    s
+}
+
+/// The derivatives `[l', a]` of [`LANES`] deputies with states `s` and accelerations `a` (one
+/// array per component) into `dydt`, one deputy after another.
+#[inline(always)]
+fn from_lanes(s: &[[f64; LANES]; 6], a: &[[f64; LANES]; 3], dydt: &mut [f64]) {
+    for l in 0..LANES {
+        for c in 0..3 {
+            dydt[6 * l + c] = s[3 + c][l];
+            dydt[6 * l + 3 + c] = a[c][l];
+        }
+    }
 }
 
 /// `(r_j^2 - r^2, r_j^2, r_j)` for a deputy at LVLH `(x, y, z)` [m] from a chief at radius `r`
