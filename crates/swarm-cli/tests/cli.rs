@@ -144,6 +144,21 @@ fn bad_inputs_fail_with_one_line_naming_the_key_and_write_nothing() {
             "chief.altitude_km",
         ),
         (
+            base.replace("altitude_km = 500.0", "altitude_km = 1e9"),
+            "chief.altitude_km",
+        ),
+        (
+            base.replace(
+                "samples_per_orbit = 60",
+                "samples_per_orbit = 99999999999999999999",
+            ),
+            "output.samples_per_orbit",
+        ),
+        (
+            base.replace("method = \"dop853\"", "method = \"rk4\"\nstep_s = 1e-6"),
+            "integrator.step_s",
+        ),
+        (
             base.replace("rtol = 1e-12", "rtol = -1e-12"),
             "integrator.rtol",
         ),

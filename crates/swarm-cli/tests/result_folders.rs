@@ -550,11 +550,22 @@ fn a_sweep_killed_at_random_times_resumes_to_the_uninterrupted_table_running_no_
                 );
             }
         }
+        if status.success() && kills == 0 {
+            // The sweep outran its random deadline before any kill (the reference, timed while
+            // other tests ran, can be slower than this run): start again from an empty folder,
+            // or the test would pass without testing a resume.
+            std::fs::remove_dir_all(&out).unwrap();
+            seen.clear();
+            continue;
+        }
         if status.success() {
             break;
         }
     }
-    assert!(kills >= 1, "seed {SEED:#x}: no kill happened");
+    assert!(
+        kills >= 1,
+        "seed {SEED:#x}: no kill happened in 40 attempts"
+    );
     assert_eq!(seen.len(), 8);
     assert_eq!(
         table_without_wall_time(&out),

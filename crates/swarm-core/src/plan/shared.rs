@@ -30,6 +30,37 @@ pub fn window_samples(samples_per_orbit: u32, n_deputies: usize) -> usize {
     (samples_per_orbit as usize).min(cap).max(1)
 }
 
+/// Most integration steps per orbit that `integrator.step_s` (RK4's step) or
+/// `integrator.h_max_s` (the adaptive methods' largest step) may force. The chief's dense
+/// output keeps every step of the output window in progress (about 270 bytes a step, a window
+/// being at most an orbit): 10^6 steps per orbit hold it to about 270 MB.
+pub const MAX_STEPS_PER_ORBIT: f64 = 1e6;
+
+/// Most integration steps a whole run may be forced to take by `integrator.step_s` or
+/// `integrator.h_max_s` (days of computation for a swarm: refused rather than started).
+pub const MAX_RUN_STEPS: f64 = 1e10;
+
+/// Refuses a step `h_s` (the value of `key`) that forces more than [`MAX_STEPS_PER_ORBIT`] steps
+/// per orbit of `period_s`, or more than [`MAX_RUN_STEPS`] over `orbits`, naming the smallest
+/// step allowed.
+fn check_step_count(key: &str, h_s: f64, period_s: f64, orbits: f64) -> Result<(), ScenarioError> {
+    let per_orbit = period_s / h_s;
+    let total = per_orbit * orbits;
+    if per_orbit <= MAX_STEPS_PER_ORBIT && total <= MAX_RUN_STEPS {
+        return Ok(());
+    }
+    let smallest_s = (period_s / MAX_STEPS_PER_ORBIT).max(period_s * orbits / MAX_RUN_STEPS);
+    Err(ScenarioError::new(
+        key,
+        format!(
+            "= {} s forces {per_orbit:.3e} steps per orbit, {total:.3e} in the run (allowed: at \
+             most {MAX_STEPS_PER_ORBIT:e} per orbit and {MAX_RUN_STEPS:e} in all: a step of at \
+             least {smallest_s:.3e} s here)",
+            crate::scenario::check::show(h_s)
+        ),
+    ))
+}
+
 /// The chief, the dynamics, the integration settings and the sample times of a run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SharedPlan {
@@ -122,6 +153,14 @@ impl SharedPlan {
                 output.samples_per_orbit,
             )?,
         };
+        for (key, step_s) in [
+            ("integrator.step_s", i.step_s),
+            ("integrator.h_max_s", i.h_max_s),
+        ] {
+            if let Some(h) = step_s {
+                check_step_count(key, h, period_s, output.orbits)?;
+            }
+        }
         if settings.method == Method::Rk4 && settings.fixed_step_s > settings.h_max_s {
             return Err(ScenarioError::new(
                 "integrator.step_s",

@@ -23,22 +23,64 @@ impl ScenarioError {
 
     /// From a TOML deserialisation error with its path, locating it by line in `text`.
     pub(crate) fn from_toml(e: serde_path_to_error::Error<toml::de::Error>, text: &str) -> Self {
-        let key = path_to_key(e.path());
+        let mut key = path_to_key(e.path());
         let inner = e.into_inner();
         // toml's own message, without its multi-line source excerpt.
-        let message = one_line(inner.message());
-        let message = match inner.span() {
-            Some(span) => {
-                let line = 1 + text.as_bytes()[..span.start.min(text.len())]
-                    .iter()
-                    .filter(|b| **b == b'\n')
-                    .count();
-                format!("{message} (line {line})")
+        let mut message = one_line(inner.message());
+        if let Some(span) = inner.span() {
+            let start = span.start.min(text.len());
+            // An integer outside TOML's 64-bit range fails in the parser, before any key is
+            // known: the key and the value are read off the source line.
+            if key.is_empty() && message.contains("number too large") {
+                if let Some((k, value)) = key_and_value_at(text, start) {
+                    key = k;
+                    message = format!(
+                        "= {value} is out of range (allowed: integers up to {}, TOML's 64-bit \
+                         range; this key's own range is narrower)",
+                        i64::MAX
+                    );
+                }
             }
-            None => message,
-        };
+            let line = 1 + text.as_bytes()[..start]
+                .iter()
+                .filter(|b| **b == b'\n')
+                .count();
+            message = format!("{message} (line {line})");
+        }
         ScenarioError { key, message }
     }
+}
+
+/// The dotted key and the value text of the `key = value` line holding byte `offset` of
+/// `text`, with the table header above it (`[chief]`, `[[deputy]]` as `deputy[i]`).
+fn key_and_value_at(text: &str, offset: usize) -> Option<(String, String)> {
+    let line_start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let line = text[line_start..].lines().next()?;
+    let (lhs, rhs) = line.split_once('=')?;
+    let key = lhs.trim().trim_matches('"');
+    let value = rhs.split('#').next()?.trim().to_string();
+    let mut table = None;
+    let before: Vec<&str> = text[..line_start].lines().map(str::trim).collect();
+    for (i, l) in before.iter().enumerate().rev() {
+        if let Some(name) = l.strip_prefix("[[").and_then(|r| r.split("]]").next()) {
+            let header = format!("[[{name}]]");
+            let index = before[..i]
+                .iter()
+                .filter(|p| p.starts_with(&header))
+                .count();
+            table = Some(format!("{}[{index}]", name.trim()));
+            break;
+        }
+        if let Some(name) = l.strip_prefix('[').and_then(|r| r.split(']').next()) {
+            table = Some(name.trim().to_string());
+            break;
+        }
+    }
+    let key = match table {
+        Some(t) => format!("{t}.{key}"),
+        None => key.to_string(),
+    };
+    Some((key, value))
 }
 
 impl ScenarioError {

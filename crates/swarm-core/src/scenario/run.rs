@@ -413,6 +413,33 @@ impl DeputyConfig {
 }
 
 impl Scenario {
+    /// Refuses an initial burn where the law's `-n z tan(theta0)` term (Eq. 22, used by
+    /// Eqs. 34 and 41) diverges, by the rule of the re-burns
+    /// ([`ManeuversConfig::validate_tan_theta`]): `|tan theta0| <= MAX_REBURN_TAN_THETA`
+    /// unless `guidance.tan_theta0_limit` caps the term. (At theta0 = 90 deg the burn was
+    /// 15 km/s per deputy.)
+    fn validate_initial_tan_theta(&self) -> Result<(), ScenarioError> {
+        let g = self.guidance.clone().unwrap_or_default();
+        if !g.law.uses_tan_theta() || g.tan_theta0_limit.is_some() {
+            return Ok(());
+        }
+        let theta0_deg = self.chief.arg_perigee_deg + self.chief.true_anomaly_deg;
+        if theta0_deg.to_radians().tan().abs() <= MAX_REBURN_TAN_THETA {
+            return Ok(());
+        }
+        Err(ScenarioError::new(
+            "chief.true_anomaly_deg",
+            format!(
+                "puts the chief at argument of latitude theta0 = arg_perigee_deg + \
+                 true_anomaly_deg = {} deg, where {}'s -n z tan(theta0) term diverges \
+                 (allowed: |tan theta0| <= {MAX_REBURN_TAN_THETA}, i.e. more than 5.7 deg from \
+                 90 and 270, or set guidance.tan_theta0_limit)",
+                super::check::show(theta0_deg),
+                g.law
+            ),
+        ))
+    }
+
     /// The chief's initial classical elements.
     pub fn chief_elements(&self) -> crate::frames::ClassicalElements {
         self.chief.elements()
@@ -447,6 +474,9 @@ impl Scenario {
         }
         if let Some(g) = &self.guidance {
             g.validate()?;
+        }
+        if self.swarm.is_some() {
+            self.validate_initial_tan_theta()?;
         }
         if self.integrator.deputy_stepper == DeputyStepperName::AdamsPece {
             let why = if self.dynamics.formulation == Formulation::Inertial {

@@ -290,10 +290,30 @@ pub fn sweep_of_table(mut root: Table) -> Result<Sweep, ScenarioError> {
     let total = match total {
         Some(n) if n <= MAX_SWEEP_POINTS => n,
         _ => {
+            // The count as a reader would check it: the lists' lengths multiplied without
+            // overflow (u128 saturates far above any count a file can spell).
+            let lengths: Vec<String> = lists.iter().map(|l| l.len().to_string()).collect();
+            let count = match settings.mode {
+                SweepMode::Product => lists
+                    .iter()
+                    .fold(1u128, |n, l| n.saturating_mul(l.len() as u128)),
+                SweepMode::Zip => lists.first().map_or(1, |l| l.len() as u128),
+            }
+            .saturating_mul(replicates as u128);
             return Err(ScenarioError::new(
                 "sweep",
-                format!("the sweep has more than the {MAX_SWEEP_POINTS} points allowed"),
-            ))
+                format!(
+                    "has {count} points ({} value lists of lengths {}{}), more than the \
+                     {MAX_SWEEP_POINTS} allowed",
+                    settings.mode.name(),
+                    lengths.join(" x "),
+                    if replicates > 1 {
+                        format!(", x {replicates} replicates")
+                    } else {
+                        String::new()
+                    }
+                ),
+            ));
         }
     };
     let master_seed = match settings.replicates {
@@ -488,5 +508,29 @@ mod tests {
         }
         let seeds = format!("{BASE}[sweep]\nreplicates = 2\n\"swarm.seed\" = [1, 2]\n");
         assert_eq!(parse_sweep(&seeds).unwrap_err().key, "sweep.replicates");
+    }
+
+    #[test]
+    fn a_count_beyond_64_bits_is_refused_with_the_count() {
+        // 16 lists of 16 values: 2^64 points, which wraps to 0 in u64 arithmetic.
+        let list = format!(
+            "[{}]",
+            (0..16)
+                .map(|v| v.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        let keys: String = (0..16)
+            .map(|k| format!("\"drag.seed{k}\" = {list}\n"))
+            .collect();
+        let e = parse_sweep(&format!("{BASE}[sweep]\n{keys}")).unwrap_err();
+        assert_eq!(e.key, "sweep");
+        assert!(e.message.contains("18446744073709551616 points"), "{e}");
+        assert!(e.message.contains("16 x 16"), "{e}");
+        let e = parse_sweep(&format!(
+            "{BASE}[sweep]\nreplicates = 100000\n\"chief.inclination_deg\" = [0, 1]\n"
+        ))
+        .unwrap_err();
+        assert!(e.message.contains("200000 points"), "{e}");
     }
 }

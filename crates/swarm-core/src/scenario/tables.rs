@@ -16,6 +16,10 @@ use std::marker::PhantomData;
 /// nominal chief) [km].
 pub const DEFAULT_ALTITUDE_KM: f64 = 500.0;
 
+/// Largest apogee radius of the chief [km]: about the radius of the Earth's Hill sphere
+/// (1.5e6 km), beyond which the Sun's gravity, which no model here has, dominates the Earth's.
+pub const MAX_APOGEE_RADIUS_KM: f64 = 1.5e6;
+
 /// `[chief]`: osculating classical elements at t = 0. Defaults: the paper's nominal chief
 /// (500 km, e = 0, i = 45 deg, theta0 = 45 deg).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -107,15 +111,24 @@ impl ChiefConfig {
                 ))
             }
             (Some(h), None) => {
-                in_range("chief.altitude_km", h, h > 0.0, "> 0")?;
+                let max_h = MAX_APOGEE_RADIUS_KM - R_EARTH_M * 1e-3;
+                in_range(
+                    "chief.altitude_km",
+                    h,
+                    h > 0.0 && h <= max_h,
+                    &format!("> 0 and <= {max_h}, within the Earth's Hill sphere"),
+                )?;
                 R_EARTH_M * 1e-3 + h
             }
             (None, Some(a)) => {
                 in_range(
                     "chief.semi_major_axis_km",
                     a,
-                    a * 1e3 > R_EARTH_M,
-                    "> R_e = 6378.137",
+                    a * 1e3 > R_EARTH_M && a <= MAX_APOGEE_RADIUS_KM,
+                    &format!(
+                        "> R_e = 6378.137 and <= {MAX_APOGEE_RADIUS_KM}, within the Earth's Hill \
+                         sphere"
+                    ),
                 )?;
                 a
             }
@@ -138,6 +151,17 @@ impl ChiefConfig {
         finite("chief.raan_deg", self.raan_deg)?;
         finite("chief.arg_perigee_deg", self.arg_perigee_deg)?;
         finite("chief.true_anomaly_deg", self.true_anomaly_deg)?;
+        let apogee_km = a_km * (1.0 + e);
+        if apogee_km > MAX_APOGEE_RADIUS_KM {
+            return Err(ScenarioError::new(
+                "chief.eccentricity",
+                format!(
+                    "puts the apogee at {apogee_km:.0} km from the Earth's centre, beyond the \
+                     Earth's Hill sphere (allowed: apogee radius <= {MAX_APOGEE_RADIUS_KM} km); \
+                     lower the eccentricity or the orbit"
+                ),
+            ));
+        }
         let perigee_alt_km = a_km * (1.0 - e) - R_EARTH_M * 1e-3;
         if perigee_alt_km <= 0.0 {
             return Err(ScenarioError::new(

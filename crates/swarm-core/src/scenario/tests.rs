@@ -415,3 +415,100 @@ fn adams_settings_are_chosen_and_checked() {
         DeputyStepper::AdamsPece { .. }
     ));
 }
+
+#[test]
+fn an_integer_beyond_64_bits_names_its_key_and_value() {
+    let e = err(&swarm_run("j2", "").replace("deputies = 10", "seed = 99999999999999999999"));
+    assert_eq!(e.key, "swarm.seed", "{e}");
+    assert!(
+        e.message.contains("99999999999999999999") && e.message.contains("9223372036854775807"),
+        "{e}"
+    );
+    // In an array of tables the key carries the table's index.
+    let two =
+        format!("{MINIMAL}[[deputy]]\nposition_m = [1.0, 2.0, 3.0]\ncd = 18446744073709551616\n");
+    assert_eq!(err(&two).key, "deputy[1].cd");
+    // At the top level, without a table.
+    let top = format!("deputies = 18446744073709551616 # comment\n{MINIMAL}");
+    let e = err(&top);
+    assert_eq!(e.key, "deputies", "{e}");
+    assert!(
+        e.message.contains("= 18446744073709551616 is out of range"),
+        "{e}"
+    );
+}
+
+#[test]
+fn orbits_beyond_the_hill_sphere_are_refused() {
+    let alt = |v: &str| err(&MINIMAL.replace("altitude_km = 500.0", v));
+    let e = alt("altitude_km = 1e9");
+    assert_eq!(e.key, "chief.altitude_km");
+    assert!(e.message.contains("Hill sphere"), "{e}");
+    assert_eq!(alt("altitude_km = -7000.0").key, "chief.altitude_km");
+    assert_eq!(
+        alt("semi_major_axis_km = 2e6").key,
+        "chief.semi_major_axis_km"
+    );
+    // An apogee pushed out by the eccentricity names the eccentricity.
+    let e = err(&MINIMAL
+        .replace("altitude_km = 500.0", "altitude_km = 900000.0")
+        .replace("eccentricity = 0.0", "eccentricity = 0.9"));
+    assert_eq!(e.key, "chief.eccentricity");
+    assert!(e.message.contains("apogee"), "{e}");
+    // The Moon's distance is still allowed.
+    parse_scenario(&MINIMAL.replace("altitude_km = 500.0", "altitude_km = 378000.0")).unwrap();
+}
+
+#[test]
+fn an_initial_burn_where_tan_theta0_diverges_is_refused() {
+    let at = |nu: f64, extra: &str| {
+        parse_scenario(&format!(
+            "[chief]\ntrue_anomaly_deg = {nu}\n{}",
+            swarm_run("j2", extra)
+        ))
+    };
+    for nu in [90.0, 270.0, 85.0, 95.0] {
+        let e = at(nu, "").unwrap_err();
+        assert_eq!(e.key, "chief.true_anomaly_deg", "{e}");
+        assert!(e.message.contains("tan(theta0)"), "{e}");
+    }
+    // The re-burns' limit: |tan| <= 10 (5.71 deg from 90) passes, as do laws without the term
+    // and a capped term.
+    at(84.0, "").unwrap();
+    at(90.0, "tan_theta0_limit = 1.0\n").unwrap();
+    parse_scenario(&format!(
+        "[chief]\ntrue_anomaly_deg = 90.0\n{}",
+        swarm_run("j2", "").replace("eq41", "eq13")
+    ))
+    .unwrap();
+    // The argument of latitude is arg_perigee + true anomaly.
+    let e = parse_scenario(&format!(
+        "[chief]\neccentricity = 0.01\narg_perigee_deg = 60.0\ntrue_anomaly_deg = 30.0\n{}",
+        swarm_run("j2", "")
+    ))
+    .unwrap_err();
+    assert_eq!(e.key, "chief.true_anomaly_deg");
+}
+
+#[test]
+fn steps_that_cannot_finish_are_refused_by_name() {
+    let plan = |integrator: &str, orbits: f64| {
+        let text = MINIMAL
+            .replace("method = \"dop853\"", integrator)
+            .replace("orbits = 10.0", &format!("orbits = {orbits}"));
+        // The plan itself is not kept: a failing assertion must not print 10^6 orbits of
+        // sample times.
+        parse_scenario(&text).and_then(|s| PropagatePlan::new(&s).map(|_| ()))
+    };
+    let e = plan("method = \"rk4\"\nstep_s = 1e-6", 10.0).unwrap_err();
+    assert_eq!(e.key, "integrator.step_s");
+    assert!(e.message.contains("steps per orbit"), "{e}");
+    let e = plan("method = \"dop853\"\nh_max_s = 1e-3", 10.0).unwrap_err();
+    assert_eq!(e.key, "integrator.h_max_s");
+    // 0.5 s steps: 11,354 per orbit, fine for 10 orbits, too many in all for 10^6 orbits.
+    plan("method = \"rk4\"\nstep_s = 0.5", 10.0).unwrap();
+    let e = plan("method = \"rk4\"\nstep_s = 0.5", 1e6).unwrap_err();
+    assert!(e.message.contains("in the run"), "{e}");
+    // The smallest step named is allowed.
+    plan("method = \"rk4\"\nstep_s = 0.0057", 10.0).unwrap();
+}
