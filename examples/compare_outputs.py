@@ -533,8 +533,9 @@ def compare_file(a: Path, b: Path) -> str | None:
     return compare_bytes(a, b)
 
 
-#: Run metadata (times, host, command line): present on both sides or not, never compared.
-METADATA_FILES = {"manifest.json"}
+#: Run metadata (times, host, command line) and the folder's lock file (empty, written since
+#: issue 16): never compared.
+METADATA_FILES = {"manifest.json", ".swarmrs.lock"}
 
 #: File names the after side may add (``--allow-added-files``): an additive change of a folder.
 ADDED_FILES: set[str] = set()

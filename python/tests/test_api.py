@@ -147,6 +147,15 @@ def test_a_reentry_is_caught_by_its_class() -> None:
         assert issubclass(getattr(swarmrs.errors, cls), swarmrs.SwarmError), kind
 
 
+def test_a_run_that_cannot_fit_in_memory_is_refused_before_it_starts() -> None:
+    # Every sample of 10^5 deputies over 1,000 orbits kept in memory: 60,001 x 10^5 x 48 bytes,
+    # about 290 GB. Refused at once with the key and the estimate, not by an aborting
+    # allocation part-way.
+    s = swarmrs.Scenario.from_toml(short_nominal(deputies=100_000, orbits=1000.0))
+    with pytest.raises(MemoryError, match=r"output\.samples_per_orbit: .*GB of memory"):
+        swarmrs.run(s, keep_trajectories=True)
+
+
 def test_frames_round_trip() -> None:
     rng = np.random.default_rng(1)
     el = np.column_stack(

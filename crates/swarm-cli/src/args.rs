@@ -68,6 +68,9 @@ pub struct PropagateArgs {
     /// The output folder.
     #[command(flatten)]
     pub out: OutArgs,
+    /// The memory the run may take.
+    #[command(flatten)]
+    pub limits: LimitArgs,
     /// Print nothing on success.
     #[arg(long, short)]
     pub quiet: bool,
@@ -81,6 +84,9 @@ pub struct RunArgs {
     /// The output folder.
     #[command(flatten)]
     pub out: OutArgs,
+    /// The memory the run may take.
+    #[command(flatten)]
+    pub limits: LimitArgs,
     /// Also write every sample (states.csv, in the format of `propagate`, with the rows at
     /// t = 0 holding the state just after the burn) and the deployment (deployment.csv).
     #[arg(long)]
@@ -101,6 +107,9 @@ pub struct SweepArgs {
     /// The output folder.
     #[command(flatten)]
     pub out: OutArgs,
+    /// The memory the run may take.
+    #[command(flatten)]
+    pub limits: LimitArgs,
     /// Continue the sweep in --out: keep its finished points, run the others (the input file
     /// must be the same).
     #[arg(long, conflicts_with = "force")]
@@ -133,6 +142,20 @@ pub struct OutArgs {
     /// only swarmrs outputs).
     #[arg(long)]
     pub force: bool,
+}
+
+/// The resources a command may take.
+#[derive(Debug, Args)]
+pub struct LimitArgs {
+    /// Most memory the run may take, e.g. 4G or 512M (default: what the machine has free,
+    /// under any cgroup or ulimit limit). A run whose estimate is larger is refused before
+    /// it starts; for a sweep, the largest point times --jobs.
+    #[arg(long, value_name = "SIZE", value_parser = parse_size)]
+    pub max_memory: Option<u64>,
+}
+
+fn parse_size(text: &str) -> Result<u64, String> {
+    swarm_results::limits::parse_size(text)
 }
 
 /// The file format of per-sample series.

@@ -1,8 +1,11 @@
 //! Reading scenario files: every command's input errors, worded once.
 
+use crate::args::LimitArgs;
 use crate::error::CliError;
 use std::path::Path;
+use swarm_core::plan::MemoryEstimate;
 use swarm_core::scenario::ScenarioError;
+use swarm_results::limits::{check_memory, MemoryLimit};
 
 /// The text of `path`.
 ///
@@ -39,4 +42,29 @@ pub fn write_error(dir: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
 /// A scenario as JSON with every default filled in (manifest.json's `resolved`).
 pub fn resolved(value: &impl serde::Serialize) -> serde_json::Value {
     serde_json::to_value(value).unwrap_or(serde_json::Value::Null)
+}
+
+/// Refuses, as an input error naming the file and the key, a run of `path` whose memory
+/// `estimate` exceeds `--max-memory` or, without it, what the machine has free
+/// (`deputies`: the key that sets the swarm's size, `swarm.deputies` or `deputy`, and the
+/// number of deputies).
+///
+/// # Errors
+/// The estimate is over the limit.
+pub fn check_fits(
+    path: &Path,
+    estimate: &MemoryEstimate,
+    limits: &LimitArgs,
+    deputies: (&'static str, usize),
+    step_key: &'static str,
+) -> Result<(), CliError> {
+    let limit = match limits.max_memory {
+        Some(bytes) => MemoryLimit::given(bytes, "--max-memory"),
+        None => match MemoryLimit::of_machine() {
+            Some(l) => l,
+            None => return Ok(()),
+        },
+    };
+    check_memory(estimate, &limit, deputies, step_key, "--max-memory")
+        .map_err(|e| scenario_error(path, &e))
 }

@@ -3,7 +3,7 @@
 
 use crate::args::PropagateArgs;
 use crate::error::CliError;
-use crate::input::{load, resolved, scenario_error, write_error};
+use crate::input::{check_fits, load, resolved, scenario_error, write_error};
 use crate::progress::{OrbitBar, ProgressSink};
 use crate::session::{Invocation, Session};
 use std::time::Instant;
@@ -17,6 +17,13 @@ use swarm_results::run_folder::CsvSink;
 pub fn run(args: &PropagateArgs, invocation: &Invocation) -> Result<(), CliError> {
     let (scenario, text) = load(&args.scenario, deserialize_toml)?;
     let plan = PropagatePlan::new(&scenario).map_err(|e| scenario_error(&args.scenario, &e))?;
+    check_fits(
+        &args.scenario,
+        &plan.memory_estimate(),
+        &args.limits,
+        ("deputy", plan.problem.deputies0.len()),
+        plan.shared.step_key(),
+    )?;
     let session = Session::start(
         "propagate",
         &args.out,

@@ -3,7 +3,7 @@
 
 use crate::args::{RunArgs, SeriesFormat};
 use crate::error::CliError;
-use crate::input::{load, resolved, scenario_error, write_error};
+use crate::input::{check_fits, load, resolved, scenario_error, write_error};
 use crate::progress::OrbitBar;
 use crate::session::{Invocation, Session};
 use std::path::Path;
@@ -35,6 +35,13 @@ pub fn run(args: &RunArgs, invocation: &Invocation) -> Result<(), CliError> {
     let (scenario, text) = load(&args.scenario, deserialize_toml)?;
     // Everything that can be checked is checked before anything is written: once.
     let plan = RunPlan::new(&scenario).map_err(|e| scenario_error(&args.scenario, &e))?;
+    check_fits(
+        &args.scenario,
+        &plan.memory_estimate(),
+        &args.limits,
+        ("swarm.deputies", plan.swarm.deputies),
+        plan.shared.step_key(),
+    )?;
     let session = Session::start(
         "run",
         &args.out,

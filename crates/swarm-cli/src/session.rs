@@ -37,6 +37,8 @@ pub fn mode_of(out: &OutArgs) -> OpenMode {
 pub struct Session {
     dir: PathBuf,
     manifest: Manifest,
+    /// The folder's lock, held until the session ends.
+    _lock: folder::FolderLock,
 }
 
 impl Session {
@@ -52,7 +54,7 @@ impl Session {
         input_text: &str,
         resolved: serde_json::Value,
     ) -> Result<Session, CliError> {
-        folder::open(&out.dir, mode_of(out)).map_err(|e| folder_error(&e))?;
+        let lock = folder::open(&out.dir, mode_of(out)).map_err(|e| folder_error(&e))?;
         let manifest = Manifest::start(
             command,
             invocation.argv.clone(),
@@ -67,6 +69,7 @@ impl Session {
         Ok(Session {
             dir: out.dir.clone(),
             manifest,
+            _lock: lock,
         })
     }
 

@@ -4,7 +4,7 @@
 
 use crate::args::SweepArgs;
 use crate::error::CliError;
-use crate::input::{load, scenario_error};
+use crate::input::{check_fits, load, scenario_error};
 use crate::run::format_of;
 use crate::session::{folder_error, Invocation};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -85,6 +85,22 @@ pub fn run(args: &SweepArgs, invocation: &Invocation) -> Result<(), CliError> {
     let (sweep, text) = load(&args.sweep, parse_sweep)?;
     // Every point is planned (and so checked) before anything runs or is written.
     let plan = SweepPlan::new(sweep).map_err(|e| scenario_error(&args.sweep, &e))?;
+    // The largest point, times the points run side by side.
+    if let Some(p) = plan
+        .plans
+        .iter()
+        .max_by_key(|p| p.memory_estimate().total_bytes())
+    {
+        let jobs = u64::from(args.jobs.min(plan.plans.len().max(1) as u32));
+        let estimate = p.memory_estimate().times_jobs(jobs);
+        check_fits(
+            &args.sweep,
+            &estimate,
+            &args.limits,
+            ("swarm.deputies", p.swarm.deputies),
+            p.shared.step_key(),
+        )?;
+    }
     let input = SweepInput {
         text: text.into_bytes(),
         path: Some(args.sweep.display().to_string()),

@@ -2,7 +2,7 @@
 //! decided here, in [`class_of`], and nowhere else. Every exception carries `kind` (the
 //! kind's name), and a failed integration `t_s` and `deputy` (`None` where not known).
 
-use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyMemoryError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use swarm_core::error::ErrorKind;
 use swarm_core::propagation::Failure;
@@ -67,4 +67,27 @@ pub fn scenario(py: Python<'_>, e: &ScenarioError) -> PyErr {
 /// A `ValueError` naming the argument.
 pub fn argument(name: &str, message: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(format!("{name}: {message}"))
+}
+
+/// Refuses, as a `MemoryError` naming the key and the estimate, a run whose memory `estimate`
+/// exceeds what the machine has free (under any cgroup or ulimit limit), before it starts.
+///
+/// # Errors
+/// The estimate is over the limit.
+pub fn check_fits(
+    estimate: &swarm_core::plan::MemoryEstimate,
+    deputies: (&'static str, usize),
+    step_key: &'static str,
+) -> PyResult<()> {
+    let Some(limit) = swarm_results::limits::MemoryLimit::of_machine() else {
+        return Ok(());
+    };
+    swarm_results::limits::check_memory(
+        estimate,
+        &limit,
+        deputies,
+        step_key,
+        "a smaller run (fewer deputies, samples or kept samples)",
+    )
+    .map_err(|e| PyMemoryError::new_err(e.to_string()))
 }

@@ -169,6 +169,12 @@ pub fn run<'py>(
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let plan = scenario.run_plan().map_err(|e| errors::scenario(py, &e))?;
+    let n = plan.swarm.deputies;
+    let mut estimate = plan.memory_estimate();
+    if keep_trajectories {
+        estimate = estimate.keeping_samples(&plan.shared, n);
+    }
+    errors::check_fits(&estimate, ("swarm.deputies", n), plan.shared.step_key())?;
     let orbits = plan.shared.times.last().copied().unwrap_or(0.0) / plan.shared.period_s;
     let shown = OrbitProgress::new(orbits, progress);
     let result = detached_reporting(
@@ -220,6 +226,11 @@ pub fn propagate<'py>(
     let prepared = scenario
         .propagate_plan()
         .map_err(|e| errors::scenario(py, &e))?;
+    let n = prepared.problem.deputies0.len();
+    let estimate = prepared
+        .memory_estimate()
+        .keeping_samples(&prepared.shared, n);
+    errors::check_fits(&estimate, ("deputy", n), prepared.shared.step_key())?;
     let t_end_s = prepared.times().last().copied().unwrap_or(0.0);
     let shown = OrbitProgress::new(t_end_s / prepared.period_s(), progress);
     let result = detached_reporting(

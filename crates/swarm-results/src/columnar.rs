@@ -103,7 +103,7 @@ impl ParquetFile {
     fn create(dir: &Path, name: &str, schema: Arc<Schema>) -> io::Result<Self> {
         let target = dir.join(name);
         let partial = dir.join(format!("{name}.partial"));
-        let file = File::create(&partial)?;
+        let file = crate::files::create_partial(&partial)?;
         let writer = ArrowWriter::try_new(file, schema.clone(), None).map_err(io::Error::other)?;
         Ok(ParquetFile {
             writer,

@@ -150,6 +150,7 @@ fn outputs_in(dir: &Path) -> io::Result<BTreeMap<String, String>> {
         let name = e?.file_name().to_string_lossy().into_owned();
         if name == MANIFEST
             || name == INPUT_COPY
+            || name == crate::folder::LOCK_NAME
             || point_index(&name).is_some()
             || staged_index(&name).is_some()
         {

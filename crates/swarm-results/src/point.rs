@@ -136,11 +136,25 @@ pub fn staging_dir(out: &Path, index: usize) -> PathBuf {
 /// The I/O error.
 pub fn fresh_staging_dir(out: &Path, index: usize) -> io::Result<PathBuf> {
     let dir = staging_dir(out, index);
-    if dir.exists() {
-        std::fs::remove_dir_all(&dir)?;
-    }
+    remove_entry(&dir)?;
     std::fs::create_dir(&dir)?;
     Ok(dir)
+}
+
+/// Removes `path` if there is anything at it, never following a symlink: a folder with its
+/// contents, a file or a symlink itself.
+fn remove_entry(path: &Path) -> io::Result<()> {
+    match std::fs::symlink_metadata(path) {
+        Ok(m) if m.is_dir() => std::fs::remove_dir_all(path),
+        Ok(_) => std::fs::remove_file(path),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(e),
+    }
+}
+
+/// True when `path` is a folder itself, not a symlink to one.
+pub fn is_real_dir(path: &Path) -> bool {
+    std::fs::symlink_metadata(path).is_ok_and(|m| m.is_dir())
 }
 
 /// Moves a staged point to `point_NNNN`, durably: the staged files are synced, then the folder
@@ -153,14 +167,19 @@ pub fn commit_point(out: &Path, staged: &Path, index: usize) -> io::Result<PathB
     if let Ok(d) = std::fs::File::open(staged) {
         let _ = d.sync_all();
     }
-    if target.exists() {
+    if is_real_dir(&target) {
         // A point committed by an earlier attempt (a Dask task run twice): keep the first.
         std::fs::remove_dir_all(staged)?;
         return Ok(target);
     }
+    // Anything else at the name (a file, a symlink) is not a point of this sweep: replaced,
+    // never followed.
+    if !is_real_dir(&target) && std::fs::symlink_metadata(&target).is_ok() {
+        std::fs::remove_file(&target)?;
+    }
     if let Err(e) = std::fs::rename(staged, &target) {
         // Another attempt committed the point in between: keep the first.
-        if target.is_dir() {
+        if is_real_dir(&target) {
             std::fs::remove_dir_all(staged)?;
             return Ok(target);
         }

@@ -100,6 +100,8 @@ pub struct SweepFolder {
     manifest: Mutex<Manifest>,
     records: Mutex<BTreeMap<usize, PointRecord>>,
     resumed: usize,
+    /// The folder's lock, held while the sweep runs.
+    _lock: folder::FolderLock,
 }
 
 /// The finished points of `dir`: every `point_NNNN/point.json` with `NNNN < total`.
@@ -108,7 +110,9 @@ fn finished_points(dir: &Path, total: usize) -> io::Result<BTreeMap<usize, Point
     for e in std::fs::read_dir(dir)? {
         let name = e?.file_name().to_string_lossy().into_owned();
         if let Some(i) = point_index(&name) {
-            if i < total {
+            // A symlink at a point's name is not a finished point: its files live outside the
+            // folder (it is replaced when the point commits).
+            if i < total && crate::point::is_real_dir(&dir.join(&name)) {
                 let r = PointRecord::read(&dir.join(&name))?;
                 done.insert(i, r);
             }
@@ -131,7 +135,7 @@ impl SweepFolder {
         options: &SweepOptions,
         mode: OpenMode,
     ) -> Result<Self, SweepError> {
-        folder::open(dir, mode).map_err(SweepError::Folder)?;
+        let lock = folder::open(dir, mode).map_err(SweepError::Folder)?;
         let total = plan.plans.len();
         let mut records = BTreeMap::new();
         if mode == OpenMode::Resume && dir.join("manifest.json").exists() {
@@ -154,7 +158,7 @@ impl SweepFolder {
         } else if mode == OpenMode::Resume {
             // No manifest: killed before it was written (nothing finished), so start afresh;
             // a folder with files swarmrs did not write is refused.
-            folder::open(dir, OpenMode::Force).map_err(|e| {
+            folder::prepare(dir, OpenMode::Force).map_err(|e| {
                 SweepError::NotTheSameSweep(format!(
                     "--out {}: holds files but no manifest.json, so nothing to resume ({}); choose another folder",
                     dir.display(),
@@ -187,6 +191,7 @@ impl SweepFolder {
             manifest: Mutex::new(manifest),
             records: Mutex::new(records),
             resumed,
+            _lock: lock,
         })
     }
 

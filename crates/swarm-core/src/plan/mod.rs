@@ -13,11 +13,13 @@
 //! from the same tables too.
 
 mod propagate;
+mod resources;
 mod run;
 mod shared;
 mod sweep;
 
 pub use propagate::{PropagatePlan, PropagateReport};
+pub use resources::MemoryEstimate;
 pub use run::{ReburnPlan, RunPlan};
 pub use shared::{window_samples, SharedPlan, DEFAULT_CHIEF_TOL};
 pub use sweep::SweepPlan;

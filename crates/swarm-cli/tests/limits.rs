@@ -1,0 +1,165 @@
+//! Resource limits up front (issue 16): a run whose memory estimate does not fit is refused
+//! before anything is written, naming the key and the estimate; one that fits runs within it.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+mod common;
+use common::example;
+
+/// The nominal scenario with `deputies` deputies at sigma 5 km for `orbits` orbits.
+fn swarm(dir: &Path, deputies: usize, orbits: f64) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(example("nominal.toml"))
+        .unwrap()
+        .replace("deputies = 500", &format!("deputies = {deputies}"))
+        .replace("sigma_m = 500.0", "sigma_m = 5000.0")
+        .replace("orbits = 500.0", &format!("orbits = {orbits}"));
+    let path = dir.join(format!("swarm_{deputies}.toml"));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// `swarm-cli ARGS` under an address-space limit of `limit_kb` (`ulimit -v`), through `sh`.
+fn under_ulimit_v(limit_kb: u64, args: &[&str]) -> Output {
+    let bin = env!("CARGO_BIN_EXE_swarm-cli");
+    Command::new("sh")
+        .arg("-c")
+        .arg(format!("ulimit -v {limit_kb} && exec \"$0\" \"$@\""))
+        .arg(bin)
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn refused_naming(o: &Output, key: &str, out: &Path) -> String {
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains(key) && err.contains("of memory"), "{err}");
+    assert!(!out.exists(), "the output folder was created: {err}");
+    err
+}
+
+#[test]
+fn ten_million_deputies_under_an_8_gb_limit_are_refused_not_aborted() {
+    // The case of the issue: 10^7 deputies for 0.001 orbits aborted in an allocation under
+    // an 8 GB address-space limit. The estimate is about 31 GB.
+    let dir = tempfile::tempdir().unwrap();
+    let input = swarm(dir.path(), 10_000_000, 0.001);
+    let out = dir.path().join("out");
+    let o = under_ulimit_v(
+        8_000_000,
+        &[
+            "run",
+            input.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    let err = refused_naming(&o, "swarm.deputies", &out);
+    assert!(
+        err.contains("10000000 deputies") && err.contains("ulimit -v"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_run_under_an_address_space_limit_it_fits_completes() {
+    // 10^5 deputies: estimated 391 MB (measured peak RSS 298 MB over a whole orbit). Under a
+    // 1.5 GB address-space limit the check lets it run, and it must complete: the slack the
+    // check keeps for thread stacks and allocator arenas is enough.
+    let dir = tempfile::tempdir().unwrap();
+    let input = swarm(dir.path(), 100_000, 0.05);
+    let out = dir.path().join("out");
+    let o = under_ulimit_v(
+        1_500_000,
+        &[
+            "run",
+            input.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "-q",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.join("summary.json").exists());
+    // A million deputies (estimated 3.1 GB, measured 2.45 GB) under 3 GB: refused.
+    let input = swarm(dir.path(), 1_000_000, 0.05);
+    let out = dir.path().join("out_million");
+    let o = under_ulimit_v(
+        3_000_000,
+        &[
+            "run",
+            input.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    refused_naming(&o, "swarm.deputies", &out);
+}
+
+#[test]
+fn max_memory_overrides_the_machine_for_run_propagate_and_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = swarm(dir.path(), 100_000, 0.01);
+    let i = input.to_str().unwrap();
+    let out = dir.path().join("out");
+    let o = out.to_str().unwrap();
+    let run = |extra: &[&str]| {
+        common::bin()
+            .args(["run", i, "--out", o, "-q"])
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let refused = run(&["--max-memory", "200M"]);
+    let err = refused_naming(&refused, "swarm.deputies", &out);
+    assert!(err.contains("--max-memory"), "{err}");
+    assert!(run(&["--max-memory", "1G"]).status.success());
+    let bad = run(&["--max-memory", "lots"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--max-memory"));
+
+    // propagate names its [[deputy]] tables.
+    let p = common::bin()
+        .args([
+            "propagate",
+            example("propagate_nominal.toml").to_str().unwrap(),
+            "--out",
+            dir.path().join("p").to_str().unwrap(),
+            "--max-memory",
+            "1M",
+        ])
+        .output()
+        .unwrap();
+    let err = refused_naming(&p, "deputy", &dir.path().join("p"));
+    assert!(err.contains("deputy: with 3 deputies"), "{err}");
+
+    // A sweep counts its largest point once per job.
+    let text = std::fs::read_to_string(&input).unwrap() + "[sweep]\n\"swarm.seed\" = [1, 2]\n";
+    let sweep = dir.path().join("sweep.toml");
+    std::fs::write(&sweep, text).unwrap();
+    let s = |jobs: &str| {
+        common::bin()
+            .args([
+                "sweep",
+                sweep.to_str().unwrap(),
+                "--out",
+                dir.path().join("s").to_str().unwrap(),
+                "-q",
+                "--max-memory",
+                "600M",
+                "--jobs",
+                jobs,
+            ])
+            .output()
+            .unwrap()
+    };
+    refused_naming(&s("2"), "swarm.deputies", &dir.path().join("s"));
+    let one = s("1");
+    assert!(
+        one.status.success(),
+        "{}",
+        String::from_utf8_lossy(&one.stderr)
+    );
+}
