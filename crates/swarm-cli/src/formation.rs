@@ -5,6 +5,7 @@
 use crate::args::FormationArgs;
 use crate::error::CliError;
 use crate::input::{load, resolved, scenario_error, write_error};
+use crate::interrupt;
 use crate::progress::OrbitBar;
 use crate::session::{Invocation, Session};
 use std::io::Write;
@@ -14,7 +15,7 @@ use swarm_core::control::columns::{
 };
 use swarm_core::control::scenario::{parse_formation_scenario, FormationScenario};
 use swarm_core::control::simulation::FormationSimulation;
-use swarm_core::control::simulation::SimulationResult;
+use swarm_core::control::simulation::{SimulationError, SimulationResult};
 use swarm_core::control::summary::FormationSummary;
 use swarm_results::files::{write_whole, PendingFile};
 
@@ -44,11 +45,20 @@ fn execute(
     let bar = OrbitBar::new(args.quiet, sim.duration_s / scenario.period_s());
     let result = sim.run_with_progress(&mut |fraction| {
         bar.update(fraction);
-        true
+        !interrupt::requested()
     });
     bar.finish();
-    let result =
-        result.map_err(|e| CliError::new(e.kind(), format!("formation run failed: {e}")))?;
+    let result = result.map_err(|e| match e {
+        SimulationError::Cancelled { t_s } => CliError::new(
+            e.kind(),
+            format!(
+                "stopped by a signal after {:.3} orbits; nothing but the manifest is in {}",
+                t_s / scenario.period_s(),
+                out.display()
+            ),
+        ),
+        e => CliError::new(e.kind(), format!("formation run failed: {e}")),
+    })?;
     let io_err = write_error(out);
     let period = scenario.period_s();
     if scenario.control.is_some() {

@@ -5,6 +5,7 @@ pub mod args;
 pub mod error;
 mod formation;
 mod input;
+mod interrupt;
 mod progress;
 mod propagate;
 mod run;
@@ -36,6 +37,7 @@ where
             return e.exit_code();
         }
     };
+    interrupt::install();
     let result = match &cli.command {
         args::Command::Propagate(a) => propagate::run(a, &invocation),
         args::Command::Run(a) => run::run(a, &invocation),

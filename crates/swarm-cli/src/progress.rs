@@ -97,7 +97,8 @@ impl FlightBar {
     }
 }
 
-/// A sample sink that shows each window's last time on a bar, then passes the window on.
+/// A sample sink that shows each window's last time on a bar, then passes the window on; after
+/// a stop signal it fails with [`Interrupted`], which stops the propagation.
 pub struct ProgressSink<'a, S: SampleSink> {
     /// The sink the windows go to.
     pub inner: &'a mut S,
@@ -113,6 +114,21 @@ impl<S: SampleSink> SampleSink for ProgressSink<'_, S> {
         if let Some(&t) = w.t_s.last() {
             self.bar.update(t / self.t_end_s);
         }
+        if crate::interrupt::requested() {
+            return Err(Box::new(Interrupted));
+        }
         Ok(())
     }
 }
+
+/// The error of a [`ProgressSink`] stopped by a signal.
+#[derive(Debug)]
+pub struct Interrupted;
+
+impl std::fmt::Display for Interrupted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("stopped by a signal")
+    }
+}
+
+impl std::error::Error for Interrupted {}

@@ -4,11 +4,12 @@
 use crate::args::PropagateArgs;
 use crate::error::CliError;
 use crate::input::{check_fits, load, resolved, scenario_error, write_error};
-use crate::progress::{OrbitBar, ProgressSink};
+use crate::progress::{Interrupted, OrbitBar, ProgressSink};
 use crate::session::{Invocation, Session};
 use std::time::Instant;
+use swarm_core::error::ErrorKind;
 use swarm_core::plan::PropagatePlan;
-use swarm_core::propagation::{propagate_inertial, propagate_swarm, Formulation};
+use swarm_core::propagation::{propagate_inertial, propagate_swarm, Formulation, PropagationError};
 use swarm_core::scenario::deserialize_toml;
 use swarm_results::files::write_whole;
 use swarm_results::run_folder::CsvSink;
@@ -61,10 +62,21 @@ fn execute(args: &PropagateArgs, plan: &PropagatePlan) -> Result<(), CliError> {
         Ok(r) => r,
         Err(e) => {
             let kept = sink.abandon();
+            let stopped = matches!(&e, PropagationError::Sink(s) if s.is::<Interrupted>());
+            let kind = if stopped {
+                ErrorKind::Cancelled
+            } else {
+                e.kind()
+            };
             return Err(CliError::new(
-                e.kind(),
+                kind,
                 format!(
-                    "propagation failed: {e}; samples written so far are in {} and {}",
+                    "{}; samples written so far are in {} and {}",
+                    if stopped {
+                        "stopped by a signal".to_string()
+                    } else {
+                        format!("propagation failed: {e}")
+                    },
                     kept[0].display(),
                     kept[1].display()
                 ),

@@ -4,9 +4,11 @@
 use crate::args::{RunArgs, SeriesFormat};
 use crate::error::CliError;
 use crate::input::{check_fits, load, resolved, scenario_error, write_error};
+use crate::interrupt;
 use crate::progress::OrbitBar;
 use crate::session::{Invocation, Session};
 use std::path::Path;
+use swarm_core::error::ErrorKind;
 use swarm_core::experiment::RunError;
 use swarm_core::plan::RunPlan;
 use swarm_core::scenario::deserialize_toml;
@@ -64,13 +66,25 @@ fn execute(args: &RunArgs, plan: &RunPlan) -> Result<(), CliError> {
     let bar = OrbitBar::new(args.quiet, orbits);
     let result = run_into(out, plan, files, &mut |fraction| {
         bar.update(fraction);
-        true
+        !interrupt::requested()
     });
     bar.finish();
     let output = match result {
         Ok(o) => o,
         Err(RunFolderError::Io(e)) => return Err(io_err(e)),
         Err(RunFolderError::Run { error, kept }) => {
+            if let RunError::Cancelled { partial } = *error {
+                let mut message = format!(
+                    "stopped by a signal after {:.3} orbits; the metrics up to then are in {}",
+                    partial.summary.completed_orbits,
+                    out.join("summary.json").display()
+                );
+                if !kept.is_empty() {
+                    let names: Vec<String> = kept.iter().map(|k| k.display().to_string()).collect();
+                    message.push_str(&format!(", the samples in {}", names.join(", ")));
+                }
+                return Err(CliError::new(ErrorKind::Cancelled, message));
+            }
             if let RunError::Incomplete { error, partial } = *error {
                 return Err(CliError::new(
                     error.kind(),

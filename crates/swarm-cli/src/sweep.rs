@@ -5,11 +5,11 @@
 use crate::args::SweepArgs;
 use crate::error::CliError;
 use crate::input::{check_fits, load, scenario_error};
+use crate::interrupt;
 use crate::run::format_of;
 use crate::session::{folder_error, Invocation};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
-use std::sync::atomic::AtomicBool;
 use swarm_core::error::ErrorKind;
 use swarm_core::plan::SweepPlan;
 use swarm_core::scenario::parse_sweep;
@@ -139,16 +139,23 @@ pub fn run(args: &SweepArgs, invocation: &Invocation) -> Result<(), CliError> {
         None if !args.quiet => eprintln!("{}", point_line(r, keys, p)),
         None => {}
     };
-    // The CLI is stopped by its signal; a killed sweep is continued with --resume.
-    let never = AtomicBool::new(false);
-    let end = run_local(&folder, &plan, &options, &never, &on_point)
+    // A signal stops the points at their next window; the finished ones stay (--resume).
+    let end = run_local(&folder, &plan, &options, interrupt::flag(), &on_point)
         .map_err(|e| CliError::output(format!("writing {}: {e}", args.out.dir.display())));
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
     let records = match end? {
         SweepEnd::Finished(records) => records,
-        SweepEnd::Stopped(_) => return Err(CliError::new(ErrorKind::Cancelled, "sweep stopped")),
+        SweepEnd::Stopped(p) => return Err(CliError::new(
+            ErrorKind::Cancelled,
+            format!(
+                "stopped by a signal: {} of {} points are finished in {}; continue with --resume",
+                p.done,
+                p.total,
+                args.out.dir.display()
+            ),
+        )),
     };
     let failed: Vec<&PointRecord> = records.iter().filter(|r| !r.completed()).collect();
     if !args.quiet {

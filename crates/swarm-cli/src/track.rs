@@ -7,10 +7,12 @@
 use crate::args::TrackArgs;
 use crate::error::CliError;
 use crate::input::{load, resolved, scenario_error, write_error};
+use crate::interrupt;
 use crate::progress::FlightBar;
 use crate::session::{Invocation, Session};
 use std::io::Write;
 use std::path::Path;
+use swarm_core::error::ErrorKind;
 use swarm_core::tracking::columns::{CASES_COLUMNS, HISTORY_COLUMNS};
 use swarm_core::tracking::{
     parse_tracking_scenario, run_tracking_with_progress, PreparedTracking, ReferenceKind,
@@ -46,11 +48,22 @@ fn execute(
         args.quiet,
         prepared.cases.len() * prepared.positions_m.len(),
     );
-    let result = run_tracking_with_progress(prepared, &|done, _| bar.update(done));
+    let result =
+        run_tracking_with_progress(prepared, &|done, _| bar.update(done), interrupt::flag());
     bar.finish();
     let output = match result {
         Ok(o) => o,
         Err(TrackingError::Incomplete { partial }) => *partial,
+        Err(TrackingError::Cancelled) => {
+            return Err(CliError::new(
+                ErrorKind::Cancelled,
+                format!(
+                    "stopped by a signal before every flight landed; nothing but the \
+                     manifest is in {}",
+                    out.display()
+                ),
+            ))
+        }
         Err(e) if !e.kind().is_runtime() => {
             return Err(CliError::input(format!("{}: {e}", args.scenario.display())))
         }

@@ -195,16 +195,17 @@ pub fn run<'py>(
     )?;
     match result {
         (Ok(o), streamed) => output_dict(py, o, streamed),
-        (Err(e @ RunError::Incomplete { .. }), streamed) => {
-            // The metrics up to the failure travel with the exception as `.partial`.
+        (Err(e @ (RunError::Incomplete { .. } | RunError::Cancelled { .. })), streamed) => {
+            // The metrics up to the failure (or the interrupt) travel with the exception as
+            // `.partial`.
             let err = match &e {
                 RunError::Incomplete { error, .. } => {
                     errors::of_kind(py, error.kind(), error.to_string(), error.failure())
                 }
                 _ => run_error(py, &e),
             };
-            if let RunError::Incomplete { partial, .. } = e {
-                let partial = output_dict(py, *partial, streamed)?;
+            if let Some(partial) = e.into_partial() {
+                let partial = output_dict(py, partial, streamed)?;
                 err.value(py).setattr("partial", partial)?;
             }
             Err(err)

@@ -12,7 +12,7 @@ use pyo3::types::PyDict;
 use swarm_core::error::ErrorKind;
 use swarm_core::tracking::summary::CaseSummary;
 use swarm_core::tracking::{
-    parse_tracking_scenario, run_tracking as run_campaign, HistoryRow, PreparedTracking,
+    parse_tracking_scenario, run_tracking_with_progress, HistoryRow, PreparedTracking,
     TrackingError, TrackingOutput, TrackingScenario, TrackingSummary,
 };
 
@@ -227,8 +227,8 @@ fn result_dict<'py>(
 /// flights raise `IntegrationError` with the others (the CLI's summary with its `failed: ...`
 /// status) as the result dict in `.partial`.
 ///
-/// The core campaign has no cancellation hook: Ctrl-C is noticed while it runs but takes
-/// effect only when it returns (its result is then dropped and `KeyboardInterrupt` raised).
+/// Ctrl-C stops it once the flights in the air land (no new flight starts) and raises
+/// `KeyboardInterrupt`.
 #[pyfunction]
 pub fn run_tracking<'py>(
     py: Python<'py>,
@@ -236,9 +236,10 @@ pub fn run_tracking<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = scenario.inner.clone();
     let prepared = scenario.prepared(py)?;
-    // `detached` gives the panic handling and the signal checks; the flag it passes is not
-    // looked at, since run_tracking cannot be stopped part way.
-    let result = detached(py, |_cancel| run_campaign(&prepared))?;
+    // `detached` gives the panic handling and the signal checks; its flag stops the flights.
+    let result = detached(py, |cancel| {
+        run_tracking_with_progress(&prepared, &|_, _| {}, cancel)
+    })?;
     match result {
         Ok(out) => result_dict(py, &s, &prepared, &out, out.status()),
         Err(TrackingError::Incomplete { partial }) => {

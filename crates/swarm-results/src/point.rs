@@ -104,12 +104,7 @@ pub fn run_point(
         Err(RunFolderError::Run { error, .. }) => {
             record.status = format!("failed: {}", error.kind().name());
             record.error = Some(error.to_string());
-            match *error {
-                swarm_core::experiment::RunError::Incomplete { partial, .. } => {
-                    Some(partial.summary)
-                }
-                _ => None,
-            }
+            error.into_partial().map(|p| p.summary)
         }
     };
     if let Some(s) = summary {

@@ -174,7 +174,8 @@ impl SampleSink for StreamedFiles {
 /// Why a run into a folder failed.
 #[derive(Debug)]
 pub enum RunFolderError {
-    /// The run failed. With [`RunError::Incomplete`] the metrics up to the failure are in
+    /// The run failed. With [`RunError::Incomplete`] or [`RunError::Cancelled`] the metrics up
+    /// to the failure are in
     /// summary.json (and the other metric files); `kept` lists the streamed files left under
     /// their `.partial` names.
     Run {
@@ -223,7 +224,7 @@ pub fn run_into(
         Ok(o) => o,
         Err(error) => {
             let kept = streamed.abandon();
-            if let RunError::Incomplete { partial, .. } = &error {
+            if let Some(partial) = error.partial() {
                 write_outputs(dir, partial, files.format)?;
             }
             return Err(RunFolderError::Run {

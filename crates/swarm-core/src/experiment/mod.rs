@@ -63,9 +63,13 @@ pub enum RunError {
         /// The results up to the failure.
         partial: Box<RunOutput>,
     },
-    /// Cancelled by the progress callback.
+    /// Cancelled by the progress callback; `partial` holds the metrics of every sample before
+    /// the cancellation (its summary's `status` says when).
     #[error("cancelled")]
-    Cancelled,
+    Cancelled {
+        /// The results up to the cancellation.
+        partial: Box<RunOutput>,
+    },
 }
 
 impl RunError {
@@ -77,7 +81,25 @@ impl RunError {
                 ErrorKind::Input
             }
             RunError::Propagation(e) | RunError::Incomplete { error: e, .. } => e.kind(),
-            RunError::Cancelled => ErrorKind::Cancelled,
+            RunError::Cancelled { .. } => ErrorKind::Cancelled,
+        }
+    }
+
+    /// The metrics up to the failure or cancellation, if the run got that far.
+    pub fn partial(&self) -> Option<&RunOutput> {
+        match self {
+            RunError::Incomplete { partial, .. } | RunError::Cancelled { partial } => Some(partial),
+            _ => None,
+        }
+    }
+
+    /// The same, taken out of the error.
+    pub fn into_partial(self) -> Option<RunOutput> {
+        match self {
+            RunError::Incomplete { partial, .. } | RunError::Cancelled { partial } => {
+                Some(*partial)
+            }
+            _ => None,
         }
     }
 
@@ -294,16 +316,17 @@ pub fn run(
             propagate_inertial(&problem, &shared.settings, &shared.times, &mut sink)
         }
     };
-    let (report, failure) = match result {
-        Ok(r) => (r, None),
+    let (report, failure, cancelled) = match result {
+        Ok(r) => (r, None, false),
         Err(PropagationError::Sink(e)) if e.is::<CancelledError>() => {
-            return Err(RunError::Cancelled)
+            (PropagationReport::default(), None, true)
         }
-        Err(e) => (PropagationReport::default(), Some(e)),
+        Err(e) => (PropagationReport::default(), Some(e), false),
     };
     let wall_time_s = start.elapsed().as_secs_f64();
     let completed_orbits = sink.last_t_s / shared.period_s;
     let status = match &failure {
+        None if cancelled => format!("cancelled after {completed_orbits:.3} orbits"),
         None => "completed".to_string(),
         Some(e) => format!("failed after {completed_orbits:.3} orbits: {e}"),
     };
@@ -335,6 +358,9 @@ pub fn run(
         delta_v_convention: metrics.delta_v,
     };
     match failure {
+        None if cancelled => Err(RunError::Cancelled {
+            partial: Box::new(output),
+        }),
         None => Ok(output),
         Some(error) => Err(RunError::Incomplete {
             error,

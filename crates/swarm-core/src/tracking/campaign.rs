@@ -15,6 +15,7 @@ use crate::integrate::Outcome;
 use crate::propagation::{Body, ChiefEphemeris, ChiefPropagator, Failure};
 use rayon::prelude::*;
 use std::f64::consts::TAU;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The references of one deputy.
 #[derive(Clone, Debug, PartialEq)]
@@ -127,6 +128,9 @@ pub enum TrackingError {
     /// Invalid integration settings.
     #[error("integrator: {0}")]
     Settings(String),
+    /// Cancelled by the progress callback before every flight was flown.
+    #[error("cancelled")]
+    Cancelled,
     /// Some flights failed; the others are in `partial`.
     #[error("{} flights failed, the first: {}", .partial.failures.len(), .partial.failures.first().map_or(String::new(), ToString::to_string))]
     Incomplete {
@@ -144,6 +148,7 @@ impl TrackingError {
             | TrackingError::Controller(_)
             | TrackingError::Settings(_) => ErrorKind::Input,
             TrackingError::Chief { failure, .. } => failure.kind.error_kind(),
+            TrackingError::Cancelled => ErrorKind::Cancelled,
             TrackingError::Incomplete { partial } => partial
                 .failures
                 .first()
@@ -196,17 +201,19 @@ fn chief_ephemeris(
 /// [`TrackingError`]: a reference or the controller that cannot be built, a chief that cannot
 /// be integrated, or failed flights ([`TrackingError::Incomplete`], with the others).
 pub fn run_tracking(p: &PreparedTracking) -> Result<TrackingOutput, TrackingError> {
-    run_tracking_with_progress(p, &|_, _| {})
+    run_tracking_with_progress(p, &|_, _| {}, &AtomicBool::new(false))
 }
 
 /// [`run_tracking`], calling `progress(flights_done, flights)` after each flight (a case
-/// flown by one deputy), from whichever thread flew it.
+/// flown by one deputy), from whichever thread flew it. Setting `stop` (from any thread) ends
+/// every flight at its next control interval and the run with [`TrackingError::Cancelled`].
 ///
 /// # Errors
-/// As [`run_tracking`].
+/// As [`run_tracking`], or [`TrackingError::Cancelled`].
 pub fn run_tracking_with_progress(
     p: &PreparedTracking,
     progress: &(dyn Fn(usize, usize) + Sync),
+    stop: &AtomicBool,
 ) -> Result<TrackingOutput, TrackingError> {
     let start = std::time::Instant::now();
     let f = &p.flight;
@@ -237,6 +244,9 @@ pub fn run_tracking_with_progress(
         .par_iter()
         .enumerate()
         .map(|(j, pos)| {
+            if stop.load(Ordering::Relaxed) {
+                return Err(TrackingError::Cancelled);
+            }
             let e = |error| TrackingError::Reference { deputy: j, error };
             let closed =
                 J2InvariantReference::build(p.field, &p.chief0, pos, &p.reference).map_err(e)?;
@@ -274,49 +284,53 @@ pub fn run_tracking_with_progress(
         .collect();
     let done = std::sync::atomic::AtomicUsize::new(0);
     let flown = |r: Result<FlightResult, FlightError>| {
-        let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        let k = done.fetch_add(1, Ordering::Relaxed) + 1;
         progress(k, jobs.len());
         r
     };
+    let fly_one = |c: usize, j: usize| -> Result<FlightResult, FlightError> {
+        let spec = p.cases[c];
+        let ti = p
+            .truths
+            .iter()
+            .position(|t| t.drag == spec.drag)
+            .ok_or_else(|| FlightError::Settings("no truth model for the case".into()))?;
+        let (truth, eph) = (&p.truths[ti], &ephemerides[ti]);
+        let refs = &references[j];
+        let reference = refs
+            .get(spec.reference)
+            .ok_or_else(|| FlightError::Settings("reference not built".into()))?;
+        let x0 = if spec.controlled {
+            let f0 = eph.frame_at(0.0)?;
+            reference.state_at(0.0, &truth.chief, &f0)?.state()
+        } else {
+            match spec.reference {
+                ReferenceKind::HcwPro => refs.eq14_state,
+                _ => refs.eq41_state,
+            }
+        };
+        let pilot = Pilot {
+            controller: spec.controlled.then_some(&controller),
+            errors: spec.errors.then_some((&p.errors, p.seed, j as u64)),
+            stop: Some(stop),
+        };
+        fly(
+            eph,
+            truth.relative,
+            p.deputy_half_b_m2_kg,
+            reference,
+            &x0,
+            &pilot,
+            f,
+        )
+    };
     let results: Vec<Result<FlightResult, FlightError>> = jobs
         .par_iter()
-        .map(|&(c, j)| {
-            let spec = p.cases[c];
-            let ti = p
-                .truths
-                .iter()
-                .position(|t| t.drag == spec.drag)
-                .ok_or_else(|| FlightError::Settings("no truth model for the case".into()))?;
-            let (truth, eph) = (&p.truths[ti], &ephemerides[ti]);
-            let refs = &references[j];
-            let reference = refs
-                .get(spec.reference)
-                .ok_or_else(|| FlightError::Settings("reference not built".into()))?;
-            let x0 = if spec.controlled {
-                let f0 = eph.frame_at(0.0)?;
-                reference.state_at(0.0, &truth.chief, &f0)?.state()
-            } else {
-                match spec.reference {
-                    ReferenceKind::HcwPro => refs.eq14_state,
-                    _ => refs.eq41_state,
-                }
-            };
-            let pilot = Pilot {
-                controller: spec.controlled.then_some(&controller),
-                errors: spec.errors.then_some((&p.errors, p.seed, j as u64)),
-            };
-            fly(
-                eph,
-                truth.relative,
-                p.deputy_half_b_m2_kg,
-                reference,
-                &x0,
-                &pilot,
-                f,
-            )
-        })
-        .map(flown)
+        .map(|&(c, j)| flown(fly_one(c, j)))
         .collect();
+    if stop.load(Ordering::Relaxed) {
+        return Err(TrackingError::Cancelled);
+    }
 
     let mut cases: Vec<CaseRun> = p
         .cases

@@ -19,6 +19,7 @@ use crate::dynamics::{DynamicsError, RelativeModel};
 use crate::error::ErrorKind;
 use crate::integrate::{Integrator, IntegratorOptions, Method, OdeSystem, Outcome};
 use crate::propagation::{Body, ChiefEphemeris, Failure};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The truth model of one deputy: its LVLH state relative to the chief of `eph`.
 pub struct TruthDeputy<'a> {
@@ -91,6 +92,9 @@ pub struct Pilot<'a> {
     pub controller: Option<&'a ImpulsiveLqr>,
     /// Error sizes and the deputy's stream (`None`: perfect navigation and actuation).
     pub errors: Option<(&'a ErrorModel, u64, u64)>,
+    /// When set (from any thread), the flight ends at its next control interval with
+    /// [`FlightError::Cancelled`].
+    pub stop: Option<&'a AtomicBool>,
 }
 
 /// One row of the history: the state at a control instant, before the impulse.
@@ -159,6 +163,9 @@ pub enum FlightError {
     /// Invalid settings.
     #[error("{0}")]
     Settings(String),
+    /// Stopped by [`Pilot::stop`].
+    #[error("cancelled")]
+    Cancelled,
 }
 
 impl FlightError {
@@ -168,6 +175,7 @@ impl FlightError {
             FlightError::Integration(f) => f.kind.error_kind(),
             FlightError::Reference(e) => e.kind(),
             FlightError::Settings(_) => ErrorKind::Input,
+            FlightError::Cancelled => ErrorKind::Cancelled,
         }
     }
 
@@ -306,6 +314,9 @@ pub fn fly(
     let (mut total, mut sum_abs, mut commanded, mut fired) = (0.0, 0.0, 0.0, 0usize);
 
     for k in 0..=intervals {
+        if pilot.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+            return Err(FlightError::Cancelled);
+        }
         let t_k = if k == intervals {
             t_final
         } else {
