@@ -7,6 +7,7 @@ import os
 from typing import TYPE_CHECKING, Any, ClassVar, Protocol
 
 from . import _swarmrs
+from .errors import ScenarioError
 
 if TYPE_CHECKING:
     from typing_extensions import Self
@@ -20,6 +21,19 @@ def _drop_none(value: Any) -> Any:
     if isinstance(value, (list, tuple)):
         return [_drop_none(v) for v in value]
     return value
+
+
+def file_path(path: object, name: str = "path") -> str:
+    """``path`` as a file-system path: a ``str`` or an ``os.PathLike`` of ``str``. Anything
+    else (an ``int`` would open a file descriptor, ``bytes``, ``None``) is a
+    :class:`ScenarioError` naming the argument."""
+    if isinstance(path, (str, os.PathLike)) and not isinstance(path, bool):
+        p = os.fspath(path)
+        if isinstance(p, str):
+            return p
+    raise ScenarioError(
+        f"{name}: expected a str or os.PathLike path, got {type(path).__name__} {path!r}"
+    )
 
 
 def _set_dotted(table: dict[str, Any], key: str, value: Any) -> None:
@@ -77,8 +91,9 @@ class _Tables:
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Self:
-        """Reads and validates a TOML file."""
-        with open(path, encoding="utf-8") as f:
+        """Reads and validates a TOML file (``path``: a ``str`` or ``os.PathLike``; an
+        ``int`` is refused, never read as a file descriptor)."""
+        with open(file_path(path), encoding="utf-8") as f:
             return cls.from_toml(f.read())
 
     @classmethod

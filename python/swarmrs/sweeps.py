@@ -19,7 +19,8 @@ from typing import Any
 import numpy as np
 
 from . import _swarmrs
-from .scenario import _drop_none
+from .errors import ScenarioError
+from .scenario import _drop_none, file_path
 
 __all__ = ["SWEEP_METRICS", "sweep"]
 
@@ -37,9 +38,13 @@ def _source(spec: str | os.PathLike[str] | dict[str, Any]) -> str | dict[str, An
     if isinstance(spec, os.PathLike) or (
         isinstance(spec, str) and "\n" not in spec and os.path.exists(spec)
     ):
-        with open(spec, encoding="utf-8") as f:
+        with open(file_path(spec, "spec"), encoding="utf-8") as f:
             return f.read()
-    return str(spec)
+    if not isinstance(spec, str):
+        raise ScenarioError(
+            f"spec: expected TOML text, a path or a dict, got {type(spec).__name__} {spec!r}"
+        )
+    return spec
 
 
 def _mode(resume: bool, force: bool) -> str:
@@ -153,7 +158,7 @@ def sweep(
         raise ValueError("client and executor: choose one")
     mode = _mode(resume, force)
     scratch = tempfile.TemporaryDirectory(prefix="swarmrs-sweep-") if out is None else None
-    folder = scratch.name if scratch is not None else os.fspath(out)  # type: ignore[arg-type]
+    folder = scratch.name if scratch is not None else file_path(out, "out")
     try:
         native = _swarmrs.NativeSweep(
             source,

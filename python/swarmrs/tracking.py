@@ -145,9 +145,8 @@ def run_tracking(
     the per-impulse history (default: the scenario's ``output.history``); it does not change
     the other numbers.
 
-    The GIL is released while it runs. The core campaign has no cancellation hook, so Ctrl-C
-    cannot stop it part way: it is noticed, takes effect when the campaign returns (the result
-    is dropped) and raises ``KeyboardInterrupt`` then.
+    The GIL is released while it runs. Ctrl-C stops every flight at its next control interval
+    and raises ``KeyboardInterrupt``.
 
     Raises :class:`ScenarioError` for bad input (including a deputy position where Eq. 41 has no
     real solution and a controller whose DARE has no stabilising solution) and

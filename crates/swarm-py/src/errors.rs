@@ -66,7 +66,8 @@ pub fn scenario(py: Python<'_>, e: &ScenarioError) -> PyErr {
 
 /// A `ValueError` naming the argument.
 pub fn argument(name: &str, message: impl std::fmt::Display) -> PyErr {
-    PyValueError::new_err(format!("{name}: {message}"))
+    let message = format!("{name}: {message}");
+    Python::attach(|py| of_kind(py, ErrorKind::Input, message, None))
 }
 
 /// Refuses, as a `MemoryError` naming the key and the estimate, a run whose memory `estimate`

@@ -29,6 +29,27 @@ fn flat6(v: impl IntoIterator<Item = [f64; 6]>) -> Vec<f64> {
     v.into_iter().flatten().collect()
 }
 
+/// `out` (rows of six values) if every value is finite; else a `ScenarioError` naming the first
+/// row of `name` without a finite conversion and `why` such rows have none. No NaN leaves.
+fn finite(name: &str, out: Vec<f64>, why: &str) -> PyResult<Vec<f64>> {
+    match out
+        .chunks_exact(6)
+        .position(|row| row.iter().any(|v| !v.is_finite()))
+    {
+        None => Ok(out),
+        Some(k) => Err(argument(
+            name,
+            format!("row {k} has no finite conversion ({why})"),
+        )),
+    }
+}
+
+/// Why an ECI state has no elements.
+const DEGENERATE_STATE: &str =
+    "a degenerate state: zero position, or a velocity parallel to the position (r x v = 0)";
+/// Why elements have no finite state.
+const EXTREME_ELEMENTS: &str = "values too large or too small to represent";
+
 /// Classical elements `(n, 6)` `[a_m, e, inc_rad, raan_rad, argp_rad, nu_rad]` to ECI states
 /// `(n, 6)` `[x_m, y_m, z_m, vx_m_s, vy_m_s, vz_m_s]`.
 #[pyfunction]
@@ -61,7 +82,7 @@ pub fn classical_to_eci<'py>(
             elements_to_eci(&el, MU_EARTH_M3_S2).to_array()
         }))
     })?;
-    array(py, out, &[r.len(), 6])
+    array(py, finite("elements", out, EXTREME_ELEMENTS)?, &[r.len(), 6])
 }
 
 /// ECI states `(n, 6)` to classical elements `(n, 6)` (see [`classical_to_eci`]).
@@ -77,7 +98,7 @@ pub fn eci_to_classical<'py>(
             [e.a_m, e.e, e.inc_rad, e.raan_rad, e.argp_rad, e.nu_rad]
         }))
     })?;
-    array(py, out, &[r.len(), 6])
+    array(py, finite("states", out, DEGENERATE_STATE)?, &[r.len(), 6])
 }
 
 /// ECI states `(n, 6)` to hybrid elements `(n, 6)` `[r_m, vx_m_s, h_m2_s, raan_rad, inc_rad,
@@ -89,7 +110,7 @@ pub fn eci_to_hybrid<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let r = rows("states", &states, 6, false)?;
     let out = quick(py, || flat6(r.iter().map(|s| to_hybrid(&state(s)))))?;
-    array(py, out, &[r.len(), 6])
+    array(py, finite("states", out, DEGENERATE_STATE)?, &[r.len(), 6])
 }
 
 /// Hybrid elements `(n, 6)` to ECI states `(n, 6)`.
@@ -113,7 +134,7 @@ pub fn hybrid_to_eci<'py>(
                 .map(|x| from_hybrid(&[x[0], x[1], x[2], x[3], x[4], x[5]]).to_array()),
         )
     })?;
-    array(py, out, &[r.len(), 6])
+    array(py, finite("hybrid", out, EXTREME_ELEMENTS)?, &[r.len(), 6])
 }
 
 /// The chief's ECI state, LVLH-to-ECI rotation and frame angular velocity (Morgan Eqs. 51-53)
@@ -128,7 +149,17 @@ fn chief_frame(chief: &[f64], model: &str) -> PyResult<Frame> {
     .frame(&x)
     .map_err(|e| argument("chief", e))?;
     let rot = lvlh_to_eci_rotation(x[3], x[4], x[5]);
-    Ok((c, rot, Vector3::new(f.omega_x_rad_s, 0.0, f.omega_z_rad_s)))
+    let omega = Vector3::new(f.omega_x_rad_s, 0.0, f.omega_z_rad_s);
+    if !(x.iter().all(|v| v.is_finite())
+        && rot.iter().all(|v| v.is_finite())
+        && omega.iter().all(|v| v.is_finite()))
+    {
+        return Err(argument(
+            "chief",
+            format!("has no LVLH frame ({DEGENERATE_STATE})"),
+        ));
+    }
+    Ok((c, rot, omega))
 }
 
 /// The deputies' rows and the chief's frame, for the LVLH conversions.
@@ -160,7 +191,7 @@ pub fn eci_to_lvlh<'py>(
     let out = quick(py, || {
         flat6(d.iter().map(|s| to_lvlh(&cs, &rot, &omega, &state(s))))
     })?;
-    array(py, out, &[d.len(), 6])
+    array(py, finite("deputies", out, EXTREME_ELEMENTS)?, &[d.len(), 6])
 }
 
 /// Deputies' LVLH states `(n, 6)` to ECI, the inverse of [`eci_to_lvlh`].
@@ -178,7 +209,7 @@ pub fn lvlh_to_eci<'py>(
             from_lvlh(&cs, &rot, &omega, &[s[0], s[1], s[2], s[3], s[4], s[5]]).to_array()
         }))
     })?;
-    array(py, out, &[d.len(), 6])
+    array(py, finite("deputies", out, EXTREME_ELEMENTS)?, &[d.len(), 6])
 }
 
 /// An ECI state from a row of six values (rows are checked for their width).

@@ -61,12 +61,20 @@ pub fn detached_reporting<T: Send>(
         std::thread::scope(|s| {
             let (done_tx, done_rx) = std::sync::mpsc::channel::<()>();
             let cancel_ref = &cancel;
-            let handle = s.spawn(move || {
+            let spawned = std::thread::Builder::new().spawn_scoped(s, move || {
                 let r = catch_unwind(AssertUnwindSafe(|| on_pool(|| work(cancel_ref))));
                 // Wake the waiting thread at once rather than at its next poll.
                 let _ = done_tx.send(());
                 r
             });
+            // No thread could be created (a process or memory limit): an error, not a panic.
+            let handle = match spawned {
+                Ok(h) => h,
+                Err(e) => {
+                    let message = format!("cannot start a worker thread: {e}");
+                    return Err(Python::attach(|py| swarm_error(py, "SwarmError", message)));
+                }
+            };
             let mut interrupt: Option<PyErr> = None;
             loop {
                 let finished = match done_rx.recv_timeout(Duration::from_millis(20)) {

@@ -2,7 +2,8 @@
 
 use crate::arrays::{array, flat};
 use crate::errors::argument;
-use crate::gil::quick;
+use crate::gil::{detached, quick};
+use std::sync::atomic::Ordering;
 use numpy::PyReadonlyArrayDyn;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -70,6 +71,9 @@ pub fn drift<'py>(
     array(py, out, &[n])
 }
 
+/// The values (deputies x 6) of one chunk of [`collisions`].
+const CHUNK_VALUES: usize = 1 << 20;
+
 /// Collision metrics (Morgan Eqs. 2-3) of positions `(n_t, n, 3)` [m] at `t_s` within
 /// `collision_distance_m`; with `velocities` `(n_t, n, 3)` [m/s] the continuous check too.
 #[pyfunction]
@@ -108,18 +112,28 @@ pub fn collisions<'py>(
     };
     let p = p.to_vec();
     let continuous = v.is_some();
-    let acc = quick(py, move || {
-        let mut states = Vec::with_capacity(nt * n * 6);
-        for i in 0..nt * n {
-            states.extend_from_slice(&p[3 * i..3 * i + 3]);
-            match &v {
-                Some(vv) => states.extend_from_slice(&vv[3 * i..3 * i + 3]),
-                None => states.extend_from_slice(&[0.0; 3]),
-            }
-        }
+    // In chunks of about 2^20 values, so Ctrl-C stops it between two chunks and the copy in
+    // the engine's layout stays small.
+    let chunk = (CHUNK_VALUES / (n * 6).max(1)).max(1);
+    let acc = detached(py, move |cancel| {
         let mut acc = CollisionAccumulator::new(collision_distance_m, n, continuous);
-        if nt > 0 && n > 0 {
-            acc.add_samples(&Samples::contiguous(&t, &states, n));
+        let mut states = Vec::with_capacity(chunk.min(nt) * n * 6);
+        for k0 in (0..nt).step_by(chunk) {
+            if cancel.load(Ordering::Relaxed) {
+                break;
+            }
+            let k1 = (k0 + chunk).min(nt);
+            states.clear();
+            for i in k0 * n..k1 * n {
+                states.extend_from_slice(&p[3 * i..3 * i + 3]);
+                match &v {
+                    Some(vv) => states.extend_from_slice(&vv[3 * i..3 * i + 3]),
+                    None => states.extend_from_slice(&[0.0; 3]),
+                }
+            }
+            if n > 0 {
+                acc.add_samples(&Samples::contiguous(&t[k0..k1], &states, n));
+            }
         }
         acc
     })?;

@@ -1,0 +1,152 @@
+"""Hostile inputs at the Python boundary (issue 16, item 5): paths are str or os.PathLike
+(never an int read as a file descriptor), every input error is a ScenarioError, and a
+conversion without a finite result raises instead of returning NaN."""
+
+from __future__ import annotations
+
+import os
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import swarmrs
+from conftest import EXAMPLES, short_nominal
+from swarmrs import frames
+from swarmrs.errors import ScenarioError
+
+#: A chief in the nominal 500 km circular orbit at i = 45 deg (ECI, m and m/s).
+CHIEF = np.array([6878137.0, 0.0, 0.0, 0.0, 7612.6 * np.sqrt(0.5), 7612.6 * np.sqrt(0.5)])
+
+LOADERS: list[Callable[[Any], object]] = [
+    swarmrs.Scenario.load,
+    swarmrs.FormationScenario.load,
+    swarmrs.TrackingScenario.load,
+    swarmrs.run,
+    swarmrs.propagate,
+    swarmrs.run_formation,
+    swarmrs.run_tracking,
+]
+
+
+@pytest.mark.parametrize("bad", [1, 0, True, None, 2.5, b"examples/nominal.toml"])
+@pytest.mark.parametrize("load", LOADERS, ids=lambda f: f.__qualname__)
+def test_a_path_that_is_not_a_str_or_pathlike_is_refused(
+    load: Callable[[Any], object], bad: object
+) -> None:
+    with pytest.raises(ScenarioError, match="path: expected a str or os.PathLike"):
+        load(bad)
+    # File descriptors 0 and 1 were not read or closed.
+    os.fstat(0)
+    os.fstat(1)
+    print("stdout still open", file=sys.stdout, flush=True)
+
+
+def test_a_sweep_spec_or_out_of_the_wrong_type_is_refused(tmp_path: Path) -> None:
+    with pytest.raises(ScenarioError, match="spec: expected TOML text, a path or a dict"):
+        swarmrs.sweep(1)  # type: ignore[arg-type]
+    with pytest.raises(ScenarioError, match="out: expected a str or os.PathLike"):
+        swarmrs.sweep(EXAMPLES / "altitude.toml", out=3)  # type: ignore[arg-type]
+    os.fstat(1)
+
+
+def test_paths_as_str_and_pathlike_both_load() -> None:
+    a = swarmrs.Scenario.load(EXAMPLES / "nominal.toml")
+    b = swarmrs.Scenario.load(str(EXAMPLES / "nominal.toml"))
+    assert a == b
+
+
+NATIVE_ARGUMENT_ERRORS: dict[str, Callable[[], object]] = {
+    "shape": lambda: swarmrs._swarmrs.eci_to_hybrid(np.zeros((3, 5))),
+    "model": lambda: frames.eci_to_lvlh(CHIEF, np.ones((1, 6)), model="x"),
+    "elements range": lambda: frames.classical_to_eci(np.array([[7e6, 1.5, 0, 0, 0, 0]])),
+    "hybrid range": lambda: frames.hybrid_to_eci(np.array([[-1.0, 0, 1e10, 0, 0, 0]])),
+}
+
+
+@pytest.mark.parametrize("call", NATIVE_ARGUMENT_ERRORS.values(), ids=NATIVE_ARGUMENT_ERRORS)
+def test_the_native_modules_argument_errors_are_scenario_errors(
+    call: Callable[[], object],
+) -> None:
+    with pytest.raises(ScenarioError) as e:
+        call()
+    assert e.value.kind == "input"
+
+
+DEGENERATE: dict[str, tuple[Callable[[], object], str]] = {
+    "eci_to_classical at the origin": (
+        lambda: frames.eci_to_classical(np.zeros((1, 6))),
+        "states: row 0 has no finite conversion",
+    ),
+    "eci_to_classical, radial velocity": (
+        lambda: frames.eci_to_classical(np.array([[7e6, 0, 0, 0, 0, 0], [7e6, 0, 0, 100, 0, 0]])),
+        "states: row 0 has no finite conversion",
+    ),
+    "eci_to_hybrid, r x v = 0": (
+        lambda: frames.eci_to_hybrid(np.vstack([CHIEF, [7e6, 0, 0, 100, 0, 0]])),
+        "states: row 1 has no finite conversion",
+    ),
+    "classical_to_eci, a denormal semi-major axis": (
+        lambda: frames.classical_to_eci(np.array([[1e-320, 0.0, 0, 0, 0, 0]])),
+        "elements: row 0 has no finite conversion",
+    ),
+    "eci_to_lvlh, a chief at the origin": (
+        lambda: frames.eci_to_lvlh(np.zeros(6), np.ones((1, 6))),
+        "chief: ",
+    ),
+    "lvlh_to_eci, a chief with r x v = 0": (
+        lambda: frames.lvlh_to_eci(np.array([7e6, 0, 0, 100, 0, 0]), np.ones((1, 6))),
+        "chief: ",
+    ),
+}
+
+
+@pytest.mark.parametrize("case", DEGENERATE.values(), ids=DEGENERATE)
+def test_a_degenerate_state_raises_instead_of_returning_nan(
+    case: tuple[Callable[[], object], str],
+) -> None:
+    call, message = case
+    with pytest.raises(ScenarioError, match=message):
+        call()
+
+
+def test_conversions_of_valid_states_stay_finite_and_round_trip() -> None:
+    rng = np.random.default_rng(16)
+    deputies = CHIEF + rng.normal(0.0, 1.0, (50, 6)) * [1e3, 1e3, 1e3, 1.0, 1.0, 1.0]
+    for convert, back in [
+        (frames.eci_to_classical, frames.classical_to_eci),
+        (frames.eci_to_hybrid, frames.hybrid_to_eci),
+    ]:
+        there = convert(deputies)
+        assert np.all(np.isfinite(there))
+        # Round trip to 1e-4 m: these orbits are near-circular (e ~ 1e-4), where the argument
+        # of perigee and true anomaly are each ill-conditioned (~1/e x 1e-16 x 7e6 m = 1e-5 m).
+        np.testing.assert_allclose(back(there), deputies, rtol=0, atol=1e-4)
+    lvlh = frames.eci_to_lvlh(CHIEF, deputies)
+    np.testing.assert_allclose(frames.lvlh_to_eci(CHIEF, lvlh), deputies, rtol=0, atol=1e-6)
+
+
+def test_collisions_over_many_chunks_equal_the_runs_own_windows() -> None:
+    # 64 deputies x 3001 samples x 6 values = 1.15e6 values: two of the chunks
+    # metrics.collisions works in (so Ctrl-C can stop it between them). The run measured the
+    # same samples in its own propagation windows: the two must agree exactly.
+    # A 30 m collision distance, so that 64 deputies meet at all.
+    text = short_nominal(deputies=64, orbits=50.0).replace(
+        'collision_check = "sampled"', 'collision_check = "continuous"'
+    )
+    text = text.replace("collision_distance_m = 1.0", "collision_distance_m = 30.0")
+    r = swarmrs.run(swarmrs.Scenario.from_toml(text), keep_trajectories=True)
+    assert r.states is not None and r.t_s is not None
+    assert r.states.size > 1 << 20
+    c = swarmrs.metrics.collisions(
+        r.states[:, :, :3], r.t_s, collision_distance_m=30.0, velocities=r.states[:, :, 3:]
+    )
+    np.testing.assert_array_equal(c.collision_fraction_sampled, r.collision_fraction_sampled)
+    assert c.collision_fraction_continuous is not None
+    assert r.collision_fraction_continuous is not None
+    np.testing.assert_array_equal(
+        c.collision_fraction_continuous, r.collision_fraction_continuous
+    )
+    assert r.collision_fraction_continuous[-1] > 0.0, "the check must find something"
