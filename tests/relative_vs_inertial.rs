@@ -104,12 +104,40 @@ fn cases() -> [(&'static str, [f64; 6]); 3] {
 }
 
 fn check(model: &str) {
-    for (label, chief) in cases() {
+    let readme = readme_column(model);
+    for (k, (label, chief)) in cases().into_iter().enumerate() {
         let (dp, dv) = disagreement(chief, model, DragVelocity::Exact, Atmosphere::default());
         println!("{model:8} {label}: position {dp:.2e} m, velocity {dv:.2e} m/s");
         assert!(dp < POSITION_TOL_M, "{model} {label}: position {dp} m");
         assert!(dv < VELOCITY_TOL_M_S, "{model} {label}: velocity {dv} m/s");
+        // The README's table is what this test measures, to its two digits.
+        assert_eq!(
+            readme[k],
+            format!("{dp:.1e} m"),
+            "README.md's relative-vs-inertial table, {model} {label}: update it"
+        );
     }
+}
+
+/// The `model` column of README.md's table of relative models against inertial truth, one
+/// cell per case of [`cases`], in order.
+fn readme_column(model: &str) -> Vec<String> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md");
+    let text = std::fs::read_to_string(path).unwrap();
+    let column = match model {
+        "kepler" => 2,
+        "j2" => 3,
+        _ => 4,
+    };
+    let rows: Vec<String> = text
+        .lines()
+        .skip_while(|l| !l.starts_with("| chief | Kepler | J2 | J2 + drag |"))
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .map(|l| l.split('|').nth(column).unwrap_or("").trim().to_string())
+        .collect();
+    assert_eq!(rows.len(), cases().len(), "README.md: the table has {rows:?}");
+    rows
 }
 
 #[test]

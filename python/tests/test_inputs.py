@@ -146,7 +146,5 @@ def test_collisions_over_many_chunks_equal_the_runs_own_windows() -> None:
     np.testing.assert_array_equal(c.collision_fraction_sampled, r.collision_fraction_sampled)
     assert c.collision_fraction_continuous is not None
     assert r.collision_fraction_continuous is not None
-    np.testing.assert_array_equal(
-        c.collision_fraction_continuous, r.collision_fraction_continuous
-    )
+    np.testing.assert_array_equal(c.collision_fraction_continuous, r.collision_fraction_continuous)
     assert r.collision_fraction_continuous[-1] > 0.0, "the check must find something"
