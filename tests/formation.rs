@@ -808,3 +808,51 @@ fn vadali_examples_are_the_papers_cases() {
         }
     }
 }
+
+/// A formation streamed to a sink (as the CLI writes its files) records exactly the samples
+/// and control history that a kept run returns, and the same per-deputy results, with the
+/// largest (y, z) circle error equal to the one over the kept samples.
+#[test]
+fn a_streamed_formation_sends_exactly_what_a_kept_run_keeps() {
+    use swarm_core::control::simulation::{ControlRecord, FormationSink, Sample};
+    use swarm_core::propagation::SinkError;
+
+    #[derive(Default)]
+    struct Collect {
+        samples: Vec<Sample>,
+        history: Vec<ControlRecord>,
+    }
+    impl FormationSink for Collect {
+        fn on_sample(&mut self, s: &Sample) -> Result<(), SinkError> {
+            self.samples.push(s.clone());
+            Ok(())
+        }
+        fn on_controls(&mut self, r: &[ControlRecord]) -> Result<(), SinkError> {
+            self.history.extend_from_slice(r);
+            Ok(())
+        }
+    }
+    for name in ["vadali_i49_balanced.toml", "vadali_fig1.toml"] {
+        let text = std::fs::read_to_string(example(name)).unwrap();
+        let text = text
+            .replace("orbits = 1500.0", "orbits = 6.0")
+            .replace("history_orbits = 15.0", "history_orbits = 3.0");
+        let sim = parse_formation_scenario(&text).unwrap().prepare().unwrap();
+        let kept = sim.run().unwrap();
+        let mut sink = Collect::default();
+        let streamed = sim.run_streaming(&mut |_| true, &mut sink).unwrap();
+        assert!(!kept.samples.is_empty(), "{name}");
+        assert_eq!(sink.samples, kept.samples, "{name}");
+        assert_eq!(sink.history, kept.history, "{name}");
+        assert!(streamed.samples.is_empty() && streamed.history.is_empty());
+        assert_eq!(streamed.deputies, kept.deputies, "{name}");
+        for (j, (d, design)) in kept.deputies.iter().zip(&sim.designs).enumerate() {
+            let worst = kept
+                .samples
+                .iter()
+                .map(|x| (x.relative[j][1].hypot(x.relative[j][2]) - design.rho_m).abs())
+                .fold(0.0, f64::max);
+            assert_eq!(d.max_yz_circle_error_m, worst, "{name} deputy {j}");
+        }
+    }
+}

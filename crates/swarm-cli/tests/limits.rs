@@ -163,3 +163,53 @@ fn max_memory_overrides_the_machine_for_run_propagate_and_sweep() {
         String::from_utf8_lossy(&one.stderr)
     );
 }
+
+/// The peak resident memory [kB] of `swarm-cli ARGS` (VmHWM, read until the process ends).
+fn peak_rss_kb(args: &[&str]) -> u64 {
+    let mut child = common::bin().args(args).spawn().unwrap();
+    let status = format!("/proc/{}/status", child.id());
+    let mut peak = 0;
+    while child.try_wait().unwrap().is_none() {
+        if let Ok(text) = std::fs::read_to_string(&status) {
+            if let Some(kb) = text
+                .lines()
+                .find_map(|l| l.strip_prefix("VmHWM:"))
+                .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok())
+            {
+                peak = peak.max(kb);
+            }
+        }
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    assert!(child.wait().unwrap().success(), "{args:?}");
+    peak
+}
+
+/// A formation writes its samples as they are made: ten times the orbits (30,000 against
+/// 300,000 samples of states.csv) take the same memory. Measured: 8.0 and 8.2 MB; before,
+/// every sample was kept until the end (3.2 GB for one deputy over 10^5 orbits).
+#[test]
+fn a_formation_runs_in_memory_that_does_not_grow_with_its_length() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example("vadali_fig1.toml")).unwrap();
+    assert!(text.contains("orbits = 15.0") && text.contains("states = true"));
+    let mut peaks = Vec::new();
+    for orbits in [300.0, 3000.0] {
+        let input = dir.path().join(format!("f{orbits}.toml"));
+        std::fs::write(
+            &input,
+            text.replace("orbits = 15.0", &format!("orbits = {orbits:?}")),
+        )
+        .unwrap();
+        let out = dir.path().join(format!("out{orbits}"));
+        let (i, o) = (input.to_str().unwrap(), out.to_str().unwrap());
+        peaks.push(peak_rss_kb(&["formation", i, "--out", o, "-q"]));
+        assert!(out.join("states.csv").exists());
+    }
+    // Kept samples would add about 90 MB for the 270,000 more (four small vectors each).
+    assert!(
+        peaks[1] < peaks[0] + 4_000,
+        "peak RSS {peaks:?} kB: grows with the run"
+    );
+    eprintln!("peak RSS of 300 and 3000 orbits: {peaks:?} kB");
+}

@@ -30,7 +30,7 @@ use crate::frames::CartesianState;
 use crate::integrate::{
     ErrorNorm, Integrator, IntegratorOptions, Method, OdeSystem, Outcome, Stats,
 };
-use crate::propagation::{Body, Failure};
+use crate::propagation::{Body, Failure, SinkError};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -140,6 +140,9 @@ pub enum SimulationError {
         /// Time reached [s].
         t_s: f64,
     },
+    /// The sink of the samples failed (e.g. writing a file).
+    #[error("writing samples: {0}")]
+    Sink(SinkError),
 }
 
 impl SimulationError {
@@ -152,6 +155,7 @@ impl SimulationError {
             SimulationError::Filter { .. } => ErrorKind::ModelDomain,
             SimulationError::Integration(f) => f.kind.error_kind(),
             SimulationError::Cancelled { .. } => ErrorKind::Cancelled,
+            SimulationError::Sink(_) => ErrorKind::Output,
         }
     }
 
@@ -209,6 +213,25 @@ pub struct DeputySummary {
     pub rms_tracking_m: f64,
     /// Largest filtered position error [m].
     pub max_tracking_m: f64,
+    /// Largest distance of the recorded samples' (y, z) from the PCO's circle,
+    /// `max |sqrt(y^2 + z^2) - rho|` [m].
+    pub max_yz_circle_error_m: f64,
+}
+
+/// Where a simulation's recorded samples and control history go as they are made: the CLI
+/// writes them to files, so a long run keeps none of them in memory.
+pub trait FormationSink {
+    /// A recorded sample (every `sample_every` control steps, and the last).
+    ///
+    /// # Errors
+    /// An error stops the run with [`SimulationError::Sink`].
+    fn on_sample(&mut self, sample: &Sample) -> Result<(), SinkError>;
+
+    /// The control records of one update, one per deputy (up to `history_s`).
+    ///
+    /// # Errors
+    /// As [`FormationSink::on_sample`].
+    fn on_controls(&mut self, records: &[ControlRecord]) -> Result<(), SinkError>;
 }
 
 /// The result of a simulation.
@@ -363,7 +386,23 @@ impl FormationSimulation {
         self.validate()?;
         // The loop runs on a worker of the pool, so that its parallel sections start without
         // crossing into the pool from outside at every control update.
-        rayon::scope(|_| self.run_loop(progress))
+        rayon::scope(|_| self.run_loop(progress, None))
+    }
+
+    /// As [`FormationSimulation::run_with_progress`], sending every recorded sample and
+    /// control record to `sink` as it is made instead of keeping it: the result's `samples`
+    /// and `history` are empty, and the memory does not grow with the length of the run. The
+    /// other numbers are the same.
+    ///
+    /// # Errors
+    /// As [`FormationSimulation::run_with_progress`], or [`SimulationError::Sink`].
+    pub fn run_streaming(
+        &self,
+        progress: &mut (dyn FnMut(f64) -> bool + Send),
+        sink: &mut (dyn FormationSink + Send),
+    ) -> Result<SimulationResult, SimulationError> {
+        self.validate()?;
+        rayon::scope(|_| self.run_loop(progress, Some(sink)))
     }
 
     fn references(
@@ -401,9 +440,11 @@ impl FormationSimulation {
             .collect()
     }
 
+    /// The loop; with `sink` the samples and history go there instead of into the result.
     fn run_loop(
         &self,
         progress: &mut (dyn FnMut(f64) -> bool + Send),
+        mut sink: Option<&mut (dyn FormationSink + Send)>,
     ) -> Result<SimulationResult, SimulationError> {
         let model = self.model;
         let formation = pco_formation(&self.chief_mean, &self.designs, &model, self.rate_matching)?;
@@ -455,14 +496,24 @@ impl FormationSimulation {
             .unwrap_or(1);
         let mut deputies = vec![DeputyLoop::default(); n];
         let mut chief_history = MeanHistory::default();
-        let mut samples = Vec::with_capacity(steps / self.sample_every + 2);
-        let history_steps =
-            ((self.history_s / self.control_step_s).floor() as usize + 1).min(steps);
-        let mut history = Vec::with_capacity(if controller.is_some() {
-            history_steps * n
+        let keep = sink.is_none();
+        let mut samples = Vec::with_capacity(if keep {
+            steps / self.sample_every + 2
         } else {
             0
         });
+        let history_steps =
+            ((self.history_s / self.control_step_s).floor() as usize + 1).min(steps);
+        let mut history = Vec::with_capacity(if controller.is_some() {
+            if keep {
+                history_steps * n
+            } else {
+                n
+            }
+        } else {
+            0
+        });
+        let mut max_yz_circle_error_m = vec![0.0f64; n];
         let parallel = deputies.len() >= self.parallel_min_deputies;
         let start = Instant::now();
         for k in 0..=steps {
@@ -521,12 +572,18 @@ impl FormationSimulation {
                         .map_err(filter_error)?;
                 }
                 if t <= self.history_s && k < steps {
+                    if !keep {
+                        history.clear();
+                    }
                     history.extend(deputies.iter().enumerate().map(|(j, d)| ControlRecord {
                         t_s: t,
                         deputy: j,
                         total_m_s2: d.control,
                         feedforward_m_s2: d.feedforward,
                     }));
+                    if let Some(sink) = sink.as_deref_mut() {
+                        sink.on_controls(&history).map_err(SimulationError::Sink)?;
+                    }
                 }
             }
             if record {
@@ -536,8 +593,15 @@ impl FormationSimulation {
                 let relative: Vec<[f64; 6]> = (0..n)
                     .map(|j| frame.relative(&deputy_state(&y[6..], j)))
                     .collect();
+                for ((e, r), d) in max_yz_circle_error_m
+                    .iter_mut()
+                    .zip(&relative)
+                    .zip(&self.designs)
+                {
+                    *e = e.max((r[1].hypot(r[2]) - d.rho_m).abs());
+                }
                 let controlled = controller.is_some();
-                samples.push(Sample {
+                let sample = Sample {
                     t_s: t,
                     cost_m2_s3: deputies.iter().map(|d| d.cost_m2_s3).collect(),
                     filtered: if controlled {
@@ -547,7 +611,11 @@ impl FormationSimulation {
                     },
                     reference: deputies.iter().map(|d| d.reference).collect(),
                     relative,
-                });
+                };
+                match sink.as_deref_mut() {
+                    Some(sink) => sink.on_sample(&sample).map_err(SimulationError::Sink)?,
+                    None => samples.push(sample),
+                }
             }
             if k == steps {
                 break;
@@ -602,6 +670,7 @@ impl FormationSimulation {
                     predicted_per_year_m2_s3: predicted * scale,
                     rms_tracking_m: (d.err_sq_m2 / count).sqrt(),
                     max_tracking_m: d.err_max_m,
+                    max_yz_circle_error_m: max_yz_circle_error_m[j],
                 }
             })
             .collect();
@@ -610,7 +679,7 @@ impl FormationSimulation {
             rates,
             lqr: controller.map(|c| c.lqr),
             samples,
-            history,
+            history: if keep { history } else { Vec::new() },
             deputies: summaries,
             duration_s: self.duration_s,
             stats: integ.stats(),

@@ -139,13 +139,7 @@ impl FormationSummary {
                 predicted_per_year_m2_s3: d.predicted_per_year_m2_s3,
                 rms_tracking_m: d.rms_tracking_m,
                 max_tracking_m: d.max_tracking_m,
-                max_yz_circle_error_m: r
-                    .samples
-                    .iter()
-                    .map(|x| {
-                        (x.relative[j][1].hypot(x.relative[j][2]) - s.formation.radius_m).abs()
-                    })
-                    .fold(0.0, f64::max),
+                max_yz_circle_error_m: d.max_yz_circle_error_m,
             })
             .collect();
         let (lo, hi) = deputies.iter().fold((f64::INFINITY, 0.0f64), |(a, b), d| {
