@@ -5,6 +5,7 @@ conversion without a finite result raises instead of returning NaN."""
 from __future__ import annotations
 
 import os
+import subprocess
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -13,7 +14,7 @@ from typing import Any
 import numpy as np
 import pytest
 import swarmrs
-from conftest import EXAMPLES, short_nominal
+from conftest import EXAMPLES, ROOT, short_nominal
 from swarmrs import frames
 from swarmrs.errors import ScenarioError
 
@@ -148,3 +149,27 @@ def test_collisions_over_many_chunks_equal_the_runs_own_windows() -> None:
     assert r.collision_fraction_continuous is not None
     np.testing.assert_array_equal(c.collision_fraction_continuous, r.collision_fraction_continuous)
     assert r.collision_fraction_continuous[-1] > 0.0, "the check must find something"
+
+
+def test_threads_that_cannot_be_started_raise_swarm_error() -> None:
+    # 1000 engine threads need 2 GB of stacks alone, over an address-space limit of 1 GB
+    # above what the interpreter already maps: a SwarmError naming RAYON_NUM_THREADS, not a
+    # PanicException (the run's own memory, 38 MB, fits).
+    code = (
+        "import resource, swarmrs\n"
+        "kb = [int(l.split()[1]) for l in open('/proc/self/status') if l.startswith('VmSize')]\n"
+        "limit = (kb[0] << 10) + 2**30\n"
+        "resource.setrlimit(resource.RLIMIT_AS, (limit, resource.RLIM_INFINITY))\n"
+        "s = swarmrs.Scenario.load('examples/nominal.toml')\n"
+        "try:\n"
+        "    swarmrs.run(s)\n"
+        "except swarmrs.SwarmError as e:\n"
+        "    print(type(e).__name__, e)\n"
+    )
+    env = dict(os.environ, RAYON_NUM_THREADS="1000", OPENBLAS_NUM_THREADS="1")
+    done = subprocess.run(
+        [sys.executable, "-c", code], check=False, cwd=ROOT, capture_output=True, text=True, env=env
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.startswith("SwarmError cannot start the engine's threads"), done.stdout
+    assert "RAYON_NUM_THREADS = 1000" in done.stdout

@@ -38,6 +38,10 @@ where
         }
     };
     interrupt::install();
+    if let Err(e) = start_threads() {
+        eprintln!("error: {e}");
+        return e.exit_code();
+    }
     let result = match &cli.command {
         args::Command::Propagate(a) => propagate::run(a, &invocation),
         args::Command::Run(a) => run::run(a, &invocation),
@@ -51,5 +55,28 @@ where
             eprintln!("error: {e}");
             e.exit_code()
         }
+    }
+}
+
+/// Starts the engine's thread pool (`RAYON_NUM_THREADS` threads, default one per core) before
+/// anything is read or written, so that threads the system will not give (a process or memory
+/// limit) are an error that says so, not a panic in the middle of a run. A pool that is
+/// already running (a second command in one process) is used as it is.
+///
+/// # Errors
+/// A thread could not be started (bad input: nothing is written).
+fn start_threads() -> Result<(), error::CliError> {
+    match rayon::ThreadPoolBuilder::new().build_global() {
+        Err(e) if std::error::Error::source(&e).is_some() => {
+            let asked = std::env::var("RAYON_NUM_THREADS").map_or_else(
+                |_| "one per core".into(),
+                |v| format!("RAYON_NUM_THREADS = {v}"),
+            );
+            Err(error::CliError::input(format!(
+                "cannot start the engine's threads ({asked}): {e}; lower RAYON_NUM_THREADS or \
+                 raise the process or memory limit"
+            )))
+        }
+        _ => Ok(()),
     }
 }

@@ -213,3 +213,37 @@ fn a_formation_runs_in_memory_that_does_not_grow_with_its_length() {
     );
     eprintln!("peak RSS of 300 and 3000 orbits: {peaks:?} kB");
 }
+
+/// Threads the system will not give are an input error naming RAYON_NUM_THREADS, before
+/// anything is written, for every command: not a panic in rayon (it was exit 101). 1000
+/// threads need 2 GB of stacks alone, over the 1 GB address-space limit.
+#[test]
+fn threads_that_cannot_be_started_are_an_error_not_a_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    for (command, input) in [
+        ("run", "nominal.toml"),
+        ("propagate", "propagate_nominal.toml"),
+        ("sweep", "altitude.toml"),
+        ("formation", "vadali_fig1.toml"),
+        ("track", "tracking.toml"),
+    ] {
+        let out = dir.path().join(command);
+        let o = Command::new("sh")
+            .arg("-c")
+            .arg("ulimit -v 1000000 && exec \"$0\" \"$@\"")
+            .arg(env!("CARGO_BIN_EXE_swarm-cli"))
+            .args([command, example(input).to_str().unwrap()])
+            .args(["--out", out.to_str().unwrap()])
+            .env("RAYON_NUM_THREADS", "1000")
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{command}: {err}");
+        assert!(
+            err.contains("cannot start the engine's threads (RAYON_NUM_THREADS = 1000)"),
+            "{command}: {err}"
+        );
+        assert!(!err.contains("panicked"), "{command}: {err}");
+        assert!(!out.exists(), "{command}: wrote {}", out.display());
+    }
+}

@@ -56,6 +56,9 @@ pub fn detached_reporting<T: Send>(
     work: impl FnOnce(&AtomicBool) -> T + Send,
     tick: &mut (dyn FnMut(Python<'_>) -> PyResult<()> + Send),
 ) -> PyResult<T> {
+    if pool().is_none() {
+        return Err(no_threads(py));
+    }
     let cancel = AtomicBool::new(false);
     let outcome: Result<std::thread::Result<T>, PyErr> = py.detach(|| {
         std::thread::scope(|s| {
@@ -123,8 +126,27 @@ pub fn detached_reporting<T: Send>(
     }
 }
 
+/// The error of a process that cannot start the engine's threads.
+fn no_threads(py: Python<'_>) -> PyErr {
+    let asked = std::env::var("RAYON_NUM_THREADS").map_or_else(
+        |_| "one per core".into(),
+        |v| format!("RAYON_NUM_THREADS = {v}"),
+    );
+    swarm_error(
+        py,
+        "SwarmError",
+        format!(
+            "cannot start the engine's threads ({asked}): lower RAYON_NUM_THREADS or raise the \
+             process or memory limit"
+        ),
+    )
+}
+
 /// Runs short `work` with the GIL released, with panics turned into `SwarmError`.
 pub fn quick<T: Send>(py: Python<'_>, work: impl FnOnce() -> T + Send) -> PyResult<T> {
+    if pool().is_none() {
+        return Err(no_threads(py));
+    }
     match py.detach(|| catch_unwind(AssertUnwindSafe(|| on_pool(work)))) {
         Ok(v) => Ok(v),
         Err(_) => Err(swarm_error(

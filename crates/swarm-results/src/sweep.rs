@@ -349,7 +349,8 @@ pub fn run_local(
     let first_error: Mutex<Option<io::Error>> = Mutex::new(None);
     std::thread::scope(|s| {
         for _ in 0..jobs {
-            s.spawn(|| {
+            // A job whose thread cannot be started is an error of the sweep, not a panic.
+            let spawned = std::thread::Builder::new().spawn_scoped(s, || {
                 let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
                     Ok(p) => p,
                     Err(e) => {
@@ -382,6 +383,10 @@ pub fn run_local(
                     }
                 }
             });
+            if let Err(e) = spawned {
+                lock(&first_error).get_or_insert(e);
+                break;
+            }
         }
     });
     if let Some(e) = lock(&first_error).take() {
