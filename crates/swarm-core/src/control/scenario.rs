@@ -50,6 +50,7 @@ use crate::formation::{OrbitElements, PcoDesign, RateMatching};
 use crate::scenario::check::in_range;
 use crate::scenario::{
     deserialize_toml, FormationKind, IntegratorConfig, OutputConfig, ScenarioError,
+    MAX_APOGEE_RADIUS_KM,
 };
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
@@ -241,13 +242,25 @@ impl FormationScenario {
                     "is missing (or give chief.altitude_km)",
                 ))
             }
+            // Within the Earth's Hill sphere, as every other command's chief (the fuzzer's
+            // semi_major_axis_km = 1e100 gave an infinite period in an accepted simulation).
             (Some(a), None) => in_range(
                 "chief.semi_major_axis_km",
                 a,
-                a * 1e3 > R_EARTH_M + 1e5,
-                "> R_e + 100 km",
+                a * 1e3 > R_EARTH_M + 1e5 && a <= MAX_APOGEE_RADIUS_KM,
+                &format!(
+                    "> R_e + 100 km and <= {MAX_APOGEE_RADIUS_KM}, within the Earth's Hill sphere"
+                ),
             )?,
-            (None, Some(h)) => in_range("chief.altitude_km", h, h > 100.0, "> 100")?,
+            (None, Some(h)) => {
+                let max_h = MAX_APOGEE_RADIUS_KM - R_EARTH_M * 1e-3;
+                in_range(
+                    "chief.altitude_km",
+                    h,
+                    h > 100.0 && h <= max_h,
+                    &format!("> 100 and <= {max_h}, within the Earth's Hill sphere"),
+                )?
+            }
         }
         in_range(
             "chief.eccentricity",

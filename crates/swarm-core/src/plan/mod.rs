@@ -22,4 +22,4 @@ pub use propagate::{PropagatePlan, PropagateReport};
 pub use resources::MemoryEstimate;
 pub use run::{ReburnPlan, RunPlan};
 pub use shared::{window_samples, SharedPlan, DEFAULT_CHIEF_TOL};
-pub use sweep::SweepPlan;
+pub use sweep::{SweepPlan, MAX_SWEEP_PLAN_BYTES};

@@ -3,7 +3,7 @@
 
 use super::RunPlan;
 use crate::scenario::sweep::{blame, Sweep};
-use crate::scenario::ScenarioError;
+use crate::scenario::{Scenario, ScenarioError};
 
 /// A sweep with the plan of every point.
 #[derive(Clone, Debug)]
@@ -14,13 +14,73 @@ pub struct SweepPlan {
     pub plans: Vec<RunPlan>,
 }
 
+/// The most memory the plans of a sweep's points may hold together [bytes]. Every point is
+/// planned before the first runs, and each plan keeps its sample times (8 bytes a sample,
+/// `output.orbits` x `output.samples_per_orbit`) and its deputies' drag (8 bytes a deputy,
+/// `swarm.deputies`): `output.orbits = 1e6` in examples/altitude.toml (40 points at 60
+/// samples per orbit) would hold 19 GB before anything ran, and abort.
+/// 4 GiB holds about 17,000 points of examples/nominal.toml.
+pub const MAX_SWEEP_PLAN_BYTES: u64 = 4 << 30;
+
+/// What the plan of a valid `scenario` keeps in memory [bytes] (see [`MAX_SWEEP_PLAN_BYTES`]):
+/// its sample times and one drag value per deputy. Values out of their range count nothing
+/// (planning refuses them, naming the key).
+fn planned_bytes(scenario: &Scenario) -> (u64, u64, u64) {
+    let o = &scenario.output;
+    let samples = o.orbits * f64::from(o.samples_per_orbit);
+    let samples = if o.orbits > 0.0 && o.orbits <= 1e6 && samples <= 1e8 {
+        samples.ceil() as u64 + 1
+    } else {
+        0
+    };
+    let deputies = scenario
+        .swarm
+        .as_ref()
+        .map_or(0, |s| s.deputies)
+        .min(10_000_000) as u64;
+    let bytes = (std::mem::size_of::<RunPlan>() as u64) + 8 * (samples + deputies);
+    (bytes, samples, deputies)
+}
+
+/// The error of a sweep whose plans would hold more than [`MAX_SWEEP_PLAN_BYTES`], if so.
+fn check_plan_memory(sweep: &Sweep) -> Result<(), ScenarioError> {
+    let mut total = 0u64;
+    let mut largest = (0, (0, 0, 0));
+    for p in &sweep.points {
+        let b = planned_bytes(&p.scenario);
+        total = total.saturating_add(b.0);
+        if b.0 > largest.1 .0 {
+            largest = (p.index, b);
+        }
+    }
+    if total <= MAX_SWEEP_PLAN_BYTES {
+        return Ok(());
+    }
+    let (index, (_, samples, deputies)) = largest;
+    Err(ScenarioError::new(
+        "sweep",
+        format!(
+            "has {} points whose plans would hold {:.2} GiB before the first runs, more than \
+             the {} GiB allowed (each keeps its sample times, output.orbits x \
+             output.samples_per_orbit, and the drag of its swarm.deputies; the largest, point \
+             {index}, {samples} samples and {deputies} deputies): sweep fewer points, or fewer \
+             samples or deputies per point",
+            sweep.points.len(),
+            total as f64 / f64::from(1u32 << 30),
+            MAX_SWEEP_PLAN_BYTES >> 30,
+        ),
+    ))
+}
+
 impl SweepPlan {
     /// Plans every point of `sweep` (before anything runs).
     ///
     /// # Errors
-    /// The first point whose scenario is invalid, naming the sweep key when the swept value is
-    /// at fault.
+    /// Plans that would together hold more than [`MAX_SWEEP_PLAN_BYTES`] (refused before any is
+    /// made), or the first point whose scenario is invalid, naming the sweep key when the swept
+    /// value is at fault.
     pub fn new(sweep: Sweep) -> Result<Self, ScenarioError> {
+        check_plan_memory(&sweep)?;
         let plans = sweep
             .points
             .iter()

@@ -13,18 +13,24 @@ pub struct ScenarioError {
 }
 
 impl ScenarioError {
-    /// An error on `key`.
+    /// An error on `key`. Line breaks in either (a value quoted from the file, a multi-line
+    /// string) are written `\n` and `\r`, so that the error stays one line.
     pub fn new(key: &str, message: impl Into<String>) -> Self {
         ScenarioError {
-            key: key.to_string(),
-            message: message.into(),
+            key: without_breaks(key.to_string()),
+            message: without_breaks(message.into()),
         }
     }
 
     /// From a TOML deserialisation error with its path, locating it by line in `text`.
     pub(crate) fn from_toml(e: serde_path_to_error::Error<toml::de::Error>, text: &str) -> Self {
-        let mut key = path_to_key(e.path());
-        let inner = e.into_inner();
+        let key = path_to_key(e.path());
+        Self::from_toml_at(key, e.into_inner(), text)
+    }
+
+    /// From a TOML error of `text` found at `key` (empty for a syntax error, which has no key
+    /// yet), locating it by line in `text`.
+    pub(crate) fn from_toml_at(mut key: String, inner: toml::de::Error, text: &str) -> Self {
         // toml's own message, without its multi-line source excerpt.
         let mut message = one_line(inner.message());
         if let Some(span) = inner.span() {
@@ -47,7 +53,7 @@ impl ScenarioError {
                 .count();
             message = format!("{message} (line {line})");
         }
-        ScenarioError { key, message }
+        ScenarioError::new(&key, message)
     }
 }
 
@@ -89,7 +95,7 @@ impl ScenarioError {
     pub fn from_path_error<E: fmt::Display>(e: serde_path_to_error::Error<E>) -> Self {
         let key = path_to_key(e.path());
         let message = one_line(&e.into_inner().to_string());
-        ScenarioError { key, message }
+        ScenarioError::new(&key, message)
     }
 }
 
@@ -113,6 +119,15 @@ fn path_to_key(path: &serde_path_to_error::Path) -> String {
         out.clear();
     }
     out
+}
+
+/// `s` with its line breaks escaped (`\n`, `\r`).
+fn without_breaks(s: String) -> String {
+    if s.contains(['\n', '\r']) {
+        s.replace('\n', "\\n").replace('\r', "\\r")
+    } else {
+        s
+    }
 }
 
 fn one_line(s: &str) -> String {

@@ -146,6 +146,25 @@ fn get_dotted<'a>(table: &'a Table, key: &str) -> Option<&'a Value> {
     Some(v)
 }
 
+/// The seed at dotted `key` of the base scenario, which replicates replace by seeds derived
+/// from it (so no point's deserialization checks it): `None` if absent.
+///
+/// # Errors
+/// A value that is no integer >= 0, naming `key` (`swarm.seed = -1` was taken as the master
+/// seed 2^64 - 1, a string as 1).
+fn base_seed(root: &Table, key: &str) -> Result<Option<u64>, ScenarioError> {
+    match get_dotted(root, key) {
+        None => Ok(None),
+        Some(v) => match v.as_integer() {
+            Some(n) if n >= 0 => Ok(Some(n as u64)),
+            _ => Err(ScenarioError::new(
+                key,
+                format!("= {v} is out of range (allowed: an integer >= 0)"),
+            )),
+        },
+    }
+}
+
 /// Parses a sweep file and expands its points.
 ///
 /// # Errors
@@ -153,12 +172,11 @@ fn get_dotted<'a>(table: &'a Table, key: &str) -> Option<&'a Value> {
 /// range, lists of different lengths under `zip`, or a point that does not deserialize (the
 /// error names the sweep key when it is the swept value's fault).
 pub fn parse_sweep(text: &str) -> Result<Sweep, ScenarioError> {
-    let root: Table = text.parse().map_err(|e: toml::de::Error| {
-        ScenarioError::new(
-            "",
-            e.message().split_whitespace().collect::<Vec<_>>().join(" "),
-        )
-    })?;
+    // A syntax error gives its line, and an integer beyond 64 bits its key, as in every other
+    // scenario file (the fuzzer found both without: "expected `.`, `=`").
+    let root: Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| ScenarioError::from_toml_at(String::new(), e, text))?;
     sweep_of_table(root)
 }
 
@@ -327,15 +345,14 @@ pub fn sweep_of_table(mut root: Table) -> Result<Sweep, ScenarioError> {
             }
             Some(match settings.seed {
                 Some(s) => s,
-                None => get_dotted(&root, "swarm.seed")
-                    .and_then(Value::as_integer)
-                    .map_or(1, |s| s as u64),
+                None => base_seed(&root, "swarm.seed")?.unwrap_or(1),
             })
         }
     };
-    let drag_master = get_dotted(&root, "drag.seed")
-        .and_then(Value::as_integer)
-        .map(|s| s as u64);
+    let drag_master = match settings.replicates {
+        None => None,
+        Some(_) => base_seed(&root, "drag.seed")?,
+    };
     let mut points = Vec::with_capacity(total);
     for index in 0..total {
         let (g, r) = (index / replicates, index % replicates);

@@ -560,7 +560,13 @@ impl<K: Kind> OutputConfig<K> {
             ));
         }
         if let Some(h) = self.history_orbits {
-            in_range("output.history_orbits", h, h >= 0.0, ">= 0")?;
+            // At most the longest run (the fuzzer's 1e308 made the history's end infinite).
+            in_range(
+                "output.history_orbits",
+                h,
+                (0.0..=1e6).contains(&h),
+                ">= 0 and <= 1e6",
+            )?;
         }
         for (key, given, applies) in [
             (
@@ -660,6 +666,11 @@ impl Default for DragConfig {
     }
 }
 
+/// Largest `1/2 C_d A/m` of a spacecraft [m^2/kg]: far above any spacecraft (the paper's
+/// femtosat has 0.11, a solar sail about 100), and what keeps the value finite (the fuzzer's
+/// `area_m2 = 1e308` made it infinite in an accepted plan).
+pub const MAX_HALF_CD_A_OVER_M_M2_KG: f64 = 1e4;
+
 pub(crate) fn check_drag(prefix: &str, cd: f64, area: f64, mass: f64) -> Result<(), ScenarioError> {
     in_range(
         &format!("{prefix}cd"),
@@ -668,7 +679,35 @@ pub(crate) fn check_drag(prefix: &str, cd: f64, area: f64, mass: f64) -> Result<
         "> 0 and <= 10",
     )?;
     in_range(&format!("{prefix}area_m2"), area, area > 0.0, "> 0")?;
-    in_range(&format!("{prefix}mass_kg"), mass, mass > 0.0, "> 0")
+    in_range(&format!("{prefix}mass_kg"), mass, mass > 0.0, "> 0")?;
+    let half_b = crate::dynamics::DragProperties {
+        cd,
+        area_m2: area,
+        mass_kg: mass,
+    }
+    .half_cd_area_over_mass_m2_kg();
+    if half_b <= MAX_HALF_CD_A_OVER_M_M2_KG {
+        return Ok(());
+    }
+    // The key that moved the ratio farthest from the femtosat's.
+    let f = crate::dynamics::DragProperties::MORGAN_FEMTOSAT;
+    let key = if area / f.area_m2 >= f.mass_kg / mass {
+        "area_m2"
+    } else {
+        "mass_kg"
+    };
+    Err(ScenarioError::new(
+        &format!("{prefix}{key}"),
+        format!(
+            "gives 1/2 C_d A/m = {} m^2/kg with {prefix}cd = {}, {prefix}area_m2 = {} and \
+             {prefix}mass_kg = {} (allowed: <= {}, a solar sail has about 100)",
+            show(half_b),
+            show(cd),
+            show(area),
+            show(mass),
+            show(MAX_HALF_CD_A_OVER_M_M2_KG)
+        ),
+    ))
 }
 
 impl DragConfig {

@@ -209,7 +209,8 @@ impl Default for GuidanceOptions {
 /// The deputy's LVLH velocity right after the burn of `law` [m/s], at LVLH position `p` [m]
 /// with velocity `v_before` [m/s], for a chief in frame state `f` and the model's gravity
 /// `field` (the J2 energy of Eq. 41 uses `field`; Eqs. 13 and 17 use its point mass only, with
-/// the frame rotation `frame`). Returns `None` when an energy law has no real solution.
+/// the frame rotation `frame`). Returns `None` when an energy law has no real solution, or when
+/// the velocity or its change from `v_before` ([`DeltaV::between`]) is not finite.
 ///
 /// ```
 /// use swarm_model::dynamics::{ChiefDynamics, Gravity, GravityField};
@@ -249,7 +250,11 @@ pub fn burn_velocity(
     opts: &GuidanceOptions,
 ) -> Option<[f64; 3]> {
     let v = burn_velocity_unchecked(law, field, f, p, v_before, opts)?;
-    v.iter().all(|c| c.is_finite()).then_some(v)
+    // A finite velocity whose change from `v_before` overflows is no finite burn either (the
+    // fuzzer's v_before = [0, 0, 1e155] m/s gave |dv| = inf).
+    let finite =
+        v.iter().all(|c| c.is_finite()) && DeltaV::between(v_before, &v).euclidean_m_s.is_finite();
+    finite.then_some(v)
 }
 
 fn burn_velocity_unchecked(
