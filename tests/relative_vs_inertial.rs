@@ -136,7 +136,11 @@ fn readme_column(model: &str) -> Vec<String> {
         .take_while(|l| l.starts_with('|'))
         .map(|l| l.split('|').nth(column).unwrap_or("").trim().to_string())
         .collect();
-    assert_eq!(rows.len(), cases().len(), "README.md: the table has {rows:?}");
+    assert_eq!(
+        rows.len(),
+        cases().len(),
+        "README.md: the table has {rows:?}"
+    );
     rows
 }
 

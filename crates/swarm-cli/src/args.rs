@@ -152,6 +152,10 @@ pub struct LimitArgs {
     /// it starts; for a sweep, the largest point times --jobs.
     #[arg(long, value_name = "SIZE", value_parser = parse_size)]
     pub max_memory: Option<u64>,
+    /// Most output the run may write, e.g. 10G (default: the free space of the disk that
+    /// holds --out). A run whose estimated files are larger is refused before it starts.
+    #[arg(long, value_name = "SIZE", value_parser = parse_size)]
+    pub max_output: Option<u64>,
 }
 
 fn parse_size(text: &str) -> Result<u64, String> {

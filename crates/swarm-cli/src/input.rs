@@ -5,7 +5,10 @@ use crate::error::CliError;
 use std::path::Path;
 use swarm_core::plan::MemoryEstimate;
 use swarm_core::scenario::ScenarioError;
-use swarm_results::limits::{check_memory, MemoryLimit};
+use swarm_results::limits::{check_memory, show_bytes, MemoryLimit};
+use swarm_results::output_size::{
+    available_space, check_output, OutputEstimate, WARN_OUTPUT_BYTES,
+};
 
 /// The text of `path`.
 ///
@@ -67,4 +70,38 @@ pub fn check_fits(
     };
     check_memory(estimate, &limit, deputies, step_key, "--max-memory")
         .map_err(|e| scenario_error(path, &e))
+}
+
+/// Refuses, as an input error naming the file and `key`, a run of `path` whose output
+/// `estimate` exceeds `--max-output` or, without it, the free space of the disk that holds
+/// `out`; and says how large the output will be when it is over 1 GB (unless `quiet`).
+///
+/// # Errors
+/// The estimate is over the limit.
+pub fn check_output_fits(
+    path: &Path,
+    estimate: &OutputEstimate,
+    limits: &LimitArgs,
+    out: &Path,
+    key: &'static str,
+    quiet: bool,
+) -> Result<(), CliError> {
+    let limit = match limits.max_output {
+        Some(bytes) => Some((bytes, "--max-output".to_string())),
+        None => available_space(out)
+            .map(|b| (b, format!("free space on the disk of {}", out.display()))),
+    };
+    if let Some((bytes, source)) = limit {
+        check_output(estimate, bytes, &source, key, "--max-output")
+            .map_err(|e| scenario_error(path, &e))?;
+    }
+    if !quiet && estimate.total_bytes > WARN_OUTPUT_BYTES {
+        eprintln!(
+            "note: the output will be about {} (states of every sample {}) in {}",
+            show_bytes(estimate.total_bytes),
+            show_bytes(estimate.states_bytes),
+            out.display()
+        );
+    }
+    Ok(())
 }

@@ -3,7 +3,7 @@
 
 use crate::args::PropagateArgs;
 use crate::error::CliError;
-use crate::input::{check_fits, load, resolved, scenario_error, write_error};
+use crate::input::{check_fits, check_output_fits, load, resolved, scenario_error, write_error};
 use crate::progress::{Interrupted, OrbitBar, ProgressSink};
 use crate::session::{Invocation, Session};
 use std::time::Instant;
@@ -12,6 +12,7 @@ use swarm_core::plan::PropagatePlan;
 use swarm_core::propagation::{propagate_inertial, propagate_swarm, Formulation, PropagationError};
 use swarm_core::scenario::deserialize_toml;
 use swarm_results::files::write_whole;
+use swarm_results::output_size::propagate_output;
 use swarm_results::run_folder::CsvSink;
 
 /// Runs the command.
@@ -24,6 +25,14 @@ pub fn run(args: &PropagateArgs, invocation: &Invocation) -> Result<(), CliError
         &args.limits,
         ("deputy", plan.problem.deputies0.len()),
         plan.shared.step_key(),
+    )?;
+    check_output_fits(
+        &args.scenario,
+        &propagate_output(&plan),
+        &args.limits,
+        &args.out.dir,
+        "output.samples_per_orbit",
+        args.quiet,
     )?;
     let session = Session::start(
         "propagate",

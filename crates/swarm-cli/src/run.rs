@@ -3,7 +3,7 @@
 
 use crate::args::{RunArgs, SeriesFormat};
 use crate::error::CliError;
-use crate::input::{check_fits, load, resolved, scenario_error, write_error};
+use crate::input::{check_fits, check_output_fits, load, resolved, scenario_error, write_error};
 use crate::interrupt;
 use crate::progress::OrbitBar;
 use crate::session::{Invocation, Session};
@@ -13,6 +13,7 @@ use swarm_core::experiment::RunError;
 use swarm_core::plan::RunPlan;
 use swarm_core::scenario::deserialize_toml;
 use swarm_results::columnar::Format;
+use swarm_results::output_size::run_output;
 use swarm_results::run_folder::{run_into, RunFiles, RunFolderError};
 
 /// A run error as a CLI error: the kind is the error's own; input errors name the file.
@@ -43,6 +44,20 @@ pub fn run(args: &RunArgs, invocation: &Invocation) -> Result<(), CliError> {
         &args.limits,
         ("swarm.deputies", plan.swarm.deputies),
         plan.shared.step_key(),
+    )?;
+    check_output_fits(
+        &args.scenario,
+        &run_output(
+            &plan,
+            RunFiles {
+                keep_trajectories: args.keep_trajectories,
+                format: format_of(args.format),
+            },
+        ),
+        &args.limits,
+        &args.out.dir,
+        "output.samples_per_orbit",
+        args.quiet,
     )?;
     let session = Session::start(
         "run",

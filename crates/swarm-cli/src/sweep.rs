@@ -4,7 +4,7 @@
 
 use crate::args::SweepArgs;
 use crate::error::CliError;
-use crate::input::{check_fits, load, scenario_error};
+use crate::input::{check_fits, check_output_fits, load, scenario_error};
 use crate::interrupt;
 use crate::run::format_of;
 use crate::session::{folder_error, Invocation};
@@ -14,6 +14,7 @@ use swarm_core::error::ErrorKind;
 use swarm_core::plan::SweepPlan;
 use swarm_core::scenario::parse_sweep;
 use swarm_results::folder::OpenMode;
+use swarm_results::output_size::{run_output, OutputEstimate};
 use swarm_results::point::PointRecord;
 use swarm_results::run_folder::RunFiles;
 use swarm_results::sweep::{
@@ -101,6 +102,22 @@ pub fn run(args: &SweepArgs, invocation: &Invocation) -> Result<(), CliError> {
             p.shared.step_key(),
         )?;
     }
+    // Every point's files (an upper bound when resuming).
+    let files = RunFiles {
+        keep_trajectories: args.keep_trajectories,
+        format: format_of(args.format),
+    };
+    let output = plan.plans.iter().fold(OutputEstimate::default(), |sum, p| {
+        sum.plus(run_output(p, files))
+    });
+    check_output_fits(
+        &args.sweep,
+        &output,
+        &args.limits,
+        &args.out.dir,
+        "output.samples_per_orbit",
+        args.quiet,
+    )?;
     let input = SweepInput {
         text: text.into_bytes(),
         path: Some(args.sweep.display().to_string()),
@@ -147,15 +164,17 @@ pub fn run(args: &SweepArgs, invocation: &Invocation) -> Result<(), CliError> {
     }
     let records = match end? {
         SweepEnd::Finished(records) => records,
-        SweepEnd::Stopped(p) => return Err(CliError::new(
-            ErrorKind::Cancelled,
-            format!(
+        SweepEnd::Stopped(p) => {
+            return Err(CliError::new(
+                ErrorKind::Cancelled,
+                format!(
                 "stopped by a signal: {} of {} points are finished in {}; continue with --resume",
                 p.done,
                 p.total,
                 args.out.dir.display()
             ),
-        )),
+            ))
+        }
     };
     let failed: Vec<&PointRecord> = records.iter().filter(|r| !r.completed()).collect();
     if !args.quiet {

@@ -247,3 +247,74 @@ fn threads_that_cannot_be_started_are_an_error_not_a_panic() {
         assert!(!out.exists(), "{command}: wrote {}", out.display());
     }
 }
+
+/// Output that cannot fit is refused before anything is written, naming the key and the
+/// estimate: against `--max-output` here (the default limit is the disk's free space), for
+/// run, propagate and sweep; and the estimate is within 20 % of the files written.
+#[test]
+fn output_over_max_output_is_refused_up_front_and_the_estimate_is_close() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = out.to_str().unwrap();
+    let nominal = example("nominal.toml");
+    let n = nominal.to_str().unwrap();
+    // 30,001 samples x 500 deputies of states.csv: about 2.1 GB.
+    let refused = common::bin()
+        .args([
+            "run",
+            n,
+            "--out",
+            o,
+            "--keep-trajectories",
+            "--max-output",
+            "1G",
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert_eq!(refused.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("output.samples_per_orbit: makes the output about 2.1 GB"),
+        "{err}"
+    );
+    assert!(err.contains("--max-output"), "{err}");
+    assert!(!out.exists());
+    let sweep = example("altitude.toml");
+    let refused = common::bin()
+        .args(["sweep", sweep.to_str().unwrap(), "--out", o])
+        .args(["--keep-trajectories", "--max-output", "1G"])
+        .output()
+        .unwrap();
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(!out.exists());
+
+    // propagate: refused under 100 kB; written under the default limit, then compared.
+    let p = example("propagate_nominal.toml");
+    let p = p.to_str().unwrap();
+    let refused = common::bin()
+        .args(["propagate", p, "--out", o, "--max-output", "100K"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert_eq!(refused.status.code(), Some(2), "{err}");
+    let kb: f64 = err
+        .split("makes the output about ")
+        .nth(1)
+        .and_then(|s| s.split(" kB").next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("{err}"));
+    assert!(common::bin()
+        .args(["propagate", p, "--out", o, "-q"])
+        .status()
+        .unwrap()
+        .success());
+    let written: u64 = ["states.csv", "chief.csv"]
+        .iter()
+        .map(|f| std::fs::metadata(out.join(f)).unwrap().len())
+        .sum();
+    let ratio = kb * 1e3 / written as f64;
+    assert!(
+        (0.8..1.2).contains(&ratio),
+        "estimate {kb} kB, written {written} B"
+    );
+}

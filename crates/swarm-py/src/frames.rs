@@ -82,7 +82,11 @@ pub fn classical_to_eci<'py>(
             elements_to_eci(&el, MU_EARTH_M3_S2).to_array()
         }))
     })?;
-    array(py, finite("elements", out, EXTREME_ELEMENTS)?, &[r.len(), 6])
+    array(
+        py,
+        finite("elements", out, EXTREME_ELEMENTS)?,
+        &[r.len(), 6],
+    )
 }
 
 /// ECI states `(n, 6)` to classical elements `(n, 6)` (see [`classical_to_eci`]).
@@ -191,7 +195,11 @@ pub fn eci_to_lvlh<'py>(
     let out = quick(py, || {
         flat6(d.iter().map(|s| to_lvlh(&cs, &rot, &omega, &state(s))))
     })?;
-    array(py, finite("deputies", out, EXTREME_ELEMENTS)?, &[d.len(), 6])
+    array(
+        py,
+        finite("deputies", out, EXTREME_ELEMENTS)?,
+        &[d.len(), 6],
+    )
 }
 
 /// Deputies' LVLH states `(n, 6)` to ECI, the inverse of [`eci_to_lvlh`].
@@ -209,7 +217,11 @@ pub fn lvlh_to_eci<'py>(
             from_lvlh(&cs, &rot, &omega, &[s[0], s[1], s[2], s[3], s[4], s[5]]).to_array()
         }))
     })?;
-    array(py, finite("deputies", out, EXTREME_ELEMENTS)?, &[d.len(), 6])
+    array(
+        py,
+        finite("deputies", out, EXTREME_ELEMENTS)?,
+        &[d.len(), 6],
+    )
 }
 
 /// An ECI state from a row of six values (rows are checked for their width).

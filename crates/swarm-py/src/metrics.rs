@@ -3,10 +3,10 @@
 use crate::arrays::{array, flat};
 use crate::errors::argument;
 use crate::gil::{detached, quick};
-use std::sync::atomic::Ordering;
 use numpy::PyReadonlyArrayDyn;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::sync::atomic::Ordering;
 use swarm_core::metrics::{
     CollisionAccumulator, CollisionCheck, DriftAccumulator, DriftConvention,
 };

@@ -14,6 +14,7 @@ pub mod files;
 pub mod folder;
 pub mod limits;
 pub mod manifest;
+pub mod output_size;
 pub mod point;
 pub mod run_folder;
 pub mod sweep;
