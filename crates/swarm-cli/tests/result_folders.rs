@@ -9,7 +9,7 @@ use std::process::Output;
 use std::time::{Duration, Instant};
 
 mod common;
-use common::{bin, example};
+use common::{bin, example, write};
 
 fn cli(args: &[&str]) -> Output {
     bin().args(args).output().unwrap()
@@ -17,12 +17,6 @@ fn cli(args: &[&str]) -> Output {
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
 }
 
 /// A nominal run shortened to `orbits` orbits and `deputies` deputies.

@@ -3,18 +3,12 @@
 //! killed with SIGKILL leaves only complete files, with a manifest saying whether it finished.
 
 use serde_json::Value;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Child, Output};
 use std::time::{Duration, Instant};
 
 mod common;
-use common::{bin, example};
-
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
+use common::{bin, example, write};
 
 fn nominal(orbits: f64, deputies: u32) -> String {
     std::fs::read_to_string(example("nominal.toml"))

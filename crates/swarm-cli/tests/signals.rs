@@ -8,17 +8,11 @@ use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 mod common;
-use common::{bin, example};
+use common::{bin, example, write};
 
 /// The longest a stop may take in the test: the second, plus room for a loaded
 /// 2-core CI machine (the measured stops are in the test's failure message).
 const STOP_LIMIT: Duration = Duration::from_secs(3);
-
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
 
 /// `text` with `from` replaced by `to`, which must be there.
 fn replaced(text: &str, from: &str, to: &str) -> String {

@@ -14,3 +14,11 @@ pub fn example(name: &str) -> PathBuf {
         .join("../../examples")
         .join(name)
 }
+
+/// Writes `text` to `dir/name`; returns the path.
+#[allow(dead_code)] // not every test binary writes inputs
+pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
