@@ -12,7 +12,7 @@ from __future__ import annotations
 from typing import Any
 
 from . import _swarmrs
-from ._arrays import Array, as_f64
+from ._arrays import Array, as_f64, as_name
 
 __all__ = [
     "classical_to_eci",
@@ -53,7 +53,9 @@ def eci_to_lvlh(chief: Any, deputies: Any, *, model: str = "j2") -> Array:
     ``(6,)``; the frame's rotation rates follow the chief's force model ``model`` (``"kepler"``
     or ``"j2"``)."""
     out: Array = _swarmrs.eci_to_lvlh(
-        as_f64(chief, "chief", (6,)), as_f64(deputies, "deputies", (None, 6)), model
+        as_f64(chief, "chief", (6,)),
+        as_f64(deputies, "deputies", (None, 6)),
+        as_name(model, "model"),
     )
     return out
 
@@ -61,6 +63,8 @@ def eci_to_lvlh(chief: Any, deputies: Any, *, model: str = "j2") -> Array:
 def lvlh_to_eci(chief: Any, deputies: Any, *, model: str = "j2") -> Array:
     """The inverse of :func:`eci_to_lvlh`."""
     out: Array = _swarmrs.lvlh_to_eci(
-        as_f64(chief, "chief", (6,)), as_f64(deputies, "deputies", (None, 6)), model
+        as_f64(chief, "chief", (6,)),
+        as_f64(deputies, "deputies", (None, 6)),
+        as_name(model, "model"),
     )
     return out

@@ -14,7 +14,7 @@ from typing import Any, Callable
 import numpy as np
 
 from . import _swarmrs
-from ._arrays import Array, as_f64
+from ._arrays import Array, as_f64, as_float, as_name
 
 __all__ = ["Burn", "burn", "LAWS"] + [name for name, _ in _swarmrs.law_names()]
 
@@ -55,9 +55,17 @@ def burn(
         if velocities_before is None
         else as_f64(velocities_before, "velocities_before", (p.shape[0], 3))
     )
-    limit = float("inf") if tan_theta0_limit is None else float(tan_theta0_limit)
+    limit = (
+        float("inf") if tan_theta0_limit is None else as_float(tan_theta0_limit, "tan_theta0_limit")
+    )
     out = _swarmrs.burn(
-        law, as_f64(chief, "chief", (6,)), p, v, model, keplerian_energy_frame, limit
+        as_name(law, "law"),
+        as_f64(chief, "chief", (6,)),
+        p,
+        v,
+        as_name(model, "model"),
+        as_name(keplerian_energy_frame, "keplerian_energy_frame"),
+        limit,
     )
     return Burn(*out)
 

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from . import _swarmrs
-from ._arrays import Array, as_f64
+from ._arrays import Array, as_f64, as_float, as_name
 
 __all__ = ["Collisions", "collisions", "drift"]
 
@@ -27,7 +27,10 @@ def drift(positions: Any, t_s: Any, period_s: float, *, convention: str = "abs_y
     y = a[:, :, 1] if a is not None else as_f64(positions, "positions", (None, None))
     t = as_f64(t_s, "t_s", (y.shape[0],))
     out: Array = _swarmrs.drift(
-        as_f64(y, "positions", (None, None)), t, float(period_s), convention
+        as_f64(y, "positions", (None, None)),
+        t,
+        as_float(period_s, "period_s"),
+        as_name(convention, "convention"),
     )
     return out
 
@@ -56,5 +59,5 @@ def collisions(
     p = as_f64(positions, "positions", (None, None, 3))
     t = as_f64(t_s, "t_s", (p.shape[0],))
     v = None if velocities is None else as_f64(velocities, "velocities", p.shape)
-    d = _swarmrs.collisions(p, t, float(collision_distance_m), v)
+    d = _swarmrs.collisions(p, t, as_float(collision_distance_m, "collision_distance_m"), v)
     return Collisions(**d)

@@ -154,7 +154,7 @@ def test_collisions_over_many_chunks_equal_the_runs_own_windows() -> None:
 def test_threads_that_cannot_be_started_raise_swarm_error() -> None:
     # 1000 engine threads need 2 GB of stacks alone, over an address-space limit of 1 GB
     # above what the interpreter already maps: a SwarmError naming RAYON_NUM_THREADS, not a
-    # PanicException (the run's own memory, 38 MB, fits).
+    # PanicException (the run's own memory, 38 MB, fits). They are refused before any starts.
     code = (
         "import resource, swarmrs\n"
         "kb = [int(l.split()[1]) for l in open('/proc/self/status') if l.startswith('VmSize')]\n"
@@ -173,3 +173,35 @@ def test_threads_that_cannot_be_started_raise_swarm_error() -> None:
     assert done.returncode == 0, done.stderr[-2000:]
     assert done.stdout.startswith("SwarmError cannot start the engine's threads"), done.stdout
     assert "RAYON_NUM_THREADS = 1000" in done.stdout
+    assert "1000 thread stacks need about 2.1 GB" in done.stdout
+
+
+def test_a_sweep_whose_files_cannot_fit_on_the_disk_is_refused_before_the_folder(
+    tmp_path: Path,
+) -> None:
+    # 10^5 deputies x 600,000 samples with every state kept: about 8,000,000 GB of states.csv, more
+    # than any disk; the memory of one point (about 250 MB) fits, so the output is what is
+    # refused, as swarm-cli sweep does, before anything is created.
+    text = (EXAMPLES / "nominal.toml").read_text()
+    for old, new in [("deputies = 500", "deputies = 100000"), ("orbits = 500.0", "orbits = 1e4")]:
+        assert old in text
+        text = text.replace(old, new)
+    out = tmp_path / "out"
+    with pytest.raises(ScenarioError, match="free space on the disk of") as e:
+        swarmrs.sweep(
+            text, {"chief.inclination_deg": [40.0, 50.0]}, out=out, keep_trajectories=True
+        )
+    assert str(e.value).startswith("output.samples_per_orbit: makes the output about"), e.value
+    assert not out.exists()
+
+
+def test_a_sweep_whose_points_cannot_fit_in_memory_at_once_is_a_memory_error(
+    tmp_path: Path,
+) -> None:
+    # 10^7 deputies (the largest allowed) need about 25 GB per point: refused as MemoryError
+    # naming swarm.deputies, as swarmrs.run is, before the folder is created.
+    text = (EXAMPLES / "nominal.toml").read_text().replace("deputies = 500", "deputies = 10000000")
+    out = tmp_path / "out"
+    with pytest.raises(MemoryError, match="swarm.deputies"):
+        swarmrs.sweep(text, {"chief.inclination_deg": [40.0, 50.0]}, out=out)
+    assert not out.exists()

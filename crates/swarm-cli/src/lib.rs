@@ -66,17 +66,13 @@ where
 /// # Errors
 /// A thread could not be started (bad input: nothing is written).
 fn start_threads() -> Result<(), error::CliError> {
+    swarm_results::limits::check_thread_room().map_err(error::CliError::input)?;
     match rayon::ThreadPoolBuilder::new().build_global() {
-        Err(e) if std::error::Error::source(&e).is_some() => {
-            let asked = std::env::var("RAYON_NUM_THREADS").map_or_else(
-                |_| "one per core".into(),
-                |v| format!("RAYON_NUM_THREADS = {v}"),
-            );
-            Err(error::CliError::input(format!(
-                "cannot start the engine's threads ({asked}): {e}; lower RAYON_NUM_THREADS or \
-                 raise the process or memory limit"
-            )))
-        }
+        Err(e) if std::error::Error::source(&e).is_some() => Err(error::CliError::input(format!(
+            "cannot start the engine's threads ({}): {e}; lower RAYON_NUM_THREADS or \
+                 raise the process or memory limit",
+            swarm_results::limits::threads_asked()
+        ))),
         _ => Ok(()),
     }
 }

@@ -14,7 +14,7 @@ use swarm_core::error::ErrorKind;
 use swarm_core::plan::SweepPlan;
 use swarm_core::scenario::parse_sweep;
 use swarm_results::folder::OpenMode;
-use swarm_results::output_size::{run_output, OutputEstimate};
+use swarm_results::output_size::sweep_output;
 use swarm_results::point::PointRecord;
 use swarm_results::run_folder::RunFiles;
 use swarm_results::sweep::{
@@ -87,13 +87,7 @@ pub fn run(args: &SweepArgs, invocation: &Invocation) -> Result<(), CliError> {
     // Every point is planned (and so checked) before anything runs or is written.
     let plan = SweepPlan::new(sweep).map_err(|e| scenario_error(&args.sweep, &e))?;
     // The largest point, times the points run side by side.
-    if let Some(p) = plan
-        .plans
-        .iter()
-        .max_by_key(|p| p.memory_estimate().total_bytes())
-    {
-        let jobs = u64::from(args.jobs.min(plan.plans.len().max(1) as u32));
-        let estimate = p.memory_estimate().times_jobs(jobs);
+    if let Some((estimate, p)) = plan.memory_estimate(args.jobs as usize) {
         check_fits(
             &args.sweep,
             &estimate,
@@ -107,12 +101,9 @@ pub fn run(args: &SweepArgs, invocation: &Invocation) -> Result<(), CliError> {
         keep_trajectories: args.keep_trajectories,
         format: format_of(args.format),
     };
-    let output = plan.plans.iter().fold(OutputEstimate::default(), |sum, p| {
-        sum.plus(run_output(p, files))
-    });
     check_output_fits(
         &args.sweep,
-        &output,
+        &sweep_output(&plan, files),
         &args.limits,
         &args.out.dir,
         "output.samples_per_orbit",

@@ -216,7 +216,9 @@ fn a_formation_runs_in_memory_that_does_not_grow_with_its_length() {
 
 /// Threads the system will not give are an input error naming RAYON_NUM_THREADS, before
 /// anything is written, for every command: not a panic in rayon (it was exit 101). 1000
-/// threads need 2 GB of stacks alone, over the 1 GB address-space limit.
+/// threads need 2 GB of stacks alone, over the 1 GB address-space limit, so they are refused
+/// before any starts: starting them raced the C library, which aborts the process when a
+/// thread that did start finds no memory for its own bookkeeping (it did so on CI).
 #[test]
 fn threads_that_cannot_be_started_are_an_error_not_a_panic() {
     let dir = tempfile::tempdir().unwrap();
@@ -241,6 +243,10 @@ fn threads_that_cannot_be_started_are_an_error_not_a_panic() {
         assert_eq!(o.status.code(), Some(2), "{command}: {err}");
         assert!(
             err.contains("cannot start the engine's threads (RAYON_NUM_THREADS = 1000)"),
+            "{command}: {err}"
+        );
+        assert!(
+            err.contains("1000 thread stacks need about 2.1 GB"),
             "{command}: {err}"
         );
         assert!(!err.contains("panicked"), "{command}: {err}");

@@ -14,25 +14,35 @@ static POOL: Mutex<Option<(u32, Arc<rayon::ThreadPool>)>> = Mutex::new(None);
 /// The thread pool the bindings run the engine on. It is built per process: a child forked
 /// from a process that used swarmrs (a `ProcessPoolExecutor` with the `fork` start method)
 /// inherits the parent's pool without its threads, so the child builds its own instead of
-/// waiting on threads that do not exist. `None` if no pool can be built.
-pub fn pool() -> Option<Arc<rayon::ThreadPool>> {
+/// waiting on threads that do not exist. A pool whose thread stacks cannot fit under the
+/// address-space limit is not started (the C library aborts a process whose new thread finds
+/// no memory); the error says why no pool could be built.
+pub fn pool() -> Result<Arc<rayon::ThreadPool>, String> {
     let pid = std::process::id();
     let mut slot = POOL.lock().unwrap_or_else(PoisonError::into_inner);
     if let Some((owner, p)) = slot.as_ref() {
         if *owner == pid {
-            return Some(p.clone());
+            return Ok(p.clone());
         }
     }
-    let p = Arc::new(rayon::ThreadPoolBuilder::new().build().ok()?);
+    swarm_results::limits::check_thread_room()?;
+    let p = rayon::ThreadPoolBuilder::new().build().map_err(|e| {
+        format!(
+            "cannot start the engine's threads ({}): {e}; lower RAYON_NUM_THREADS or raise the \
+             process or memory limit",
+            swarm_results::limits::threads_asked()
+        )
+    })?;
+    let p = Arc::new(p);
     *slot = Some((pid, p.clone()));
-    Some(p)
+    Ok(p)
 }
 
 /// Runs `work` on this process's [`pool`] (on the calling thread's pool if none can be built).
 fn on_pool<T: Send>(work: impl FnOnce() -> T + Send) -> T {
     match pool() {
-        Some(p) => p.install(work),
-        None => work(),
+        Ok(p) => p.install(work),
+        Err(_) => work(),
     }
 }
 
@@ -56,8 +66,8 @@ pub fn detached_reporting<T: Send>(
     work: impl FnOnce(&AtomicBool) -> T + Send,
     tick: &mut (dyn FnMut(Python<'_>) -> PyResult<()> + Send),
 ) -> PyResult<T> {
-    if pool().is_none() {
-        return Err(no_threads(py));
+    if let Err(message) = pool() {
+        return Err(swarm_error(py, "SwarmError", message));
     }
     let cancel = AtomicBool::new(false);
     let outcome: Result<std::thread::Result<T>, PyErr> = py.detach(|| {
@@ -126,26 +136,10 @@ pub fn detached_reporting<T: Send>(
     }
 }
 
-/// The error of a process that cannot start the engine's threads.
-fn no_threads(py: Python<'_>) -> PyErr {
-    let asked = std::env::var("RAYON_NUM_THREADS").map_or_else(
-        |_| "one per core".into(),
-        |v| format!("RAYON_NUM_THREADS = {v}"),
-    );
-    swarm_error(
-        py,
-        "SwarmError",
-        format!(
-            "cannot start the engine's threads ({asked}): lower RAYON_NUM_THREADS or raise the \
-             process or memory limit"
-        ),
-    )
-}
-
 /// Runs short `work` with the GIL released, with panics turned into `SwarmError`.
 pub fn quick<T: Send>(py: Python<'_>, work: impl FnOnce() -> T + Send) -> PyResult<T> {
-    if pool().is_none() {
-        return Err(no_threads(py));
+    if let Err(message) = pool() {
+        return Err(swarm_error(py, "SwarmError", message));
     }
     match py.detach(|| catch_unwind(AssertUnwindSafe(|| on_pool(work)))) {
         Ok(v) => Ok(v),

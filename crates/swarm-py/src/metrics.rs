@@ -59,6 +59,18 @@ pub fn drift<'py>(
             ))
         }
     };
+    // The drift is measured from the first orbit's maximum: without a sample there it would
+    // be infinite.
+    if t.first().is_none_or(|&t0| t0 > period_s) {
+        let first = t.first().map_or_else(
+            || "there are none".into(),
+            |t0| format!("the first is at {t0} s"),
+        );
+        return Err(argument(
+            "t_s",
+            format!("needs a sample in the first orbit (t <= period_s = {period_s} s); {first}"),
+        ));
+    }
     let out = quick(py, || {
         let mut acc = DriftAccumulator::new(n, period_s);
         for k in 0..nt {
@@ -68,11 +80,39 @@ pub fn drift<'py>(
         }
         acc.drifts_m(conv)
     })?;
+    if let Some(j) = out.iter().position(|d| !d.is_finite()) {
+        return Err(argument(
+            "positions",
+            format!(
+                "the drift of deputy {j} overflows (the difference of its along-track positions \
+                 exceeds the largest float64; |y| must stay below about 8.9e307 m)"
+            ),
+        ));
+    }
     array(py, out, &[n])
 }
 
 /// The values (deputies x 6) of one chunk of [`collisions`].
 const CHUNK_VALUES: usize = 1 << 20;
+
+/// The largest position [m] or velocity [m/s] component [`collisions`] takes: squared
+/// distances of larger ones overflow to infinity (and their differences lose every digit).
+const MAX_COLLISION_INPUT: f64 = 1e100;
+
+/// Refuses an array component of `name` beyond [`MAX_COLLISION_INPUT`], naming its index.
+fn within_collision_range(name: &str, data: &[f64], unit: &str) -> PyResult<()> {
+    match data.iter().position(|v| v.abs() > MAX_COLLISION_INPUT) {
+        None => Ok(()),
+        Some(i) => Err(argument(
+            name,
+            format!(
+                "value {:e} at flat index {i}; allowed: components within +-1e100 {unit} (the \
+                 squared distances of larger ones overflow)",
+                data[i]
+            ),
+        )),
+    }
+}
 
 /// Collision metrics (Morgan Eqs. 2-3) of positions `(n_t, n, 3)` [m] at `t_s` within
 /// `collision_distance_m`; with `velocities` `(n_t, n, 3)` [m/s] the continuous check too.
@@ -93,6 +133,7 @@ pub fn collisions<'py>(
         ));
     }
     let (nt, n) = (shape[0], shape[1]);
+    within_collision_range("positions", p, "m")?;
     let t = times(&t_s, nt)?;
     if !(collision_distance_m > 0.0 && collision_distance_m.is_finite()) {
         return Err(argument("collision_distance_m", "must be finite and > 0"));
@@ -106,6 +147,7 @@ pub fn collisions<'py>(
                     format!("expected shape {shape:?}, got {vshape:?}"),
                 ));
             }
+            within_collision_range("velocities", vd, "m/s")?;
             Some(vd.to_vec())
         }
         None => None,

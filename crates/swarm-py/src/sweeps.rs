@@ -15,6 +15,7 @@ use swarm_core::scenario::sweep::{parse_sweep, sweep_of_table, Sweep};
 use swarm_core::scenario::ScenarioError;
 use swarm_results::columnar::{Column, Format};
 use swarm_results::folder::OpenMode;
+use swarm_results::output_size::{available_space, check_output, sweep_output};
 use swarm_results::point::{commit_point_files, folder_files, run_point, PointRecord};
 use swarm_results::run_folder::RunFiles;
 use swarm_results::sweep::{
@@ -94,6 +95,36 @@ fn progress_tuple(p: Progress) -> (usize, usize, usize, usize) {
     (p.done, p.total, p.failed, p.resumed)
 }
 
+/// Refuses, before the folder is opened, a sweep whose largest point run `jobs` at a time
+/// needs more memory than the machine has free (`MemoryError`, as `run`), or whose files would
+/// not fit on the disk of `out` (`ScenarioError` naming `output.samples_per_orbit`, as
+/// `swarm-cli sweep`).
+fn check_sweep_fits(
+    py: Python<'_>,
+    plan: &SweepPlan,
+    options: &SweepOptions,
+    out: &std::path::Path,
+) -> PyResult<()> {
+    if let Some((estimate, p)) = plan.memory_estimate(options.jobs) {
+        errors::check_fits(
+            &estimate,
+            ("swarm.deputies", p.swarm.deputies),
+            p.shared.step_key(),
+        )?;
+    }
+    if let Some(free) = available_space(out) {
+        check_output(
+            &sweep_output(plan, options.files),
+            free,
+            &format!("free space on the disk of {}", out.display()),
+            "output.samples_per_orbit",
+            "a disk with more room",
+        )
+        .map_err(|e| errors::scenario(py, &e))?;
+    }
+    Ok(())
+}
+
 /// A sweep's open result folder.
 #[pyclass(module = "swarmrs._swarmrs")]
 pub struct NativeSweep {
@@ -139,6 +170,7 @@ impl NativeSweep {
             files: files_of(keep_trajectories, format)?,
         };
         let plan = SweepPlan::new(sweep).map_err(|e| errors::scenario(py, &e))?;
+        check_sweep_fits(py, &plan, &options, &out)?;
         let input = SweepInput {
             text: input_text.clone().into_bytes(),
             path: None,

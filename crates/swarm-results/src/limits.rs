@@ -73,6 +73,66 @@ impl MemoryLimit {
     }
 }
 
+/// Address space one engine thread reserves [bytes]: its stack (`RUST_MIN_STACK` when set, as
+/// the standard library reads it, else its 2 MiB default) and one guard page.
+pub fn thread_stack_bytes() -> u64 {
+    let stack = std::env::var("RUST_MIN_STACK")
+        .ok()
+        .and_then(|v| v.trim().parse::<u64>().ok())
+        .unwrap_or(2 << 20);
+    stack.saturating_add(4096)
+}
+
+/// The number of threads the engine's pool starts, as rayon resolves it: `RAYON_NUM_THREADS`
+/// when it is a positive integer, else one per core.
+pub fn engine_threads() -> usize {
+    std::env::var("RAYON_NUM_THREADS")
+        .ok()
+        .and_then(|v| v.trim().parse::<usize>().ok())
+        .filter(|&n| n > 0)
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+}
+
+/// What the engine's threads were asked to be, for messages: `RAYON_NUM_THREADS = 8` or `one
+/// per core`.
+pub fn threads_asked() -> String {
+    std::env::var("RAYON_NUM_THREADS").map_or_else(
+        |_| "one per core".into(),
+        |v| format!("RAYON_NUM_THREADS = {v}"),
+    )
+}
+
+/// Refuses, before any thread starts, an engine pool whose thread stacks alone
+/// ([`engine_threads`] x [`thread_stack_bytes`]) do not fit in the address space left under
+/// the process limit (`ulimit -v`). Starting them would fail part-way, and a thread that does
+/// start can then find no memory for its own bookkeeping, which the C library answers by
+/// aborting the process, not with an error. A pool that fits here can still fail to start
+/// (a process-count limit); the caller reports that separately.
+///
+/// # Errors
+/// The message, naming the thread count, the room needed and the room left.
+pub fn check_thread_room() -> Result<(), String> {
+    let Some(limit) = rlimit_bytes(Rlimit::AddressSpace) else {
+        return Ok(());
+    };
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    let used = field_kb(&status, "VmSize:").map_or(0, |kb| kb * 1024);
+    let room = limit.saturating_sub(used);
+    let threads = engine_threads();
+    let need = (threads as u64).saturating_mul(thread_stack_bytes());
+    if need <= room {
+        return Ok(());
+    }
+    Err(format!(
+        "cannot start the engine's threads ({}): {threads} thread stacks need about {} of \
+         address space, more than the {} left under the process limit (ulimit -v); lower \
+         RAYON_NUM_THREADS or raise the limit",
+        threads_asked(),
+        show_bytes(need),
+        show_bytes(room)
+    ))
+}
+
 /// The value of a `Name:   123 kB` line of a /proc file [kB].
 fn field_kb(text: &str, name: &str) -> Option<u64> {
     let line = text.lines().find(|l| l.starts_with(name))?;

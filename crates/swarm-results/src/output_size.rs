@@ -9,7 +9,7 @@ use crate::columnar::Format;
 use crate::limits::show_bytes;
 use crate::run_folder::RunFiles;
 use std::path::Path;
-use swarm_core::plan::{PropagatePlan, RunPlan};
+use swarm_core::plan::{PropagatePlan, RunPlan, SweepPlan};
 use swarm_core::scenario::ScenarioError;
 
 /// A states.csv row (`t_s,deputy` and six values): measured 138 B (run) and 140 B (propagate).
@@ -85,6 +85,13 @@ pub fn run_output(plan: &RunPlan, files: RunFiles) -> OutputEstimate {
         total_bytes,
         states_bytes,
     }
+}
+
+/// The output of every point of a sweep with `files` (an upper bound when resuming).
+pub fn sweep_output(plan: &SweepPlan, files: RunFiles) -> OutputEstimate {
+    plan.plans.iter().fold(OutputEstimate::default(), |sum, p| {
+        sum.plus(run_output(p, files))
+    })
 }
 
 /// The output of `propagate` (states.csv and chief.csv).

@@ -16,7 +16,7 @@
 //!   `integrator.step_s` or `integrator.h_max_s` force the steps.
 
 use super::shared::SharedPlan;
-use super::{PropagatePlan, RunPlan};
+use super::{PropagatePlan, RunPlan, SweepPlan};
 use crate::integrate::Method;
 use crate::metrics::CollisionCheck;
 use crate::propagation::DeputyStepper;
@@ -166,6 +166,20 @@ impl RunPlan {
     pub fn memory_estimate(&self) -> MemoryEstimate {
         let continuous = self.metrics.collision_check == CollisionCheck::Continuous;
         self.shared.memory_estimate(self.swarm.deputies, continuous)
+    }
+}
+
+impl SweepPlan {
+    /// The memory of the sweep's largest point run `jobs` at a time (no more at once than
+    /// there are points), with that point's plan for the keys an error names; `None` for a
+    /// sweep without points.
+    pub fn memory_estimate(&self, jobs: usize) -> Option<(MemoryEstimate, &RunPlan)> {
+        let largest = self
+            .plans
+            .iter()
+            .max_by_key(|p| p.memory_estimate().total_bytes())?;
+        let at_once = jobs.clamp(1, self.plans.len()) as u64;
+        Some((largest.memory_estimate().times_jobs(at_once), largest))
     }
 }
 
