@@ -20,7 +20,8 @@ __all__ = ["PropagationResult", "RunResult", "propagate", "run"]
 class RunResult:
     """The result of :func:`run`: the summary (exactly the CLI's summary.json), per-sample
     curves, per-deputy values, the re-burns of a multi-burn run and, with
-    ``keep_trajectories``, every sample.
+    ``keep_trajectories``, the samples (``t_s``, ``states``, ``chief``): every sample, or every
+    k-th and the last with ``output.trajectory_every = k``.
 
     Units are in the names; ``states`` are LVLH ``[x, y, z, x', y', z']`` [m, m/s],
     ``chief`` the hybrid elements ``[r, v_x, h, Omega, i, theta]``.
@@ -141,7 +142,8 @@ def run(
 @dataclass(frozen=True, eq=False)
 class PropagationResult:
     """The result of :func:`propagate`: ``t_s`` (n_t,), ``states`` (n_t, n, 6) LVLH and
-    ``chief`` (n_t, 6) hybrid elements, the numbers of the CLI's states.csv and chief.csv."""
+    ``chief`` (n_t, 6) hybrid elements, the numbers of the CLI's states.csv and chief.csv
+    (every sample, or every k-th and the last with ``output.trajectory_every = k``)."""
 
     t_s: Array
     states: Array

@@ -263,3 +263,29 @@ def test_adams_deputy_stepper_reaches_the_summary_and_agrees_with_dop853() -> No
     assert 0.0 < gap < 1e-3
     with pytest.raises(swarmrs.ScenarioError, match="integrator.adams_order"):
         swarmrs.run(base.replace(integrator__adams_order=3))
+
+
+def test_trajectory_every_keeps_every_kth_sample_and_the_last() -> None:
+    # 5 orbits x 60 samples and the end (301 samples); every 4th: 0, 4, ..., 300 (76). The
+    # metrics use every sample, so they equal the unstrided run's exactly.
+    base = swarmrs.Scenario.from_toml(short_nominal(deputies=20))
+    full = swarmrs.run(base, keep_trajectories=True)
+    strided = swarmrs.run(base.replace(output__trajectory_every=4), keep_trajectories=True)
+    assert full.t_s is not None and strided.t_s is not None
+    assert full.states is not None and strided.states is not None
+    kept = [k for k in range(len(full.t_s)) if k % 4 == 0 or k == len(full.t_s) - 1]
+    assert len(full.t_s) == 301 and len(kept) == 76
+    np.testing.assert_array_equal(strided.t_s, full.t_s[kept])
+    np.testing.assert_array_equal(strided.states, full.states[kept])
+    np.testing.assert_array_equal(strided.collision_fraction, full.collision_fraction)
+    np.testing.assert_array_equal(strided.mean_drift_curve_m, full.mean_drift_curve_m)
+    p = swarmrs.propagate(EXAMPLES / "propagate_nominal.toml")
+    q = swarmrs.propagate(
+        swarmrs.Scenario.load(EXAMPLES / "propagate_nominal.toml").replace(
+            output__trajectory_every=7
+        )
+    )
+    kept = [k for k in range(len(p.t_s)) if k % 7 == 0 or k == len(p.t_s) - 1]
+    np.testing.assert_array_equal(q.t_s, p.t_s[kept])
+    np.testing.assert_array_equal(q.states, p.states[kept])
+    np.testing.assert_array_equal(q.chief, p.chief[kept])

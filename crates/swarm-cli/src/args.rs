@@ -16,7 +16,8 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Propagate the deputies of a scenario and write their LVLH states and the chief's hybrid
-    /// elements at every sample (states.csv, chief.csv, report.json).
+    /// elements at every sample, or those of `output.trajectory_every` (states.csv, chief.csv,
+    /// report.json).
     Propagate(PropagateArgs),
     /// Deploy a swarm, apply the initial burn of a guidance law, propagate and measure drift
     /// and collisions (summary.json, collision_fraction.csv, deputies.csv).
@@ -87,8 +88,9 @@ pub struct RunArgs {
     /// The memory the run may take.
     #[command(flatten)]
     pub limits: LimitArgs,
-    /// Also write every sample (states.csv, in the format of `propagate`, with the rows at
-    /// t = 0 holding the state just after the burn) and the deployment (deployment.csv).
+    /// Also write the samples (states.csv, in the format of `propagate`, with the rows at
+    /// t = 0 holding the state just after the burn: every sample, or every k-th and the last
+    /// with `output.trajectory_every = k`) and the deployment (deployment.csv).
     #[arg(long)]
     pub keep_trajectories: bool,
     /// Format of the per-sample series (collision_fraction, drift, states and chief).
@@ -120,7 +122,8 @@ pub struct SweepArgs {
     /// Threads per point (default: the cores divided among the jobs).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=4096))]
     pub threads: Option<u32>,
-    /// Also write every sample of every point (states, chief, deployment.csv).
+    /// Also write the samples of every point (states, chief, deployment.csv; every sample, or
+    /// those of `output.trajectory_every`).
     #[arg(long)]
     pub keep_trajectories: bool,
     /// Format of each point's per-sample series (collision_fraction, drift, states, chief).

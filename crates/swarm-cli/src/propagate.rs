@@ -48,7 +48,7 @@ pub fn run(args: &PropagateArgs, invocation: &Invocation) -> Result<(), CliError
 fn execute(args: &PropagateArgs, plan: &PropagatePlan) -> Result<(), CliError> {
     let out = &args.out.dir;
     let io_err = write_error(out);
-    let mut sink = CsvSink::create(out).map_err(&io_err)?;
+    let mut sink = CsvSink::create(out, plan.shared.trajectory_stride()).map_err(&io_err)?;
 
     let start = Instant::now();
     let p = plan;

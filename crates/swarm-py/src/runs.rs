@@ -154,7 +154,7 @@ fn run_error(py: Python<'_>, e: &RunError) -> PyErr {
 }
 
 /// Runs the experiment of a scenario (its plan, built when it was loaded); with
-/// `keep_trajectories` every sample is returned too. Returns a dict of numpy arrays and the
+/// `keep_trajectories` the samples of `output.trajectory_every` are returned too. Returns a dict of numpy arrays and the
 /// summary as JSON text.
 ///
 /// `progress(orbits_done, orbits_total)`, if given, is called from the calling thread with the
@@ -182,7 +182,8 @@ pub fn run<'py>(
         |cancel| {
             let mut streamed = Streamed {
                 burns: BurnColumns::default(),
-                trajectory: keep_trajectories.then(Trajectory::default),
+                trajectory: keep_trajectories
+                    .then(|| Trajectory::keeping(plan.shared.trajectory_stride())),
             };
             let mut progress = |f: f64| {
                 shown.store(f);
@@ -260,7 +261,7 @@ pub fn propagate<'py>(
                 }
             }
             let mut sink = Cancellable {
-                t: Trajectory::default(),
+                t: Trajectory::keeping(prepared.shared.trajectory_stride()),
                 cancel,
                 shown: &shown,
                 t_end_s,

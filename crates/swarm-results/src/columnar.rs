@@ -9,7 +9,9 @@ use std::fs::File;
 use std::io;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use swarm_core::propagation::{SampleSink, SampleWindow, SinkError, CHIEF_COLUMNS, STATE_COLUMNS};
+use swarm_core::propagation::{
+    SampleSink, SampleStride, SampleWindow, SinkError, CHIEF_COLUMNS, STATE_COLUMNS,
+};
 
 /// The format of the per-sample series.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -141,6 +143,7 @@ impl ParquetFile {
 pub struct ParquetSink {
     states: ParquetFile,
     chief: ParquetFile,
+    stride: SampleStride,
 }
 
 fn schema_of(columns: &[&str], index: Option<usize>) -> Arc<Schema> {
@@ -160,14 +163,15 @@ fn schema_of(columns: &[&str], index: Option<usize>) -> Arc<Schema> {
 }
 
 impl ParquetSink {
-    /// Creates both files in `dir`.
+    /// Creates both files in `dir`, for the samples of `stride`.
     ///
     /// # Errors
     /// The I/O error.
-    pub fn create(dir: &Path) -> io::Result<Self> {
+    pub fn create(dir: &Path, stride: SampleStride) -> io::Result<Self> {
         Ok(ParquetSink {
             states: ParquetFile::create(dir, "states.parquet", schema_of(&STATE_COLUMNS, Some(1)))?,
             chief: ParquetFile::create(dir, "chief.parquet", schema_of(&CHIEF_COLUMNS, None))?,
+            stride,
         })
     }
 
@@ -197,6 +201,9 @@ impl SampleSink for ParquetSink {
         let mut deputy = Vec::with_capacity(n_t * n);
         let mut state: Vec<Vec<f64>> = (0..6).map(|_| Vec::with_capacity(n_t * n)).collect();
         for k in 0..n_t {
+            if !self.stride.keeps(w.first_sample + k) {
+                continue;
+            }
             chief[0].push(w.t_s[k]);
             for (c, v) in chief[1..].iter_mut().zip(&w.chief[k]) {
                 c.push(*v);
@@ -208,6 +215,10 @@ impl SampleSink for ParquetSink {
                     c.push(*v);
                 }
             }
+        }
+        if chief[0].is_empty() {
+            // No sample of this window is kept (output.trajectory_every).
+            return Ok(());
         }
         let mut arrays: Vec<ArrayRef> = vec![
             Arc::new(Float64Array::from(t_s)),

@@ -52,6 +52,7 @@ impl OutputEstimate {
 /// The output of `run` (and of one sweep point) with `files`.
 pub fn run_output(plan: &RunPlan, files: RunFiles) -> OutputEstimate {
     let samples = plan.shared.times.len() as u64;
+    let kept = plan.shared.trajectory_stride().kept() as u64;
     let n = plan.swarm.deputies as u64;
     let parquet = files.format == Format::Parquet;
     let (state_row, chief_row, metrics) = if parquet {
@@ -68,12 +69,12 @@ pub fn run_output(plan: &RunPlan, files: RunFiles) -> OutputEstimate {
         )
     };
     let states_bytes = if files.keep_trajectories {
-        samples.saturating_mul(n).saturating_mul(state_row)
+        kept.saturating_mul(n).saturating_mul(state_row)
     } else {
         0
     };
     let chief = if files.keep_trajectories {
-        samples.saturating_mul(chief_row)
+        kept.saturating_mul(chief_row)
     } else {
         0
     };
@@ -96,7 +97,7 @@ pub fn sweep_output(plan: &SweepPlan, files: RunFiles) -> OutputEstimate {
 
 /// The output of `propagate` (states.csv and chief.csv).
 pub fn propagate_output(plan: &PropagatePlan) -> OutputEstimate {
-    let samples = plan.times().len() as u64;
+    let samples = plan.shared.trajectory_stride().kept() as u64;
     let n = plan.problem.deputies0.len() as u64;
     let states_bytes = samples
         .saturating_mul(n)

@@ -12,7 +12,9 @@ use swarm_core::experiment::{
     DEPUTY_COLUMNS, DRIFT_COLUMNS,
 };
 use swarm_core::plan::RunPlan;
-use swarm_core::propagation::{SampleSink, SampleWindow, SinkError, CHIEF_COLUMNS, STATE_COLUMNS};
+use swarm_core::propagation::{
+    SampleSink, SampleStride, SampleWindow, SinkError, CHIEF_COLUMNS, STATE_COLUMNS,
+};
 
 /// What a run writes besides its metrics.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -29,17 +31,20 @@ pub struct CsvSink {
     pub states: PendingFile,
     /// chief.csv.
     pub chief: PendingFile,
+    /// The samples written.
+    stride: SampleStride,
 }
 
 impl CsvSink {
-    /// Creates both files in `dir` with their headers.
+    /// Creates both files in `dir` with their headers; they will hold the samples of `stride`.
     ///
     /// # Errors
     /// The I/O error.
-    pub fn create(dir: &Path) -> io::Result<Self> {
+    pub fn create(dir: &Path, stride: SampleStride) -> io::Result<Self> {
         let mut s = CsvSink {
             states: PendingFile::create(dir, "states.csv")?,
             chief: PendingFile::create(dir, "chief.csv")?,
+            stride,
         };
         writeln!(s.states.w(), "{}", STATE_COLUMNS.join(","))?;
         writeln!(s.chief.w(), "{}", CHIEF_COLUMNS.join(","))?;
@@ -65,6 +70,9 @@ impl CsvSink {
 impl SampleSink for CsvSink {
     fn on_window(&mut self, w: &SampleWindow<'_>) -> Result<(), SinkError> {
         for k in 0..w.len() {
+            if !self.stride.keeps(w.first_sample + k) {
+                continue;
+            }
             let t = w.t_s[k];
             write_row(self.chief.w(), t, None, &w.chief[k])?;
             let out = self.states.w();
@@ -85,14 +93,14 @@ pub enum TrajectorySink {
 }
 
 impl TrajectorySink {
-    /// Creates the files in `dir`.
+    /// Creates the files in `dir`, for the samples of `stride`.
     ///
     /// # Errors
     /// The I/O error.
-    pub fn create(dir: &Path, format: Format) -> io::Result<Self> {
+    pub fn create(dir: &Path, format: Format, stride: SampleStride) -> io::Result<Self> {
         Ok(match format {
-            Format::Csv => TrajectorySink::Csv(CsvSink::create(dir)?),
-            Format::Parquet => TrajectorySink::Parquet(Box::new(ParquetSink::create(dir)?)),
+            Format::Csv => TrajectorySink::Csv(CsvSink::create(dir, stride)?),
+            Format::Parquet => TrajectorySink::Parquet(Box::new(ParquetSink::create(dir, stride)?)),
         })
     }
 
@@ -207,7 +215,11 @@ pub fn run_into(
 ) -> Result<RunOutput, RunFolderError> {
     let mut streamed = StreamedFiles {
         trajectories: if files.keep_trajectories {
-            Some(TrajectorySink::create(dir, files.format)?)
+            Some(TrajectorySink::create(
+                dir,
+                files.format,
+                plan.shared.trajectory_stride(),
+            )?)
         } else {
             None
         },

@@ -72,12 +72,14 @@ impl MemoryEstimate {
             .saturating_add(self.kept_samples_bytes)
     }
 
-    /// The estimate with every sample of `plan` kept in memory: 6 numbers per deputy and
-    /// sample, the chief's 6 and the time.
+    /// The estimate with the samples of `plan` its trajectory keeps
+    /// ([`SharedPlan::trajectory_stride`]) in memory: 6 numbers per deputy and sample, the
+    /// chief's 6 and the time.
     pub fn keeping_samples(self, plan: &SharedPlan, n_deputies: usize) -> Self {
         let per_sample = (n_deputies as u64).saturating_mul(48).saturating_add(56);
+        let kept = plan.trajectory_stride().kept() as u64;
         MemoryEstimate {
-            kept_samples_bytes: (plan.times.len() as u64).saturating_mul(per_sample),
+            kept_samples_bytes: kept.saturating_mul(per_sample),
             ..self
         }
     }

@@ -7,7 +7,7 @@ use crate::dynamics::{ChiefDynamics, Drag, GravityField, Model, RelativeDrag, Re
 use crate::frames::{elements_to_hybrid, ClassicalElements};
 use crate::integrate::{adams, Method};
 use crate::propagation::{
-    sample_times, DeputyDynamics, DeputyStepper, Formulation, PropagationSettings,
+    sample_times, DeputyDynamics, DeputyStepper, Formulation, PropagationSettings, SampleStride,
 };
 use crate::scenario::{
     ChiefConfig, DeputyStepperName, DragConfig, DynamicsConfig, IntegratorConfig, Kind,
@@ -90,6 +90,8 @@ pub struct SharedPlan {
     pub orbits: f64,
     /// Output samples per orbit.
     pub samples_per_orbit: u32,
+    /// `output.trajectory_every` (1: every sample).
+    pub trajectory_every: u32,
 }
 
 impl SharedPlan {
@@ -185,12 +187,18 @@ impl SharedPlan {
             times,
             orbits: output.orbits,
             samples_per_orbit: output.samples_per_orbit,
+            trajectory_every: output.trajectory_every.unwrap_or(1),
         })
     }
 
     /// The end of the run [s].
     pub fn t_end_s(&self) -> f64 {
         self.times.last().copied().unwrap_or(0.0)
+    }
+
+    /// The samples a trajectory output keeps (`output.trajectory_every`).
+    pub fn trajectory_stride(&self) -> SampleStride {
+        SampleStride::new(self.trajectory_every as usize, self.times.len())
     }
 }
 

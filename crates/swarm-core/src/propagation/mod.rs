@@ -27,5 +27,5 @@ pub use problem::{
     sample_times, DeputyDynamics, DeputyStepper, Formulation, PropagationSettings, SwarmProblem,
 };
 pub use swarm::{propagate_swarm, propagate_swarm_with_impulses, PropagationReport};
-pub use trajectory::{Trajectory, CHIEF_COLUMNS, STATE_COLUMNS};
+pub use trajectory::{SampleStride, Trajectory, CHIEF_COLUMNS, STATE_COLUMNS};
 pub use window::{SampleSink, SampleWindow};

@@ -229,6 +229,9 @@ pub trait Kind:
     const SWARM_KEYS: bool = false;
     /// True if the chief-and-steps keys apply (`chief_tol`, `step_s`, `h_max_s`).
     const STEP_KEYS: bool = true;
+    /// True if `output.trajectory_every` applies (the commands that write trajectories of
+    /// every deputy: `run`, `propagate` and `sweep`).
+    const TRAJECTORY_KEYS: bool = false;
 }
 
 /// `swarm-cli run` and `propagate`.
@@ -244,6 +247,7 @@ pub struct FormationKind;
 impl Kind for RunKind {
     const NAME: &'static str = "run";
     const SWARM_KEYS: bool = true;
+    const TRAJECTORY_KEYS: bool = true;
     fn orbits() -> f64 {
         10.0
     }
@@ -516,6 +520,11 @@ pub struct OutputConfig<K: Kind = RunKind> {
     /// Write states.csv (`formation` only; default false).
     #[serde(default = "K::states", skip_serializing_if = "Option::is_none")]
     pub states: Option<bool>,
+    /// The trajectories written (`--keep-trajectories`, `propagate`'s states, Python's
+    /// `keep_trajectories`) keep every k-th sample from the first, and the last (`run`,
+    /// `propagate` and `sweep`; default: every sample). The metrics use every sample.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trajectory_every: Option<u32>,
     #[serde(skip)]
     kind: PhantomData<K>,
 }
@@ -528,6 +537,7 @@ impl<K: Kind> Default for OutputConfig<K> {
             history: K::history(),
             history_orbits: K::history_orbits(),
             states: K::states(),
+            trajectory_every: None,
             kind: PhantomData,
         }
     }
@@ -559,6 +569,14 @@ impl<K: Kind> OutputConfig<K> {
                 "orbits x samples_per_orbit exceeds 1e8 samples",
             ));
         }
+        if let Some(k) = self.trajectory_every {
+            if !(1..=100_000_000).contains(&k) {
+                return Err(ScenarioError::new(
+                    "output.trajectory_every",
+                    format!("= {k} is out of range (allowed: 1 to 100000000)"),
+                ));
+            }
+        }
         if let Some(h) = self.history_orbits {
             // At most the longest run (the fuzzer's 1e308 made the history's end infinite).
             in_range(
@@ -583,6 +601,11 @@ impl<K: Kind> OutputConfig<K> {
                 "output.states",
                 self.states.is_some(),
                 K::states().is_some(),
+            ),
+            (
+                "output.trajectory_every",
+                self.trajectory_every.is_some(),
+                K::TRAJECTORY_KEYS,
             ),
         ] {
             if given && !applies {
