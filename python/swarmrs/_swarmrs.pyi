@@ -58,6 +58,7 @@ class NativeSweep:
         keep_trajectories: bool,
         format: str,
         argv: list[str],
+        frame: str = "lvlh",
     ) -> None: ...
     @property
     def input_text(self) -> str: ...
@@ -76,6 +77,7 @@ def sweep_point(
     keep_trajectories: bool = False,
     format: str = "csv",
     threads: int | None = None,
+    frame: str = "lvlh",
 ) -> tuple[str, list[tuple[str, bytes]]]: ...
 
 # run() returns the fields of swarmrs.RunResult (and "summary_json"): float64 arrays, int64 for
@@ -84,10 +86,12 @@ def run(
     scenario: NativeScenario,
     keep_trajectories: bool = False,
     progress: Callable[[float, float], object] | None = None,
+    frame: str = "lvlh",
 ) -> dict[str, Any]: ...
 def propagate(
     scenario: NativeScenario,
     progress: Callable[[float, float], object] | None = None,
+    frame: str = "lvlh",
 ) -> dict[str, Any]: ...
 
 # run_formation() returns the fields of swarmrs.FormationResult (and "summary_json").

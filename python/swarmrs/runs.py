@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 from . import _swarmrs
-from ._arrays import Array, IntArray
+from ._arrays import Array, IntArray, as_name
 from .errors import IntegrationError
 from .scenario import Scenario
 
@@ -114,6 +114,7 @@ def run(
     *,
     keep_trajectories: bool = False,
     progress: RunProgress | None = None,
+    frame: str = "lvlh",
 ) -> RunResult:
     """Runs the experiment of a ``run`` scenario: deploy, burn, propagate (re-burning on the
     ``[maneuvers]`` schedule, if any), measure; like ``swarm-cli run``.
@@ -124,13 +125,19 @@ def run(
     propagation fails part-way; the latter carries the results up to the failure in
     ``.partial``.
 
+    ``frame="eci"`` returns ``states`` and ``chief`` as Earth-centred inertial states
+    ``[x, y, z, vx, vy, vz]`` [m, m/s] instead of LVLH states and hybrid elements (the frame of
+    the inertial formulation; docs/MODELS.md, "Trajectories in ECI").
+
     ``progress`` is ``progress(orbits_done, orbits_total)`` or a tqdm bar (``tqdm()``, whose
     total is set to the orbits): called about every 20 ms while the run goes on and once at its
     end, from this thread, while the run holds no GIL. An exception it raises cancels the run.
     """
     s = scenario if isinstance(scenario, Scenario) else Scenario.load(scenario)
     try:
-        d = _swarmrs.run(s._native, keep_trajectories, _orbit_callback(progress))
+        d = _swarmrs.run(
+            s._native, keep_trajectories, _orbit_callback(progress), as_name(frame, "frame")
+        )
     except IntegrationError as e:
         partial = getattr(e, "partial", None)
         if isinstance(partial, dict):
@@ -156,13 +163,15 @@ def propagate(
     scenario: Scenario | str | os.PathLike[str],
     *,
     progress: RunProgress | None = None,
+    frame: str = "lvlh",
 ) -> PropagationResult:
-    """Propagates the ``[[deputy]]`` states of a scenario (no burn, no metrics).
+    """Propagates the ``[[deputy]]`` states of a scenario (no burn, no metrics); with
+    ``frame="eci"`` the states and the chief are returned as ECI states, as in :func:`run`.
 
     ``progress`` is called as in :func:`run`: ``progress(orbits_done, orbits_total)`` or a
     tqdm bar, from this thread while the propagation holds no GIL; an exception it raises
     cancels the propagation.
     """
     s = scenario if isinstance(scenario, Scenario) else Scenario.load(scenario)
-    d = _swarmrs.propagate(s._native, _orbit_callback(progress))
+    d = _swarmrs.propagate(s._native, _orbit_callback(progress), as_name(frame, "frame"))
     return PropagationResult(**d)

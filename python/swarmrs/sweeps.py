@@ -54,11 +54,18 @@ def _mode(resume: bool, force: bool) -> str:
 
 
 def run_point_task(
-    input_text: str, index: int, keep_trajectories: bool, format: str, threads: int | None
+    input_text: str,
+    index: int,
+    keep_trajectories: bool,
+    format: str,
+    threads: int | None,
+    frame: str = "lvlh",
 ) -> tuple[int, str, list[tuple[str, bytes]]]:
     """Runs one sweep point where it is called (a Dask worker, a pool process) and returns
     ``(index, record_json, files)`` for the folder; module level, so it pickles by name."""
-    record, files = _swarmrs.sweep_point(input_text, index, keep_trajectories, format, threads)
+    record, files = _swarmrs.sweep_point(
+        input_text, index, keep_trajectories, format, threads, frame
+    )
     return index, record, [(name, bytes(data)) for name, data in files]
 
 
@@ -79,12 +86,13 @@ def _run_elsewhere(
     format: str,
     threads: int | None,
     progress: Progress | None,
+    frame: str,
 ) -> None:
     """Submits every pending point and commits each as it finishes: a lost worker loses only
     the points it was running (Dask runs them again elsewhere)."""
     text = native.input_text
     futures = [
-        submit(run_point_task, text, i, keep_trajectories, format, threads)
+        submit(run_point_task, text, i, keep_trajectories, format, threads, frame)
         for i in native.pending()
     ]
     try:
@@ -122,6 +130,7 @@ def sweep(
     format: str = "csv",
     progress: Progress | None = None,
     as_dataframe: bool = False,
+    frame: str = "lvlh",
 ) -> Any:
     """Runs a sweep, like ``swarm-cli sweep``, into the result folder ``out``.
 
@@ -142,7 +151,8 @@ def sweep(
     ``resume`` (keep the finished points of the same sweep, run the rest); without ``out`` the
     sweep runs in a temporary folder that is removed afterwards. Every point's folder holds
     what ``swarm-cli run`` writes (``format="parquet"`` for the per-sample series,
-    ``keep_trajectories`` for every sample). ``progress(done, total, failed)`` is called
+    ``keep_trajectories`` for the samples, ``frame="eci"`` for them in ECI, as ``swarm-cli
+    sweep --frame eci``). ``progress(done, total, failed)`` is called
     after each point.
 
     Returns the table of sweep.csv, column by column (numbers as numpy arrays with NaN where
@@ -170,6 +180,7 @@ def sweep(
             keep_trajectories,
             format,
             list(sys.argv),
+            frame,
         )
         if client is not None or executor is not None:
             submit = (
@@ -177,7 +188,9 @@ def sweep(
                 if client is not None
                 else executor.submit  # type: ignore[union-attr]
             )
-            _run_elsewhere(native, submit, client, keep_trajectories, format, threads, progress)
+            _run_elsewhere(
+                native, submit, client, keep_trajectories, format, threads, progress, frame
+            )
         elif not native.run_local(progress):
             raise KeyboardInterrupt
         table = _columns(native.finish())

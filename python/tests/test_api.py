@@ -289,3 +289,26 @@ def test_trajectory_every_keeps_every_kth_sample_and_the_last() -> None:
     np.testing.assert_array_equal(q.t_s, p.t_s[kept])
     np.testing.assert_array_equal(q.states, p.states[kept])
     np.testing.assert_array_equal(q.chief, p.chief[kept])
+
+
+def test_eci_trajectories_equal_the_frames_conversion_of_the_lvlh_ones() -> None:
+    # frame="eci" converts each sample in the core with the chief dynamics' frame rate; the
+    # public frames functions convert with the J2 model's: the same frame without drag.
+    path = EXAMPLES / "propagate_nominal.toml"
+    lvlh = swarmrs.propagate(path)
+    eci = swarmrs.propagate(path, frame="eci")
+    np.testing.assert_array_equal(eci.t_s, lvlh.t_s)
+    for k in range(0, len(lvlh.t_s), 37):
+        chief = swarmrs.frames.hybrid_to_eci(lvlh.chief[k : k + 1])[0]
+        np.testing.assert_allclose(eci.chief[k], chief, rtol=0, atol=1e-6)
+        deputies = swarmrs.frames.lvlh_to_eci(chief, lvlh.states[k], model="j2")
+        np.testing.assert_allclose(eci.states[k], deputies, rtol=0, atol=1e-6)
+    r = swarmrs.run(
+        swarmrs.Scenario.from_toml(short_nominal(deputies=5, orbits=0.5)),
+        keep_trajectories=True,
+        frame="eci",
+    )
+    assert r.states is not None
+    assert np.linalg.norm(r.states[0, 0, :3]) > 6.0e6
+    with pytest.raises(swarmrs.ScenarioError, match="frame"):
+        swarmrs.propagate(path, frame="gcrf")

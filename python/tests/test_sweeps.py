@@ -335,3 +335,26 @@ def test_killing_a_dask_worker_mid_sweep_still_completes_it(
     assert seen == [(6, 6, 0)]
     assert (out / "point_0000" / "point.json").read_bytes() == kept
     same_table(as_frame(resumed), read_table(cli_out))
+
+
+def test_a_sweep_writes_its_points_trajectories_in_the_frame_asked(tmp_path: Path) -> None:
+    # Locally and through an executor (the path Dask takes): states in ECI, as
+    # swarm-cli sweep --frame eci writes them, in CSV and in Parquet.
+    text = short_nominal(deputies=4, orbits=0.2)
+    grid = {"chief.inclination_deg": [40.0, 50.0]}
+    eci = ["x_eci_m", "y_eci_m", "z_eci_m", "vx_eci_m_s", "vy_eci_m_s", "vz_eci_m_s"]
+    spawn = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(1, mp_context=spawn) as pool:
+        for name, executor in [("local", None), ("executor", pool)]:
+            out = tmp_path / name
+            swarmrs.sweep(
+                text, grid, out=out, keep_trajectories=True, frame="eci", executor=executor
+            )
+            header = (out / "point_0001" / "states.csv").read_text().splitlines()[0]
+            assert header == ",".join(["t_s", "deputy", *eci])
+    out = tmp_path / "parquet"
+    swarmrs.sweep(text, grid, out=out, keep_trajectories=True, frame="eci", format="parquet")
+    states = pq.read_table(out / "point_0000" / "states.parquet")
+    assert states.column_names[2:] == eci
+    r = np.linalg.norm([states[c].to_numpy() for c in eci[:3]], axis=0)
+    assert r.min() > 6.0e6, "ECI positions are about the orbit's radius"

@@ -2,6 +2,9 @@
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
+use swarm_core::propagation::TrajectoryFrame;
+use swarm_results::columnar::Format;
+use swarm_results::run_folder::RunFiles;
 
 /// Spacecraft-swarm propagation under J2 and drag (Morgan et al.; Vadali et al.).
 #[derive(Debug, Parser)]
@@ -72,6 +75,10 @@ pub struct PropagateArgs {
     /// The memory the run may take.
     #[command(flatten)]
     pub limits: LimitArgs,
+    /// Frame of the states and chief written: `lvlh` (deputies in the chief's LVLH frame, the
+    /// chief as hybrid elements, as propagated) or `eci` (both as inertial states).
+    #[arg(long, value_enum, default_value_t = FrameArg::Lvlh)]
+    pub frame: FrameArg,
     /// Print nothing on success.
     #[arg(long, short)]
     pub quiet: bool,
@@ -93,6 +100,10 @@ pub struct RunArgs {
     /// with `output.trajectory_every = k`) and the deployment (deployment.csv).
     #[arg(long)]
     pub keep_trajectories: bool,
+    /// Frame of the states and chief written: `lvlh` (deputies in the chief's LVLH frame, the
+    /// chief as hybrid elements, as propagated) or `eci` (both as inertial states).
+    #[arg(long, value_enum, default_value_t = FrameArg::Lvlh)]
+    pub frame: FrameArg,
     /// Format of the per-sample series (collision_fraction, drift, states and chief).
     #[arg(long, value_enum, default_value_t = SeriesFormat::Csv)]
     pub format: SeriesFormat,
@@ -126,6 +137,10 @@ pub struct SweepArgs {
     /// those of `output.trajectory_every`).
     #[arg(long)]
     pub keep_trajectories: bool,
+    /// Frame of the states and chief written: `lvlh` (deputies in the chief's LVLH frame, the
+    /// chief as hybrid elements, as propagated) or `eci` (both as inertial states).
+    #[arg(long, value_enum, default_value_t = FrameArg::Lvlh)]
+    pub frame: FrameArg,
     /// Format of each point's per-sample series (collision_fraction, drift, states, chief).
     #[arg(long, value_enum, default_value_t = SeriesFormat::Csv)]
     pub format: SeriesFormat,
@@ -163,6 +178,57 @@ pub struct LimitArgs {
 
 fn parse_size(text: &str) -> Result<u64, String> {
     swarm_results::limits::parse_size(text)
+}
+
+/// The frame of written trajectories.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FrameArg {
+    /// LVLH states of the deputies, hybrid elements of the chief (as propagated).
+    Lvlh,
+    /// Earth-centred inertial states of both (docs/MODELS.md, "Trajectories in ECI").
+    Eci,
+}
+
+impl FrameArg {
+    /// The core's frame.
+    pub fn frame(self) -> TrajectoryFrame {
+        match self {
+            FrameArg::Lvlh => TrajectoryFrame::Lvlh,
+            FrameArg::Eci => TrajectoryFrame::Eci,
+        }
+    }
+}
+
+impl RunArgs {
+    /// What the run writes besides its metrics.
+    pub fn files(&self) -> RunFiles {
+        RunFiles {
+            keep_trajectories: self.keep_trajectories,
+            format: self.format.format(),
+            frame: self.frame.frame(),
+        }
+    }
+}
+
+impl SweepArgs {
+    /// What each point writes besides its metrics.
+    pub fn files(&self) -> RunFiles {
+        RunFiles {
+            keep_trajectories: self.keep_trajectories,
+            format: self.format.format(),
+            frame: self.frame.frame(),
+        }
+    }
+}
+
+impl SeriesFormat {
+    /// The results crate's format.
+    pub fn format(self) -> Format {
+        match self {
+            SeriesFormat::Csv => Format::Csv,
+            SeriesFormat::Parquet => Format::Parquet,
+        }
+    }
 }
 
 /// The file format of per-sample series.

@@ -9,7 +9,9 @@ use crate::session::{Invocation, Session};
 use std::time::Instant;
 use swarm_core::error::ErrorKind;
 use swarm_core::plan::PropagatePlan;
-use swarm_core::propagation::{propagate_inertial, propagate_swarm, Formulation, PropagationError};
+use swarm_core::propagation::{
+    propagate_inertial, propagate_swarm, Formulation, FrameConversion, PropagationError,
+};
 use swarm_core::scenario::deserialize_toml;
 use swarm_results::files::write_whole;
 use swarm_results::output_size::propagate_output;
@@ -48,7 +50,12 @@ pub fn run(args: &PropagateArgs, invocation: &Invocation) -> Result<(), CliError
 fn execute(args: &PropagateArgs, plan: &PropagatePlan) -> Result<(), CliError> {
     let out = &args.out.dir;
     let io_err = write_error(out);
-    let mut sink = CsvSink::create(out, plan.shared.trajectory_stride()).map_err(&io_err)?;
+    let mut sink = CsvSink::create(
+        out,
+        plan.shared.trajectory_stride(),
+        FrameConversion::new(args.frame.frame(), plan.shared.chief_dynamics),
+    )
+    .map_err(&io_err)?;
 
     let start = Instant::now();
     let p = plan;

@@ -1,7 +1,7 @@
 //! `swarm-cli run`: the swarm experiment (deploy, burn, propagate, measure) into a result
 //! folder (swarm_results::run_folder writes the files).
 
-use crate::args::{RunArgs, SeriesFormat};
+use crate::args::RunArgs;
 use crate::error::CliError;
 use crate::input::{check_fits, check_output_fits, load, resolved, scenario_error, write_error};
 use crate::interrupt;
@@ -12,9 +12,8 @@ use swarm_core::error::ErrorKind;
 use swarm_core::experiment::RunError;
 use swarm_core::plan::RunPlan;
 use swarm_core::scenario::deserialize_toml;
-use swarm_results::columnar::Format;
 use swarm_results::output_size::run_output;
-use swarm_results::run_folder::{run_into, RunFiles, RunFolderError};
+use swarm_results::run_folder::{run_into, RunFolderError};
 
 /// A run error as a CLI error: the kind is the error's own; input errors name the file.
 pub fn cli_error(path: &Path, e: &RunError) -> CliError {
@@ -22,14 +21,6 @@ pub fn cli_error(path: &Path, e: &RunError) -> CliError {
         CliError::new(e.kind(), format!("run failed: {e}"))
     } else {
         CliError::input(format!("{}: {e}", path.display()))
-    }
-}
-
-/// The core's format of a `--format` value.
-pub fn format_of(f: SeriesFormat) -> Format {
-    match f {
-        SeriesFormat::Csv => Format::Csv,
-        SeriesFormat::Parquet => Format::Parquet,
     }
 }
 
@@ -47,13 +38,7 @@ pub fn run(args: &RunArgs, invocation: &Invocation) -> Result<(), CliError> {
     )?;
     check_output_fits(
         &args.scenario,
-        &run_output(
-            &plan,
-            RunFiles {
-                keep_trajectories: args.keep_trajectories,
-                format: format_of(args.format),
-            },
-        ),
+        &run_output(&plan, args.files()),
         &args.limits,
         &args.out.dir,
         "output.samples_per_orbit",
@@ -73,10 +58,7 @@ pub fn run(args: &RunArgs, invocation: &Invocation) -> Result<(), CliError> {
 fn execute(args: &RunArgs, plan: &RunPlan) -> Result<(), CliError> {
     let out = &args.out.dir;
     let io_err = write_error(out);
-    let files = RunFiles {
-        keep_trajectories: args.keep_trajectories,
-        format: format_of(args.format),
-    };
+    let files = args.files();
     let orbits = plan.shared.times.last().copied().unwrap_or(0.0) / plan.shared.period_s;
     let bar = OrbitBar::new(args.quiet, orbits);
     let result = run_into(out, plan, files, &mut |fraction| {

@@ -6,7 +6,6 @@ use crate::args::SweepArgs;
 use crate::error::CliError;
 use crate::input::{check_fits, check_output_fits, load, scenario_error};
 use crate::interrupt;
-use crate::run::format_of;
 use crate::session::{folder_error, Invocation};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -16,7 +15,6 @@ use swarm_core::scenario::parse_sweep;
 use swarm_results::folder::OpenMode;
 use swarm_results::output_size::sweep_output;
 use swarm_results::point::PointRecord;
-use swarm_results::run_folder::RunFiles;
 use swarm_results::sweep::{
     run_local, Progress, SweepEnd, SweepError, SweepFolder, SweepInput, SweepOptions,
 };
@@ -97,10 +95,7 @@ pub fn run(args: &SweepArgs, invocation: &Invocation) -> Result<(), CliError> {
         )?;
     }
     // Every point's files (an upper bound when resuming).
-    let files = RunFiles {
-        keep_trajectories: args.keep_trajectories,
-        format: format_of(args.format),
-    };
+    let files = args.files();
     check_output_fits(
         &args.sweep,
         &sweep_output(&plan, files),
@@ -118,10 +113,7 @@ pub fn run(args: &SweepArgs, invocation: &Invocation) -> Result<(), CliError> {
     let options = SweepOptions {
         jobs: args.jobs as usize,
         threads: args.threads.map(|t| t as usize),
-        files: RunFiles {
-            keep_trajectories: args.keep_trajectories,
-            format: format_of(args.format),
-        },
+        files,
     };
     let folder = SweepFolder::open(&args.out.dir, &plan, &input, &options, mode_of(args))
         .map_err(|e| sweep_error(&e))?;

@@ -12,9 +12,18 @@ use pyo3::types::PyDict;
 use std::sync::atomic::Ordering;
 use swarm_core::experiment::{run as run_plan, BurnColumns, RunError, RunOutput};
 use swarm_core::propagation::{
-    propagate_inertial, propagate_swarm, Formulation, SampleSink, SampleWindow, SinkError,
-    Trajectory,
+    propagate_inertial, propagate_swarm, Formulation, FrameConversion, SampleSink, SampleWindow,
+    SinkError, Trajectory, TrajectoryFrame,
 };
+
+/// The frame called `name` (`"lvlh"` or `"eci"`) for written or returned trajectories.
+///
+/// # Errors
+/// Another name (`ScenarioError` naming `frame`).
+pub fn frame_of(name: &str) -> PyResult<TrajectoryFrame> {
+    TrajectoryFrame::of_name(name)
+        .ok_or_else(|| errors::argument("frame", format!("{name:?}; allowed: \"lvlh\", \"eci\"")))
+}
 
 /// What a run streams besides its metrics: the re-burns (always) and every sample (on request).
 struct Streamed {
@@ -161,13 +170,15 @@ fn run_error(py: Python<'_>, e: &RunError) -> PyErr {
 /// GIL, about every 20 ms while the run goes on and once at its end, while the run itself holds
 /// no GIL; an exception from it cancels the run and is raised.
 #[pyfunction]
-#[pyo3(signature = (scenario, keep_trajectories = false, progress = None))]
+#[pyo3(signature = (scenario, keep_trajectories = false, progress = None, frame = "lvlh"))]
 pub fn run<'py>(
     py: Python<'py>,
     scenario: &NativeScenario,
     keep_trajectories: bool,
     progress: Option<Py<PyAny>>,
+    frame: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let frame = frame_of(frame)?;
     let plan = scenario.run_plan().map_err(|e| errors::scenario(py, &e))?;
     let n = plan.swarm.deputies;
     let mut estimate = plan.memory_estimate();
@@ -182,8 +193,10 @@ pub fn run<'py>(
         |cancel| {
             let mut streamed = Streamed {
                 burns: BurnColumns::default(),
-                trajectory: keep_trajectories
-                    .then(|| Trajectory::keeping(plan.shared.trajectory_stride())),
+                trajectory: keep_trajectories.then(|| {
+                    Trajectory::keeping(plan.shared.trajectory_stride())
+                        .in_frame(FrameConversion::new(frame, plan.shared.chief_dynamics))
+                }),
             };
             let mut progress = |f: f64| {
                 shown.store(f);
@@ -219,12 +232,14 @@ pub fn run<'py>(
 /// `chief` `(n_t, 6)` hybrid elements. `progress(orbits_done, orbits_total)`, if given, is
 /// called as in [`run`], after every window.
 #[pyfunction]
-#[pyo3(signature = (scenario, progress = None))]
+#[pyo3(signature = (scenario, progress = None, frame = "lvlh"))]
 pub fn propagate<'py>(
     py: Python<'py>,
     scenario: &NativeScenario,
     progress: Option<Py<PyAny>>,
+    frame: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let frame = frame_of(frame)?;
     let prepared = scenario
         .propagate_plan()
         .map_err(|e| errors::scenario(py, &e))?;
@@ -261,7 +276,8 @@ pub fn propagate<'py>(
                 }
             }
             let mut sink = Cancellable {
-                t: Trajectory::keeping(prepared.shared.trajectory_stride()),
+                t: Trajectory::keeping(prepared.shared.trajectory_stride())
+                    .in_frame(FrameConversion::new(frame, prepared.shared.chief_dynamics)),
                 cancel,
                 shown: &shown,
                 t_end_s,

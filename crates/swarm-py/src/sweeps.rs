@@ -57,7 +57,7 @@ fn sweep_of(
     Ok((sweep_of_table(root)?, written))
 }
 
-fn files_of(keep_trajectories: bool, format: &str) -> PyResult<RunFiles> {
+fn files_of(keep_trajectories: bool, format: &str, frame: &str) -> PyResult<RunFiles> {
     let format = Format::of_name(format).ok_or_else(|| {
         errors::argument(
             "format",
@@ -67,6 +67,7 @@ fn files_of(keep_trajectories: bool, format: &str) -> PyResult<RunFiles> {
     Ok(RunFiles {
         keep_trajectories,
         format,
+        frame: crate::runs::frame_of(frame)?,
     })
 }
 
@@ -139,7 +140,7 @@ impl NativeSweep {
     /// Plans every point of the sweep and opens `out` (`mode`: `fresh`, `force`, `resume`),
     /// writing manifest.json.
     #[new]
-    #[pyo3(signature = (spec, grid, out, mode, jobs, threads, keep_trajectories, format, argv))]
+    #[pyo3(signature = (spec, grid, out, mode, jobs, threads, keep_trajectories, format, argv, frame = "lvlh"))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -152,6 +153,7 @@ impl NativeSweep {
         keep_trajectories: bool,
         format: &str,
         argv: Vec<String>,
+        frame: &str,
     ) -> PyResult<Self> {
         if jobs == 0 {
             return Err(errors::argument("jobs", "0; allowed: 1 or more"));
@@ -167,7 +169,7 @@ impl NativeSweep {
         let options = SweepOptions {
             jobs,
             threads,
-            files: files_of(keep_trajectories, format)?,
+            files: files_of(keep_trajectories, format, frame)?,
         };
         let plan = SweepPlan::new(sweep).map_err(|e| errors::scenario(py, &e))?;
         check_sweep_fits(py, &plan, &options, &out)?;
@@ -329,7 +331,7 @@ type ShippedPoint<'py> = (String, Vec<(String, Bound<'py, PyBytes>)>);
 /// is the one the CLI builds for it. With `threads` the point runs on a pool of that many
 /// threads (a worker process that runs several tasks at once), else on the process's pool.
 #[pyfunction]
-#[pyo3(signature = (input_text, index, keep_trajectories = false, format = "csv", threads = None))]
+#[pyo3(signature = (input_text, index, keep_trajectories = false, format = "csv", threads = None, frame = "lvlh"))]
 pub fn sweep_point<'py>(
     py: Python<'py>,
     input_text: &str,
@@ -337,8 +339,9 @@ pub fn sweep_point<'py>(
     keep_trajectories: bool,
     format: &str,
     threads: Option<usize>,
+    frame: &str,
 ) -> PyResult<ShippedPoint<'py>> {
-    let files = files_of(keep_trajectories, format)?;
+    let files = files_of(keep_trajectories, format, frame)?;
     let own_pool = match threads {
         Some(0) => {
             return Err(errors::argument(

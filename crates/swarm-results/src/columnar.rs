@@ -9,9 +9,7 @@ use std::fs::File;
 use std::io;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use swarm_core::propagation::{
-    SampleSink, SampleStride, SampleWindow, SinkError, CHIEF_COLUMNS, STATE_COLUMNS,
-};
+use swarm_core::propagation::{FrameConversion, SampleSink, SampleStride, SampleWindow, SinkError};
 
 /// The format of the per-sample series.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -144,6 +142,7 @@ pub struct ParquetSink {
     states: ParquetFile,
     chief: ParquetFile,
     stride: SampleStride,
+    frame: FrameConversion,
 }
 
 fn schema_of(columns: &[&str], index: Option<usize>) -> Arc<Schema> {
@@ -163,15 +162,17 @@ fn schema_of(columns: &[&str], index: Option<usize>) -> Arc<Schema> {
 }
 
 impl ParquetSink {
-    /// Creates both files in `dir`, for the samples of `stride`.
+    /// Creates both files in `dir`, for the samples of `stride` in the frame of `frame`.
     ///
     /// # Errors
     /// The I/O error.
-    pub fn create(dir: &Path, stride: SampleStride) -> io::Result<Self> {
+    pub fn create(dir: &Path, stride: SampleStride, frame: FrameConversion) -> io::Result<Self> {
+        let (states, chief) = (frame.state_columns(), frame.chief_columns());
         Ok(ParquetSink {
-            states: ParquetFile::create(dir, "states.parquet", schema_of(&STATE_COLUMNS, Some(1)))?,
-            chief: ParquetFile::create(dir, "chief.parquet", schema_of(&CHIEF_COLUMNS, None))?,
+            states: ParquetFile::create(dir, "states.parquet", schema_of(states, Some(1)))?,
+            chief: ParquetFile::create(dir, "chief.parquet", schema_of(chief, None))?,
             stride,
+            frame,
         })
     }
 
@@ -194,7 +195,7 @@ impl ParquetSink {
 impl SampleSink for ParquetSink {
     fn on_window(&mut self, w: &SampleWindow<'_>) -> Result<(), SinkError> {
         let (n_t, n) = (w.len(), w.n_deputies());
-        let mut chief: Vec<Vec<f64>> = (0..CHIEF_COLUMNS.len())
+        let mut chief: Vec<Vec<f64>> = (0..self.frame.chief_columns().len())
             .map(|_| Vec::with_capacity(n_t))
             .collect();
         let mut t_s = Vec::with_capacity(n_t * n);
@@ -204,15 +205,16 @@ impl SampleSink for ParquetSink {
             if !self.stride.keeps(w.first_sample + k) {
                 continue;
             }
+            let frame = self.frame.at(&w.chief[k])?;
             chief[0].push(w.t_s[k]);
-            for (c, v) in chief[1..].iter_mut().zip(&w.chief[k]) {
-                c.push(*v);
+            for (c, v) in chief[1..].iter_mut().zip(frame.chief_row(&w.chief[k])) {
+                c.push(v);
             }
             for j in 0..n {
                 t_s.push(w.t_s[k]);
                 deputy.push(j as u64);
-                for (c, v) in state.iter_mut().zip(w.deputy(k, j)) {
-                    c.push(*v);
+                for (c, v) in state.iter_mut().zip(frame.deputy_row(w.deputy(k, j))) {
+                    c.push(v);
                 }
             }
         }

@@ -13,7 +13,7 @@ use swarm_core::experiment::{
 };
 use swarm_core::plan::RunPlan;
 use swarm_core::propagation::{
-    SampleSink, SampleStride, SampleWindow, SinkError, CHIEF_COLUMNS, STATE_COLUMNS,
+    FrameConversion, SampleSink, SampleStride, SampleWindow, SinkError, TrajectoryFrame,
 };
 
 /// What a run writes besides its metrics.
@@ -23,6 +23,8 @@ pub struct RunFiles {
     pub keep_trajectories: bool,
     /// The format of the per-sample series (collision_fraction, drift, states, chief).
     pub format: Format,
+    /// The frame of states and chief (`--frame`).
+    pub frame: TrajectoryFrame,
 }
 
 /// Streams samples to states.csv and chief.csv.
@@ -33,21 +35,25 @@ pub struct CsvSink {
     pub chief: PendingFile,
     /// The samples written.
     stride: SampleStride,
+    /// The frame they are written in.
+    frame: FrameConversion,
 }
 
 impl CsvSink {
-    /// Creates both files in `dir` with their headers; they will hold the samples of `stride`.
+    /// Creates both files in `dir` with their headers; they will hold the samples of `stride`,
+    /// in the frame of `frame`.
     ///
     /// # Errors
     /// The I/O error.
-    pub fn create(dir: &Path, stride: SampleStride) -> io::Result<Self> {
+    pub fn create(dir: &Path, stride: SampleStride, frame: FrameConversion) -> io::Result<Self> {
         let mut s = CsvSink {
             states: PendingFile::create(dir, "states.csv")?,
             chief: PendingFile::create(dir, "chief.csv")?,
             stride,
+            frame,
         };
-        writeln!(s.states.w(), "{}", STATE_COLUMNS.join(","))?;
-        writeln!(s.chief.w(), "{}", CHIEF_COLUMNS.join(","))?;
+        writeln!(s.states.w(), "{}", frame.state_columns().join(","))?;
+        writeln!(s.chief.w(), "{}", frame.chief_columns().join(","))?;
         Ok(s)
     }
 
@@ -74,10 +80,11 @@ impl SampleSink for CsvSink {
                 continue;
             }
             let t = w.t_s[k];
-            write_row(self.chief.w(), t, None, &w.chief[k])?;
+            let frame = self.frame.at(&w.chief[k])?;
+            write_row(self.chief.w(), t, None, &frame.chief_row(&w.chief[k]))?;
             let out = self.states.w();
             for j in 0..w.n_deputies() {
-                write_row(out, t, Some(j), w.deputy(k, j))?;
+                write_row(out, t, Some(j), &frame.deputy_row(w.deputy(k, j)))?;
             }
         }
         Ok(())
@@ -93,14 +100,21 @@ pub enum TrajectorySink {
 }
 
 impl TrajectorySink {
-    /// Creates the files in `dir`, for the samples of `stride`.
+    /// Creates the files in `dir`, for the samples of `stride` in the frame of `frame`.
     ///
     /// # Errors
     /// The I/O error.
-    pub fn create(dir: &Path, format: Format, stride: SampleStride) -> io::Result<Self> {
+    pub fn create(
+        dir: &Path,
+        format: Format,
+        stride: SampleStride,
+        frame: FrameConversion,
+    ) -> io::Result<Self> {
         Ok(match format {
-            Format::Csv => TrajectorySink::Csv(CsvSink::create(dir, stride)?),
-            Format::Parquet => TrajectorySink::Parquet(Box::new(ParquetSink::create(dir, stride)?)),
+            Format::Csv => TrajectorySink::Csv(CsvSink::create(dir, stride, frame)?),
+            Format::Parquet => {
+                TrajectorySink::Parquet(Box::new(ParquetSink::create(dir, stride, frame)?))
+            }
         })
     }
 
@@ -219,6 +233,7 @@ pub fn run_into(
                 dir,
                 files.format,
                 plan.shared.trajectory_stride(),
+                FrameConversion::new(files.frame, plan.shared.chief_dynamics),
             )?)
         } else {
             None

@@ -5,10 +5,12 @@
 //! - [`impulse`]: the hook through which re-burns reach the propagator;
 //! - [`window`]: the sample windows streamed to sinks, [`trajectory`] one that keeps them all;
 //! - [`failure`]: why a propagation stopped, as values;
-//! - [`inertial`]: the inertial truth propagation.
+//! - [`inertial`]: the inertial truth propagation;
+//! - [`eci_output`]: trajectories converted to ECI when they are written.
 
 mod block;
 pub mod chief_track;
+pub mod eci_output;
 pub mod ephemeris;
 pub mod failure;
 pub mod impulse;
@@ -19,6 +21,7 @@ pub mod trajectory;
 pub mod window;
 
 pub use chief_track::{run_settings, ChiefTrack};
+pub use eci_output::{FrameConversion, SampleFrame, TrajectoryFrame};
 pub use ephemeris::{ChiefEphemeris, ChiefPropagator, SegmentHint};
 pub use failure::{Body, Failure, FailureKind, PropagationError, SinkError};
 pub use impulse::{Burn, ImpulseHook};

@@ -1,5 +1,6 @@
 //! A [`SampleSink`] that keeps every sample in memory (for tests, notebooks and small runs).
 
+use super::eci_output::FrameConversion;
 use super::failure::SinkError;
 use super::impulse::Burn;
 use super::window::{SampleSink, SampleWindow};
@@ -70,6 +71,9 @@ pub struct Trajectory {
     pub burns: Vec<Burn>,
     /// The samples kept (default: all).
     pub stride: SampleStride,
+    /// The frame of `chief` and `deputies` (default: as propagated, hybrid elements and LVLH;
+    /// in ECI both are inertial states).
+    pub frame: FrameConversion,
 }
 
 impl Trajectory {
@@ -79,6 +83,11 @@ impl Trajectory {
             stride,
             ..Trajectory::default()
         }
+    }
+
+    /// This trajectory, keeping its samples in the frame of `frame`.
+    pub fn in_frame(self, frame: FrameConversion) -> Self {
+        Trajectory { frame, ..self }
     }
 
     /// State of deputy `j` at sample `k`.
@@ -96,10 +105,12 @@ impl SampleSink for Trajectory {
             if !self.stride.keeps(w.first_sample + k) {
                 continue;
             }
+            let frame = self.frame.at(&w.chief[k])?;
             self.t_s.push(w.t_s[k]);
-            self.chief.push(w.chief[k]);
+            self.chief.push(frame.chief_row(&w.chief[k]));
             for j in 0..w.n_deputies() {
-                self.deputies.extend_from_slice(w.deputy(k, j));
+                self.deputies
+                    .extend_from_slice(&frame.deputy_row(w.deputy(k, j)));
             }
         }
         Ok(())
