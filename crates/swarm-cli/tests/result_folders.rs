@@ -451,6 +451,22 @@ fn resume_needs_the_same_input_and_skips_the_finished_points() {
         "-q",
     ]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    // So are other point files: the finished points hold LVLH states in CSV, or none.
+    for extra in [
+        &["--frame", "eci", "--keep-trajectories"][..],
+        &["--keep-trajectories"][..],
+        &["--format", "parquet"][..],
+    ] {
+        let mut args = vec!["sweep", i, "--out", o_str, "--resume", "-q"];
+        args.extend_from_slice(extra);
+        let o = cli(&args);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("its points were written with"),
+            "{extra:?}: {}",
+            stderr(&o)
+        );
+    }
 
     let o = cli(&["sweep", i, "--out", o_str, "--resume"]);
     assert!(o.status.success(), "{}", stderr(&o));

@@ -30,6 +30,14 @@ impl Format {
             _ => None,
         }
     }
+
+    /// The format's name (`csv`, `parquet`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Csv => "csv",
+            Format::Parquet => "parquet",
+        }
+    }
 }
 
 /// One column of a table.

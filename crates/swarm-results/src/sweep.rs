@@ -41,6 +41,18 @@ pub struct SweepOptions {
     pub files: RunFiles,
 }
 
+/// The key of the manifest's `resolved` object that records what every point writes.
+const POINT_FILES_KEY: &str = "point_files";
+
+/// What every point of a sweep writes besides its metrics, as recorded in the manifest.
+fn point_files_json(files: RunFiles) -> serde_json::Value {
+    serde_json::json!({
+        "keep_trajectories": files.keep_trajectories,
+        "format": files.format.name(),
+        "frame": files.frame.name(),
+    })
+}
+
 impl SweepOptions {
     /// The threads each point runs on.
     pub fn threads_per_point(&self) -> usize {
@@ -138,8 +150,22 @@ impl SweepFolder {
         let lock = folder::open(dir, mode).map_err(SweepError::Folder)?;
         let total = plan.plans.len();
         let mut records = BTreeMap::new();
+        let point_files = point_files_json(options.files);
         if mode == OpenMode::Resume && dir.join("manifest.json").exists() {
             let before = Manifest::read(dir)?;
+            // The finished points were written with these files; a resume with others would
+            // mix, e.g., LVLH and ECI states or CSV and Parquet in one folder. (A folder from
+            // before they were recorded cannot be checked.)
+            if let Some(was) = before.resolved.get(POINT_FILES_KEY) {
+                if *was != point_files {
+                    return Err(SweepError::NotTheSameSweep(format!(
+                        "--out {}: its points were written with {was}, not {point_files}; resume \
+                         with the same --keep-trajectories, --format and --frame, or choose \
+                         another folder",
+                        dir.display()
+                    )));
+                }
+            }
             let given = std::fs::read(dir.join(INPUT_COPY)).unwrap_or_default();
             if !before.command.ends_with("sweep") || given != input.text {
                 return Err(SweepError::NotTheSameSweep(format!(
@@ -173,6 +199,7 @@ impl SweepFolder {
             "replicates": plan.sweep.replicates,
             "master_seed": plan.sweep.master_seed,
             "points": total,
+            POINT_FILES_KEY: point_files,
         });
         let mut manifest = Manifest::start(
             &input.command,
