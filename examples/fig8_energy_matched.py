@@ -36,18 +36,28 @@ def main() -> None:
     eq17 = swarmrs.run(base.replace(guidance__law="energy_concentric_pro"))
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
     swarmrs.plot.drift([eq41], labels=["Eq. 41 (J2 energy matching)"], ax=a)
-    a.set_title(
-        f"drift rate {eq41.summary['drift_rate_m_per_orbit'] * 1e3:.2f} mm/orbit (paper: 7.55)"
-    )
+    # The paper's 7.55 mm/orbit is over 500 orbits (Table 3); a shorter run says so.
+    paper = "paper: 7.55" if args.orbits == 500.0 else "paper, over 500 orbits: 7.55"
+    a.set_title(f"drift rate {eq41.summary['drift_rate_m_per_orbit'] * 1e3:.2f} mm/orbit ({paper})")
     for r, name in [(eq41, "Eq. 41"), (eq17, "Eq. 17")]:
-        b.plot(r.orbits, r.collision_fraction_sampled, label=f"{name}, sampled at 60 per orbit")
+        per_orbit = r.summary["samples_per_orbit"]
+        b.plot(
+            r.orbits,
+            r.collision_fraction_sampled,
+            label=f"{name}, sampled at {per_orbit} per orbit",
+        )
         assert r.collision_fraction_continuous is not None
         b.plot(r.orbits, r.collision_fraction_continuous, "--", label=f"{name}, continuous")
     b.set_xlabel("orbits")
     b.set_ylabel("collision fraction")
     b.legend(fontsize=8)
-    b.set_title("collision fraction (X = 1 m)")
-    fig.suptitle("Morgan et al. Fig. 8: 500 deputies, 500 km, i = 45 deg, J2")
+    s = eq41.summary
+    b.set_title(f"collision fraction (X = {s['collision_distance_m']:g} m)")
+    chief = base.to_dict()["chief"]
+    fig.suptitle(
+        f"Morgan et al. Fig. 8: {s['n_deputies']} deputies, {chief['altitude_km']:g} km, "
+        f"i = {chief['inclination_deg']:g} deg, J2, {args.orbits:g} orbits"
+    )
     fig.tight_layout()
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(args.out, dpi=120)

@@ -16,10 +16,32 @@ import numpy as np
 from . import _swarmrs
 from ._arrays import Array, as_f64, as_float, as_name
 
-__all__ = ["Burn", "burn", "LAWS"] + [name for name, _ in _swarmrs.law_names()]
+__all__ = ["Burn", "burn", "LAWS", "LAW_TITLES", "law_title"] + [
+    name for name, _ in _swarmrs.law_names()
+]
 
 #: Law name -> equation alias in Morgan et al. (``"eq41"``), ``""`` for ``none``.
 LAWS: dict[str, str] = dict(_swarmrs.law_names())
+
+#: Words of law names written as the paper writes them.
+_ACRONYMS = {"hcw": "HCW", "j2": "J2", "pro": "PRO"}
+
+
+def law_title(name: str) -> str:
+    """The law ``name`` as a figure labels it: its equation in Morgan et al. and its name in
+    words, ``"Eq. 41, J2 energy matching"``; ``"no burn"`` for ``none``; any other text as
+    it is (a label the caller chose)."""
+    alias = LAWS.get(name)
+    if alias is None:
+        return name
+    if not alias:
+        return "no burn"
+    words = " ".join(_ACRONYMS.get(w, w) for w in name.split("_"))
+    return f"Eq. {alias[2:]}, {words}"
+
+
+#: Law name -> :func:`law_title`.
+LAW_TITLES: dict[str, str] = {name: law_title(name) for name in LAWS}
 
 
 @dataclass(frozen=True, eq=False)

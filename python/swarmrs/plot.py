@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING, Any, cast
 import numpy as np
 
 from .formation import FormationResult
+from .guidance import law_title
 from .runs import RunResult
 
 if TYPE_CHECKING:
@@ -45,6 +46,35 @@ def _runs(results: RunResult | Sequence[RunResult]) -> Sequence[RunResult]:
     return [results] if isinstance(results, RunResult) else list(results)
 
 
+def _run_label(r: RunResult) -> str:
+    """A run's legend entry: its label, or its law's equation and name when the label is the
+    law's code name (the default)."""
+    return law_title(r.label) if r.label == r.summary.get("law") else r.label
+
+
+def _sampling(r: RunResult, continuous: bool = False) -> str:
+    """What a run's curves are of: N deputies, collision distance X, samples per orbit and the
+    check, from its summary."""
+    s = r.summary
+    check = "continuous" if continuous else "sampled"
+    return (
+        f"N = {s['n_deputies']}, X = {s['collision_distance_m']:g} m, "
+        f"{s['samples_per_orbit']} samples/orbit, {check} check"
+    )
+
+
+def _label_runs(
+    a: Axes, runs: Sequence[RunResult], labels: Sequence[str] | None, notes: Sequence[str]
+) -> list[str]:
+    """Legend entries for `runs`; their common `notes` (N, X, sampling) become the title, and
+    notes that differ go into each entry."""
+    names = list(labels) if labels else [_run_label(r) for r in runs]
+    if len(set(notes)) == 1:
+        a.set_title(notes[0], fontsize=9)
+        return names
+    return [f"{n} ({note})" for n, note in zip(names, notes)]
+
+
 def collision_fraction(
     results: RunResult | Sequence[RunResult],
     *,
@@ -52,15 +82,17 @@ def collision_fraction(
     continuous: bool = False,
     ax: Axes | None = None,
 ) -> Figure:
-    """CF against orbits for one or several runs (Morgan Figs. 3b, 4b, 6b-9b, 11b)."""
+    """CF against orbits for one or several runs (Morgan Figs. 3b, 4b, 6b-9b, 11b), each
+    labelled by its law's equation (or ``labels``), with N, X, the sampling and the check
+    noted (as the title when the runs share them)."""
     a = _axes(ax)
-    for k, r in enumerate(_runs(results)):
-        cf = (
-            r.collision_fraction_continuous
-            if continuous and r.collision_fraction_continuous is not None
-            else r.collision_fraction_sampled
-        )
-        a.plot(r.orbits, cf, label=labels[k] if labels else r.label)
+    runs = _runs(results)
+    shown = [continuous and r.collision_fraction_continuous is not None for r in runs]
+    names = _label_runs(a, runs, labels, [_sampling(r, c) for r, c in zip(runs, shown)])
+    for r, c, name in zip(runs, shown, names):
+        cont = r.collision_fraction_continuous
+        cf = cont if c and cont is not None else r.collision_fraction_sampled
+        a.plot(r.orbits, cf, label=name)
     a.set_xlabel("orbits")
     a.set_ylabel("collision fraction")
     a.set_ylim(-0.02, 1.02)
@@ -72,14 +104,24 @@ def drift(
     results: RunResult | Sequence[RunResult],
     *,
     labels: Sequence[str] | None = None,
+    log: bool = False,
     ax: Axes | None = None,
 ) -> Figure:
-    """Mean drift [m] against orbits for one or several runs (Morgan Figs. 3a, 4a, 6a-9a, 11a)."""
+    """Mean drift [m] against orbits for one or several runs (Morgan Figs. 3a, 4a, 6a-9a,
+    11a), labelled as in :func:`collision_fraction`; ``log`` draws the drift on a log scale
+    (laws whose drifts differ by decades, Figs. 6-8)."""
     a = _axes(ax)
-    for k, r in enumerate(_runs(results)):
-        a.plot(r.orbits, r.mean_drift_curve_m, label=labels[k] if labels else r.label)
+    runs = _runs(results)
+    notes = [
+        f"N = {r.summary['n_deputies']}, {r.summary['samples_per_orbit']} samples/orbit"
+        for r in runs
+    ]
+    for r, name in zip(runs, _label_runs(a, runs, labels, notes)):
+        a.plot(r.orbits, r.mean_drift_curve_m, label=name)
     a.set_xlabel("orbits")
     a.set_ylabel("mean drift [m]")
+    if log:
+        a.set_yscale("log")
     a.legend()
     return cast("Figure", a.figure)
 
@@ -123,20 +165,39 @@ def formation_cost(
     *,
     labels: Sequence[str] | None = None,
     scaled_to_year: bool = True,
+    log: bool = False,
     ax: Axes | None = None,
 ) -> Figure:
-    """Each deputy's cumulative cost ``int |u|^2 dt`` against orbits, one colour per run and
-    one line per deputy (Vadali et al. Figs. 5-8). With ``scaled_to_year`` the cost is scaled
-    by a year over the run's length (the paper's extrapolation to a year), so each curve ends
-    at the deputy's yearly cost."""
+    """Each deputy's cumulative cost ``int |u|^2 dt`` against orbits (Vadali et al. Figs.
+    5-8): one line per deputy, coloured by its initial phase alpha(0) (the colour bar), one
+    line style per run (the legend). With ``scaled_to_year`` the cost is scaled by a year over
+    the run's length (the paper's extrapolation to a year), so each curve ends at the deputy's
+    yearly cost; ``log`` draws it on a log scale (costs that differ by decades)."""
+    import matplotlib as mpl
+
     a = _axes(ax)
-    for k, r in enumerate(_formations(results)):
+    runs = _formations(results)
+    alphas = np.concatenate([r.alpha0_deg for r in runs])
+    norm = mpl.colors.Normalize(vmin=float(alphas.min()), vmax=max(float(alphas.max()), 1.0))
+    cmap = mpl.colormaps["viridis"]
+    styles = ["-", "--", ":", "-."]
+    for k, r in enumerate(runs):
         y = r.cost_scaled_to_year_m2_s3 if scaled_to_year else r.cost_m2_s3
         label = labels[k] if labels else r.label
         for j in range(y.shape[1]):
-            a.plot(r.orbits, y[:, j], color=f"C{k}", lw=0.9, label=label if j == 0 else None)
+            a.plot(
+                r.orbits,
+                y[:, j],
+                color=cmap(norm(r.alpha0_deg[j])),
+                ls=styles[k % len(styles)],
+                lw=0.9,
+                label=label if j == 0 else None,
+            )
+    a.figure.colorbar(mpl.cm.ScalarMappable(norm=norm, cmap=cmap), ax=a, label="alpha(0) [deg]")
     a.set_xlabel("orbits")
     a.set_ylabel("cost, extrapolated to a year [m²/s³]" if scaled_to_year else "cost [m²/s³]")
+    if log:
+        a.set_yscale("log")
     a.legend()
     return cast("Figure", a.figure)
 

@@ -19,8 +19,26 @@ def test_plots_return_figures_with_the_expected_axes() -> None:
     ax = fig.axes[0]
     assert ax.get_xlabel() == "orbits" and ax.get_ylabel() == "collision fraction"
     assert len(ax.lines) == 2
+    # Laws by their equation, and N, X and the sampling from the runs (issue 14, item 7).
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert legend == ["Eq. 41, J2 energy matching", "Eq. 17, energy concentric PRO"]
+    assert ax.get_title() == "N = 30, X = 1 m, 60 samples/orbit, sampled check"
+    fig = swarmrs.plot.collision_fraction([r, r17], labels=["a", "b"])
+    assert [t.get_text() for t in fig.axes[0].get_legend().get_texts()] == ["a", "b"]
+    r10 = swarmrs.run(s.replace(swarm__deputies=10))
+    fig = swarmrs.plot.collision_fraction([r, r10])
+    legend = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert (
+        legend[1] == "Eq. 41, J2 energy matching (N = 10, X = 1 m, 60 samples/orbit, sampled check)"
+    )
+    assert fig.axes[0].get_title() == ""
     fig = swarmrs.plot.drift(r)
     assert fig.axes[0].get_ylabel() == "mean drift [m]"
+    assert fig.axes[0].get_yscale() == "linear"
+    assert fig.axes[0].get_title() == "N = 30, 60 samples/orbit"
+    assert swarmrs.plot.drift([r, r17], log=True).axes[0].get_yscale() == "log"
+    assert swarmrs.guidance.law_title("none") == "no burn"
+    assert swarmrs.guidance.LAW_TITLES["hcw_period_matching"] == "Eq. 5, HCW period matching"
     fig = swarmrs.plot.pro_xy(r, deputies=5)
     assert len(fig.axes[0].lines) == 5
     fig = swarmrs.plot.snapshot_3d(r.deployment_m)
@@ -37,6 +55,12 @@ def test_formation_plots_draw_every_deputy() -> None:
     ax = fig.axes[0]
     assert ax.get_xlabel() == "orbits" and len(ax.lines) == 2 * 7
     assert len(ax.get_legend().get_texts()) == 2
+    # Deputies in distinct colours (by alpha(0), with a colour bar), runs by line style.
+    colours = {tuple(line.get_color()) for line in ax.lines[:7]}
+    assert len(colours) == 7
+    assert {line.get_linestyle() for line in ax.lines[7:]} == {"--"}
+    assert fig.axes[1].get_ylabel() == "alpha(0) [deg]"
+    assert swarmrs.plot.formation_cost(r, log=True).axes[0].get_yscale() == "log"
     fig = swarmrs.plot.formation_cost(r, scaled_to_year=False)
     assert fig.axes[0].get_ylabel() == "cost [m²/s³]"
     fig = swarmrs.plot.formation_controls(r, deputy=3, axis="z", orbits=1.0)
