@@ -31,3 +31,17 @@ def test_multiburn_figures_short(tmp_path: Path) -> None:
         "fig11_multiburn.png",
         "reburn_delta_v.png",
     ]
+
+
+def test_figure_gallery_short(tmp_path: Path) -> None:
+    names = run_example("figure_gallery.py", tmp_path, "--orbits", "2", "--deputies", "20")
+    assert names == [
+        "morgan_fig1b_deployment.png",
+        "morgan_fig5_pro_xy.png",
+        "morgan_laws_collision_fraction.png",
+        "morgan_laws_drift.png",
+        "vadali_control_difference.png",
+        "vadali_controls_y.png",
+        "vadali_cost_i49.png",
+        "vadali_pco_yz.png",
+    ]
