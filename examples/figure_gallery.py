@@ -6,7 +6,7 @@ comes from the runs (laws by equation, N, X, sampling), none is written here.
 
     python3 examples/figure_gallery.py [--orbits 100] [--deputies 500] [--out docs/figures]
 
-The gallery in docs/figures/ was made with the defaults (about a minute). Needs the swarmrs
+The gallery in docs/figures/ was made with the defaults (about 11 s). Needs the swarmrs
 package (`pip install .`) and matplotlib.
 """
 
