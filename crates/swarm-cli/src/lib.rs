@@ -68,11 +68,9 @@ where
 fn start_threads() -> Result<(), error::CliError> {
     swarm_results::limits::check_thread_room().map_err(error::CliError::input)?;
     match rayon::ThreadPoolBuilder::new().build_global() {
-        Err(e) if std::error::Error::source(&e).is_some() => Err(error::CliError::input(format!(
-            "cannot start the engine's threads ({}): {e}; lower RAYON_NUM_THREADS or \
-                 raise the process or memory limit",
-            swarm_results::limits::threads_asked()
-        ))),
+        Err(e) if std::error::Error::source(&e).is_some() => Err(error::CliError::input(
+            swarm_results::limits::threads_not_started(&e),
+        )),
         _ => Ok(()),
     }
 }

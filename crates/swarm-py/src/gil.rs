@@ -26,13 +26,9 @@ pub fn pool() -> Result<Arc<rayon::ThreadPool>, String> {
         }
     }
     swarm_results::limits::check_thread_room()?;
-    let p = rayon::ThreadPoolBuilder::new().build().map_err(|e| {
-        format!(
-            "cannot start the engine's threads ({}): {e}; lower RAYON_NUM_THREADS or raise the \
-             process or memory limit",
-            swarm_results::limits::threads_asked()
-        )
-    })?;
+    let p = rayon::ThreadPoolBuilder::new()
+        .build()
+        .map_err(|e| swarm_results::limits::threads_not_started(&e))?;
     let p = Arc::new(p);
     *slot = Some((pid, p.clone()));
     Ok(p)

@@ -102,6 +102,16 @@ pub fn threads_asked() -> String {
     )
 }
 
+/// The message of an engine pool the system would not start (`error`, e.g. rayon's), naming
+/// the threads asked for and what to change.
+pub fn threads_not_started(error: &dyn std::fmt::Display) -> String {
+    format!(
+        "cannot start the engine's threads ({}): {error}; lower RAYON_NUM_THREADS or raise the \
+         process or memory limit",
+        threads_asked()
+    )
+}
+
 /// Refuses, before any thread starts, an engine pool whose thread stacks alone
 /// ([`engine_threads`] x [`thread_stack_bytes`]) do not fit in the address space left under
 /// the process limit (`ulimit -v`). Starting them would fail part-way, and a thread that does
