@@ -28,7 +28,12 @@ V.C, ``swarm-cli track``), with and without navigation/actuator errors::
     t.cases["delta_v_per_orbit_m_s"]        # one entry per case (cases.csv)
     t.history_delta_v_m_s                   # every impulse (history.csv, output.history)
 
-Submodules: :mod:`swarmrs.frames` (conversions), :mod:`swarmrs.guidance` (the burn laws),
+CCSDS OEM files of a run with ``[chief] epoch`` (``swarm-cli run --oem``)::
+
+    r = swarmrs.run(scenario, keep_trajectories=True, frame="eci")
+    swarmrs.export.write_oem("oem", r, deputies=[0, 1])   # chief.oem, deputy_0.oem, ...
+
+Submodules: :mod:`swarmrs.frames` (conversions), :mod:`swarmrs.export` (OEM files), :mod:`swarmrs.guidance` (the burn laws),
 :mod:`swarmrs.metrics` (drift and collisions of any trajectory), :mod:`swarmrs.tracking`
 (the cases.csv / history.csv column names), :mod:`swarmrs.plot`
 (matplotlib, imported lazily). Units are SI and are part of every name.
@@ -38,7 +43,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from . import frames, guidance, metrics
+from . import export, frames, guidance, metrics
 from ._swarmrs import __version__
 from .errors import (
     ErrorEstimateError,
@@ -78,6 +83,7 @@ __all__ = [
     "TrackingResult",
     "TrackingScenario",
     "__version__",
+    "export",
     "frames",
     "guidance",
     "metrics",

@@ -1,5 +1,6 @@
 """Type stubs of the native module (written by hand; the public API is the pure-Python layer)."""
 
+import os
 from collections.abc import Callable
 from typing import Any
 
@@ -93,6 +94,21 @@ def propagate(
     progress: Callable[[float, float], object] | None = None,
     frame: str = "lvlh",
 ) -> dict[str, Any]: ...
+def write_oem(
+    path: str | os.PathLike[str],
+    epoch: str,
+    object_name: str,
+    t_s: NDArray[np.float64],
+    states: NDArray[np.float64],
+) -> str: ...
+def write_czml(
+    path: str | os.PathLike[str],
+    epoch: str,
+    t_s: NDArray[np.float64],
+    chief: NDArray[np.float64],
+    states: NDArray[np.float64],
+    first_collision_s: NDArray[np.float64] | None = None,
+) -> str: ...
 
 # run_formation() returns the fields of swarmrs.FormationResult (and "summary_json").
 def run_formation(

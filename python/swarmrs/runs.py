@@ -72,7 +72,14 @@ class RunResult:
     t_s: Array | None = None
     states: Array | None = None
     chief: Array | None = None
+    frame: str = "lvlh"
     label: str = field(default="", compare=False)
+
+    @property
+    def epoch(self) -> str | None:
+        """The instant of t = 0 (``[chief] epoch``, ISO 8601 and time scale), or ``None``."""
+        e = self.summary.get("epoch")
+        return e if isinstance(e, str) else None
 
 
 class _Bar(Protocol):
@@ -104,9 +111,9 @@ def _orbit_callback(progress: RunProgress | None) -> Callable[[float, float], ob
     return update
 
 
-def _result(d: dict[str, Any], label: str = "") -> RunResult:
+def _result(d: dict[str, Any], label: str = "", frame: str = "lvlh") -> RunResult:
     summary = json.loads(d.pop("summary_json"))
-    return RunResult(summary=summary, label=label or summary["law"], **d)
+    return RunResult(summary=summary, label=label or summary["law"], frame=frame, **d)
 
 
 def run(
@@ -134,29 +141,31 @@ def run(
     end, from this thread, while the run holds no GIL. An exception it raises cancels the run.
     """
     s = scenario if isinstance(scenario, Scenario) else Scenario.load(scenario)
+    frame = as_name(frame, "frame")
     try:
-        d = _swarmrs.run(
-            s._native, keep_trajectories, _orbit_callback(progress), as_name(frame, "frame")
-        )
+        d = _swarmrs.run(s._native, keep_trajectories, _orbit_callback(progress), frame)
     except IntegrationError as e:
         partial = getattr(e, "partial", None)
         if isinstance(partial, dict):
-            e.partial = _result(partial)
+            e.partial = _result(partial, frame=frame)
         raise
-    return _result(d)
+    return _result(d, frame=frame)
 
 
 @dataclass(frozen=True, eq=False)
 class PropagationResult:
     """The result of :func:`propagate`: ``t_s`` (n_t,), ``states`` (n_t, n, 6) LVLH and
     ``chief`` (n_t, 6) hybrid elements, the numbers of the CLI's states.csv and chief.csv
-    (every sample, or every k-th and the last with ``output.trajectory_every = k``)."""
+    (every sample, or every k-th and the last with ``output.trajectory_every = k``), in
+    ``frame``; ``epoch`` is ``[chief] epoch`` (ISO 8601 and time scale) or ``None``."""
 
     t_s: Array
     states: Array
     chief: Array
     deputy_steps: int
     chief_steps: int
+    epoch: str | None = None
+    frame: str = "lvlh"
 
 
 def propagate(
@@ -173,5 +182,6 @@ def propagate(
     cancels the propagation.
     """
     s = scenario if isinstance(scenario, Scenario) else Scenario.load(scenario)
-    d = _swarmrs.propagate(s._native, _orbit_callback(progress), as_name(frame, "frame"))
-    return PropagationResult(**d)
+    frame = as_name(frame, "frame")
+    d = _swarmrs.propagate(s._native, _orbit_callback(progress), frame)
+    return PropagationResult(frame=frame, **d)

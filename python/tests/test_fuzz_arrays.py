@@ -1,5 +1,6 @@
 """Random inputs to every function of the package that takes arrays (issue 16, item 5): the
-frame and element conversions, the metrics and the guidance laws, each called with arrays of
+frame and element conversions, the metrics, the guidance laws and the OEM writer, each called
+with arrays of
 every dtype, shape, memory layout and value class (NaN, infinities, extremes, denormals),
 Python objects where arrays belong, virtual arrays too large to materialise, and bad scalar
 and string options.
@@ -16,9 +17,11 @@ function, no failure.
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 from dataclasses import fields, is_dataclass
+from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np
@@ -236,6 +239,22 @@ def _metrics_cases(rng: np.random.Generator) -> list[tuple[str, Callable[[], Any
     ]
 
 
+def _export_cases(rng: np.random.Generator, folder: Path) -> list[tuple[str, Callable[[], Any]]]:
+    nt = int(rng.integers(1, 9))
+    if rng.random() < GOOD[0]:
+        t: Any = np.sort(rng.uniform(0.0, 6000.0, nt)) + np.arange(nt)
+    else:
+        t = _array(rng, (nt,))
+    states = _array(rng, (nt, 6), CHIEF_ECI)
+    epoch = _choice(rng, ["2025-03-01T12:00:00 UTC", "2024-01-01T00:00:00.5 TT"])
+    name = _choice(rng, ["CHIEF", "SAT 1"])
+
+    def write() -> None:
+        swarmrs.export.write_oem_states(folder / "fuzz.oem", epoch, name, t, states)
+
+    return [("write_oem_states", write)]
+
+
 def _guidance_cases(rng: np.random.Generator) -> list[tuple[str, Callable[[], Any]]]:
     n = int(rng.integers(1, 6))
     law = _choice(rng, [name for name in guidance.LAWS] + ["eq41", "eq22"])
@@ -262,13 +281,17 @@ def _guidance_cases(rng: np.random.Generator) -> list[tuple[str, Callable[[], An
 
 
 @pytest.mark.parametrize(
-    ("stream", "family"), list(enumerate([_frames_cases, _metrics_cases, _guidance_cases]))
+    ("stream", "family"),
+    list(enumerate([_frames_cases, _metrics_cases, _guidance_cases, _export_cases])),
 )
 def test_random_arrays_give_a_finite_result_or_a_package_error(
     stream: int,
-    family: Callable[[np.random.Generator], list[tuple[str, Callable[[], Any]]]],
+    family: Callable[..., list[tuple[str, Callable[[], Any]]]],
+    tmp_path: Path,
 ) -> None:
     rng = np.random.default_rng([SEED, stream])
+    if family is _export_cases:
+        family = functools.partial(_export_cases, folder=tmp_path)
     tally: dict[str, dict[str, int]] = {}
     for case in range(CASES):
         # Half the calls mostly well-formed, half mostly not.

@@ -53,6 +53,7 @@ ELSEWHERE: dict[str, str] = {
 RUN_HERE = {
     "cargo run --release -p swarm-cli -- run examples/nominal.toml --out out/nominal",
     "swarm-cli track examples/tracking.toml --out out/tracking",
+    "swarm-cli run examples/epoch_oem.toml --out out/oem --oem 0,1 --czml",
 }
 
 #: The synopsis of each command in the README's table of commands.

@@ -79,6 +79,17 @@ pub struct PropagateArgs {
     /// chief as hybrid elements, as propagated) or `eci` (both as inertial states).
     #[arg(long, value_enum, default_value_t = FrameArg::Lvlh)]
     pub frame: FrameArg,
+    /// Also write CCSDS OEM 2.0 files (ECI, km and km/s, in the time scale of `[chief] epoch`,
+    /// which it needs) of the chief and of these deputies (comma-separated indices; none: the
+    /// chief only): chief.oem, deputy_J.oem. Every sample, or those of
+    /// `output.trajectory_every`.
+    #[arg(long, value_name = "DEPUTIES", num_args = 0..=1, value_delimiter = ',')]
+    pub oem: Option<Vec<usize>>,
+    /// Also write swarm.czml for Cesium: the chief and every deputy as points with sampled ECI
+    /// positions, a clock over the run and (for `run`) collided deputies turning red at their
+    /// first collision. Needs `[chief] epoch`; the positions are held in memory until the end.
+    #[arg(long)]
+    pub czml: bool,
     /// Print nothing on success.
     #[arg(long, short)]
     pub quiet: bool,
@@ -107,6 +118,17 @@ pub struct RunArgs {
     /// Format of the per-sample series (collision_fraction, drift, states and chief).
     #[arg(long, value_enum, default_value_t = SeriesFormat::Csv)]
     pub format: SeriesFormat,
+    /// Also write CCSDS OEM 2.0 files (ECI, km and km/s, in the time scale of `[chief] epoch`,
+    /// which it needs) of the chief and of these deputies (comma-separated indices; none: the
+    /// chief only): chief.oem, deputy_J.oem. Every sample, or those of
+    /// `output.trajectory_every`.
+    #[arg(long, value_name = "DEPUTIES", num_args = 0..=1, value_delimiter = ',')]
+    pub oem: Option<Vec<usize>>,
+    /// Also write swarm.czml for Cesium: the chief and every deputy as points with sampled ECI
+    /// positions, a clock over the run and (for `run`) collided deputies turning red at their
+    /// first collision. Needs `[chief] epoch`; the positions are held in memory until the end.
+    #[arg(long)]
+    pub czml: bool,
     /// Print nothing on success.
     #[arg(long, short)]
     pub quiet: bool,

@@ -105,3 +105,59 @@ pub fn check_output_fits(
     }
     Ok(())
 }
+
+/// The OEM export asked with `--oem` (`deputies`) of a run of `n_deputies` with `epoch`.
+///
+/// # Errors
+/// No `chief.epoch`, or a bad deputy list, naming the key and the file.
+pub fn oem_request(
+    path: &Path,
+    deputies: Option<&[usize]>,
+    n_deputies: usize,
+    epoch: Option<&swarm_core::epoch::RunEpoch>,
+) -> Result<Option<swarm_results::oem::OemRequest>, CliError> {
+    deputies
+        .map(|d| {
+            swarm_results::oem::OemRequest::new(d, n_deputies, epoch)
+                .map_err(|e| CliError::input(format!("{}: {e}", path.display())))
+        })
+        .transpose()
+}
+
+/// Refuses `--czml` without `chief.epoch`, naming the key and the file.
+///
+/// # Errors
+/// `--czml` is asked and there is no epoch.
+pub fn check_czml(
+    path: &Path,
+    czml: bool,
+    epoch: Option<&swarm_core::epoch::RunEpoch>,
+) -> Result<(), CliError> {
+    if czml && epoch.is_none() {
+        return Err(CliError::input(format!(
+            "{}: chief.epoch: a CZML export needs the epoch of t = 0: give [chief] epoch, \
+             ISO 8601 with a time scale, e.g. epoch = \"2025-03-01T12:00:00 UTC\"",
+            path.display()
+        )));
+    }
+    Ok(())
+}
+
+/// The files of `--oem` and `--czml` for `kept` samples of `n_deputies` [bytes, estimated],
+/// and the memory the CZML positions take until the end of the run [bytes].
+pub fn export_sizes(
+    oem: Option<&swarm_results::oem::OemRequest>,
+    czml: bool,
+    kept: usize,
+    n_deputies: usize,
+) -> (u64, u64) {
+    let oem_bytes = oem.map_or(0, |r| r.estimated_bytes(kept));
+    let czml_memory = if czml {
+        swarm_results::czml::CzmlSink::memory_bytes(kept, n_deputies)
+    } else {
+        0
+    };
+    // About 75 bytes per position in the document (a time and three numbers).
+    let czml_bytes = czml_memory / swarm_results::czml::BYTES_PER_POSITION * 75;
+    (oem_bytes.saturating_add(czml_bytes), czml_memory)
+}

@@ -3,7 +3,10 @@
 
 use crate::args::PropagateArgs;
 use crate::error::CliError;
-use crate::input::{check_fits, check_output_fits, load, resolved, scenario_error, write_error};
+use crate::input::{
+    check_czml, check_fits, check_output_fits, export_sizes, load, oem_request, resolved,
+    scenario_error, write_error,
+};
 use crate::progress::{Interrupted, OrbitBar, ProgressSink};
 use crate::session::{Invocation, Session};
 use std::time::Instant;
@@ -11,26 +14,47 @@ use swarm_core::error::ErrorKind;
 use swarm_core::plan::PropagatePlan;
 use swarm_core::propagation::{
     propagate_inertial, propagate_swarm, Formulation, FrameConversion, PropagationError,
+    SampleSink, SampleWindow, SinkError,
 };
 use swarm_core::scenario::deserialize_toml;
+use swarm_results::czml::CzmlSink;
 use swarm_results::files::write_whole;
-use swarm_results::output_size::propagate_output;
+use swarm_results::oem::{OemRequest, OemSink};
+use swarm_results::output_size::{propagate_output, OutputEstimate};
 use swarm_results::run_folder::CsvSink;
 
 /// Runs the command.
 pub fn run(args: &PropagateArgs, invocation: &Invocation) -> Result<(), CliError> {
     let (scenario, text) = load(&args.scenario, deserialize_toml)?;
     let plan = PropagatePlan::new(&scenario).map_err(|e| scenario_error(&args.scenario, &e))?;
+    let oem = oem_request(
+        &args.scenario,
+        args.oem.as_deref(),
+        plan.problem.deputies0.len(),
+        plan.shared.epoch.as_ref(),
+    )?;
+    check_czml(&args.scenario, args.czml, plan.shared.epoch.as_ref())?;
+    let (export_bytes, czml_memory) = export_sizes(
+        oem.as_ref(),
+        args.czml,
+        plan.shared.trajectory_stride().kept(),
+        plan.problem.deputies0.len(),
+    );
+    let mut memory = plan.memory_estimate();
+    memory.kept_samples_bytes = memory.kept_samples_bytes.saturating_add(czml_memory);
     check_fits(
         &args.scenario,
-        &plan.memory_estimate(),
+        &memory,
         &args.limits,
         ("deputy", plan.problem.deputies0.len()),
         plan.shared.step_key(),
     )?;
     check_output_fits(
         &args.scenario,
-        &propagate_output(&plan),
+        &propagate_output(&plan).plus(OutputEstimate {
+            total_bytes: export_bytes,
+            states_bytes: 0,
+        }),
         &args.limits,
         &args.out.dir,
         "output.samples_per_orbit",
@@ -44,18 +68,64 @@ pub fn run(args: &PropagateArgs, invocation: &Invocation) -> Result<(), CliError
         &text,
         resolved(&scenario),
     )?;
-    session.end(execute(args, &plan))
+    session.end(execute(args, &plan, oem.as_ref()))
 }
 
-fn execute(args: &PropagateArgs, plan: &PropagatePlan) -> Result<(), CliError> {
+/// states.csv and chief.csv, and the OEM files and CZML document if asked.
+struct Files {
+    csv: CsvSink,
+    oem: Option<OemSink>,
+    czml: Option<CzmlSink>,
+}
+
+impl SampleSink for Files {
+    fn on_window(&mut self, w: &SampleWindow<'_>) -> Result<(), SinkError> {
+        self.csv.on_window(w)?;
+        if let Some(o) = &mut self.oem {
+            o.on_window(w)?;
+        }
+        if let Some(c) = &mut self.czml {
+            c.on_window(w)?;
+        }
+        Ok(())
+    }
+}
+
+fn execute(
+    args: &PropagateArgs,
+    plan: &PropagatePlan,
+    oem: Option<&OemRequest>,
+) -> Result<(), CliError> {
     let out = &args.out.dir;
     let io_err = write_error(out);
-    let mut sink = CsvSink::create(
+    let csv = CsvSink::create(
         out,
         plan.shared.trajectory_stride(),
         FrameConversion::new(args.frame.frame(), plan.shared.chief_dynamics),
     )
     .map_err(&io_err)?;
+    let oem = match (oem, plan.shared.epoch) {
+        (Some(request), Some(epoch)) => Some(
+            OemSink::create(
+                out,
+                request,
+                epoch,
+                (0.0, plan.shared.t_end_s()),
+                plan.shared.trajectory_stride(),
+                plan.shared.chief_dynamics,
+            )
+            .map_err(&io_err)?,
+        ),
+        _ => None,
+    };
+    let czml = args.czml.then(|| {
+        CzmlSink::new(
+            plan.problem.deputies0.len(),
+            plan.shared.trajectory_stride(),
+            plan.shared.chief_dynamics,
+        )
+    });
+    let mut sink = Files { csv, oem, czml };
 
     let start = Instant::now();
     let p = plan;
@@ -77,7 +147,10 @@ fn execute(args: &PropagateArgs, plan: &PropagatePlan) -> Result<(), CliError> {
     let report = match result {
         Ok(r) => r,
         Err(e) => {
-            let kept = sink.abandon();
+            let mut kept = sink.csv.abandon().to_vec();
+            if let Some(o) = sink.oem {
+                kept.extend(o.abandon());
+            }
             let stopped = matches!(&e, PropagationError::Sink(s) if s.is::<Interrupted>());
             let kind = if stopped {
                 ErrorKind::Cancelled
@@ -87,19 +160,27 @@ fn execute(args: &PropagateArgs, plan: &PropagatePlan) -> Result<(), CliError> {
             return Err(CliError::new(
                 kind,
                 format!(
-                    "{}; samples written so far are in {} and {}",
+                    "{}; samples written so far are in {}",
                     if stopped {
                         "stopped by a signal".to_string()
                     } else {
                         format!("propagation failed: {e}")
                     },
-                    kept[0].display(),
-                    kept[1].display()
+                    kept.iter()
+                        .map(|k| k.display().to_string())
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 ),
             ));
         }
     };
-    let states = sink.finish().map_err(&io_err)?;
+    let states = sink.csv.finish().map_err(&io_err)?;
+    if let Some(o) = sink.oem {
+        o.finish().map_err(&io_err)?;
+    }
+    if let (Some(c), Some(epoch)) = (sink.czml, &plan.shared.epoch) {
+        c.finish(out, epoch, None).map_err(&io_err)?;
+    }
     let json = plan.report(wall, &report).to_json() + "\n";
     write_whole(out, "report.json", json.as_bytes()).map_err(&io_err)?;
     if !args.quiet {

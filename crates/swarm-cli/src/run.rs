@@ -3,7 +3,10 @@
 
 use crate::args::RunArgs;
 use crate::error::CliError;
-use crate::input::{check_fits, check_output_fits, load, resolved, scenario_error, write_error};
+use crate::input::{
+    check_czml, check_fits, check_output_fits, export_sizes, load, oem_request, resolved,
+    scenario_error, write_error,
+};
 use crate::interrupt;
 use crate::progress::OrbitBar;
 use crate::session::{Invocation, Session};
@@ -12,8 +15,8 @@ use swarm_core::error::ErrorKind;
 use swarm_core::experiment::RunError;
 use swarm_core::plan::RunPlan;
 use swarm_core::scenario::deserialize_toml;
-use swarm_results::output_size::run_output;
-use swarm_results::run_folder::{run_into, RunFolderError};
+use swarm_results::output_size::{run_output, OutputEstimate};
+use swarm_results::run_folder::{run_into, Exports, RunFolderError};
 
 /// A run error as a CLI error: the kind is the error's own; input errors name the file.
 pub fn cli_error(path: &Path, e: &RunError) -> CliError {
@@ -29,16 +32,34 @@ pub fn run(args: &RunArgs, invocation: &Invocation) -> Result<(), CliError> {
     let (scenario, text) = load(&args.scenario, deserialize_toml)?;
     // Everything that can be checked is checked before anything is written: once.
     let plan = RunPlan::new(&scenario).map_err(|e| scenario_error(&args.scenario, &e))?;
+    let oem = oem_request(
+        &args.scenario,
+        args.oem.as_deref(),
+        plan.swarm.deputies,
+        plan.shared.epoch.as_ref(),
+    )?;
+    check_czml(&args.scenario, args.czml, plan.shared.epoch.as_ref())?;
+    let (export_bytes, czml_memory) = export_sizes(
+        oem.as_ref(),
+        args.czml,
+        plan.shared.trajectory_stride().kept(),
+        plan.swarm.deputies,
+    );
+    let mut memory = plan.memory_estimate();
+    memory.kept_samples_bytes = memory.kept_samples_bytes.saturating_add(czml_memory);
     check_fits(
         &args.scenario,
-        &plan.memory_estimate(),
+        &memory,
         &args.limits,
         ("swarm.deputies", plan.swarm.deputies),
         plan.shared.step_key(),
     )?;
     check_output_fits(
         &args.scenario,
-        &run_output(&plan, args.files()),
+        &run_output(&plan, args.files()).plus(OutputEstimate {
+            total_bytes: export_bytes,
+            states_bytes: 0,
+        }),
         &args.limits,
         &args.out.dir,
         "output.samples_per_orbit",
@@ -52,16 +73,20 @@ pub fn run(args: &RunArgs, invocation: &Invocation) -> Result<(), CliError> {
         &text,
         resolved(&scenario),
     )?;
-    session.end(execute(args, &plan))
+    let exports = Exports {
+        oem,
+        czml: args.czml,
+    };
+    session.end(execute(args, &plan, &exports))
 }
 
-fn execute(args: &RunArgs, plan: &RunPlan) -> Result<(), CliError> {
+fn execute(args: &RunArgs, plan: &RunPlan, exports: &Exports) -> Result<(), CliError> {
     let out = &args.out.dir;
     let io_err = write_error(out);
     let files = args.files();
     let orbits = plan.shared.times.last().copied().unwrap_or(0.0) / plan.shared.period_s;
     let bar = OrbitBar::new(args.quiet, orbits);
-    let result = run_into(out, plan, files, &mut |fraction| {
+    let result = run_into(out, plan, files, exports, &mut |fraction| {
         bar.update(fraction);
         !interrupt::requested()
     });

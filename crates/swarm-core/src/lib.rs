@@ -18,6 +18,7 @@
 //! - [`frames`]: classical elements, ECI, hybrid elements and LVLH conversions;
 //! - [`atmosphere`]: density models;
 //! - [`dynamics`]: the equations of motion (chief, relative, HCW, inertial truth);
+//! - [`epoch`]: the absolute time of t = 0 (`[chief] epoch`) and the Earth's rotation angle;
 //! - [`guidance`]: the burn laws of Morgan et al. Sections III-IV;
 //! - [`integrate`]: the Runge-Kutta integrators;
 //! - [`deploy`]: seeded deployments and the spacing condition (Eq. 42);
@@ -35,6 +36,7 @@ pub use swarm_model::{atmosphere, constants, frames, simd};
 pub mod control;
 pub mod deploy;
 pub mod dynamics;
+pub mod epoch;
 pub mod error;
 pub mod experiment;
 pub mod formation;

@@ -7,6 +7,7 @@ use pyo3::prelude::*;
 
 mod arrays;
 mod errors;
+mod export;
 mod formation;
 mod frames;
 mod gil;
@@ -47,6 +48,8 @@ fn _swarmrs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweeps::sweep_point, m)?)?;
     m.add_function(wrap_pyfunction!(runs::run, m)?)?;
     m.add_function(wrap_pyfunction!(runs::propagate, m)?)?;
+    m.add_function(wrap_pyfunction!(export::write_oem, m)?)?;
+    m.add_function(wrap_pyfunction!(export::write_czml, m)?)?;
     m.add_class::<formation::NativeFormationScenario>()?;
     m.add_function(wrap_pyfunction!(formation::run_formation, m)?)?;
     m.add_class::<tracking::NativeTrackingScenario>()?;

@@ -301,6 +301,7 @@ pub fn propagate<'py>(
             trajectory_items(py, &d, Some(t))?;
             d.set_item("deputy_steps", report.deputies.accepted)?;
             d.set_item("chief_steps", report.chief.accepted)?;
+            d.set_item("epoch", prepared.shared.epoch.map(|e| e.text()))?;
             Ok(d)
         }
         (Err(e), _) => Err(errors::of_kind(py, e.kind(), e.to_string(), e.failure())),

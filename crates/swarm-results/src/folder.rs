@@ -37,7 +37,7 @@ impl std::error::Error for FolderError {}
 
 /// The files and folders a swarmrs command writes (besides `NAME.partial` while writing, and
 /// the `point_NNNN` folders of a sweep with their `.point_NNNN.tmp` staging folders).
-pub const KNOWN_NAMES: [&str; 22] = [
+pub const KNOWN_NAMES: [&str; 24] = [
     "manifest.json",
     "input.toml",
     "summary.json",
@@ -60,6 +60,8 @@ pub const KNOWN_NAMES: [&str; 22] = [
     "history.csv",
     "cost.csv",
     "controls.csv",
+    "chief.oem",
+    "swarm.czml",
 ];
 
 /// The lock file of a result folder: the command writing into the folder holds an exclusive
@@ -73,7 +75,20 @@ pub fn is_known_name(name: &str) -> bool {
         return true;
     }
     let base = name.strip_suffix(".partial").unwrap_or(name);
-    KNOWN_NAMES.contains(&base) || point_index(base).is_some() || staged_index(base).is_some()
+    KNOWN_NAMES.contains(&base)
+        || point_index(base).is_some()
+        || staged_index(base).is_some()
+        || deputy_oem_index(base).is_some()
+}
+
+/// The deputy of an OEM file name `deputy_J.oem` (crate::oem::file_name).
+pub fn deputy_oem_index(name: &str) -> Option<usize> {
+    let digits = name.strip_prefix("deputy_")?.strip_suffix(".oem")?;
+    if !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()) {
+        digits.parse().ok()
+    } else {
+        None
+    }
 }
 
 /// The index of a point folder name `point_NNNN`.

@@ -98,7 +98,9 @@ pub fn run_point(
             .collect(),
         error: None,
     };
-    let summary = match run_into(dir, plan, files, &mut |_| !stop.load(Ordering::Relaxed)) {
+    let summary = match run_into(dir, plan, files, &Default::default(), &mut |_| {
+        !stop.load(Ordering::Relaxed)
+    }) {
         Ok(o) => Some(o.summary),
         Err(RunFolderError::Io(e)) => return Err(e),
         Err(RunFolderError::Run { error, .. }) => {

@@ -3,9 +3,12 @@
 //! CLI's `run` writes and what every sweep point writes, in one place.
 
 use crate::columnar::{Column, Format, ParquetSink};
+use crate::czml::CzmlSink;
 use crate::files::{write_row, write_whole, PendingFile};
+use crate::oem::{OemRequest, OemSink};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
+use swarm_core::epoch::RunEpoch;
 use swarm_core::experiment::{
     header, run as run_plan, BurnColumns, RunError, RunOutput, BURN_COLUMNS,
     COLLISION_FRACTION_COLUMNS, COLLISION_FRACTION_SAMPLED_COLUMN, DEPLOYMENT_COLUMNS,
@@ -152,6 +155,17 @@ impl SampleSink for TrajectorySink {
 struct StreamedFiles {
     trajectories: Option<TrajectorySink>,
     burns: Option<PendingFile>,
+    oem: Option<OemSink>,
+    czml: Option<CzmlSink>,
+}
+
+/// The standard exports a run writes besides its own files (`run --oem`, `--czml`).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Exports {
+    /// OEM files of the chief and these deputies.
+    pub oem: Option<OemRequest>,
+    /// swarm.czml, every deputy.
+    pub czml: bool,
 }
 
 impl StreamedFiles {
@@ -162,15 +176,29 @@ impl StreamedFiles {
         if let Some(b) = self.burns {
             kept.push(b.abandon());
         }
+        if let Some(o) = self.oem {
+            kept.extend(o.abandon());
+        }
         kept
     }
 
-    fn finish(self) -> io::Result<()> {
+    fn finish(
+        self,
+        dir: &Path,
+        epoch: Option<&RunEpoch>,
+        first_collision_s: &[f64],
+    ) -> io::Result<()> {
+        if let (Some(c), Some(epoch)) = (self.czml, epoch) {
+            c.finish(dir, epoch, Some(first_collision_s))?;
+        }
         if let Some(c) = self.trajectories {
             c.finish()?;
         }
         if let Some(b) = self.burns {
             b.finish()?;
+        }
+        if let Some(o) = self.oem {
+            o.finish()?;
         }
         Ok(())
     }
@@ -187,6 +215,12 @@ impl SampleSink for StreamedFiles {
             }
         }
         if let Some(c) = &mut self.trajectories {
+            c.on_window(w)?;
+        }
+        if let Some(o) = &mut self.oem {
+            o.on_window(w)?;
+        }
+        if let Some(c) = &mut self.czml {
             c.on_window(w)?;
         }
         Ok(())
@@ -216,17 +250,26 @@ impl From<io::Error> for RunFolderError {
     }
 }
 
-/// Runs `plan` and writes its files into `dir` (which exists); `progress` as in
-/// [`swarm_core::experiment::run`]. A run that fails part-way keeps every finished result.
+/// Runs `plan` and writes its files into `dir` (which exists), with the `exports` asked;
+/// `progress` as in [`swarm_core::experiment::run`]. A run that fails part-way keeps every
+/// finished result (the CZML document, written at the end, is then not written).
 ///
 /// # Errors
-/// The run's error (after writing what it produced), or the I/O error.
+/// The run's error (after writing what it produced), or the I/O error. Exports need the plan's
+/// epoch ([`OemRequest::new`] checks it for OEM).
 pub fn run_into(
     dir: &Path,
     plan: &RunPlan,
     files: RunFiles,
+    exports: &Exports,
     progress: &mut (dyn FnMut(f64) -> bool + Send),
 ) -> Result<RunOutput, RunFolderError> {
+    if (exports.oem.is_some() || exports.czml) && plan.shared.epoch.is_none() {
+        return Err(RunFolderError::Io(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "OEM and CZML exports need chief.epoch",
+        )));
+    }
     let mut streamed = StreamedFiles {
         trajectories: if files.keep_trajectories {
             Some(TrajectorySink::create(
@@ -246,6 +289,24 @@ pub fn run_into(
             }
             None => None,
         },
+        oem: match (&exports.oem, plan.shared.epoch) {
+            (Some(request), Some(epoch)) => Some(OemSink::create(
+                dir,
+                request,
+                epoch,
+                (0.0, plan.shared.t_end_s()),
+                plan.shared.trajectory_stride(),
+                plan.shared.chief_dynamics,
+            )?),
+            _ => None,
+        },
+        czml: exports.czml.then(|| {
+            CzmlSink::new(
+                plan.swarm.deputies,
+                plan.shared.trajectory_stride(),
+                plan.shared.chief_dynamics,
+            )
+        }),
     };
     let output = match run_plan(plan, Some(&mut streamed), progress) {
         Ok(o) => o,
@@ -263,7 +324,7 @@ pub fn run_into(
     if files.keep_trajectories {
         write_deployment(dir, &output)?;
     }
-    streamed.finish()?;
+    streamed.finish(dir, plan.shared.epoch.as_ref(), &output.first_collision_s)?;
     write_outputs(dir, &output, files.format)?;
     Ok(output)
 }

@@ -9,6 +9,7 @@ pub fn bin() -> Command {
 }
 
 /// The path of `examples/NAME` in the repository.
+#[allow(dead_code)] // not every test binary reads the examples
 pub fn example(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../examples")

@@ -72,6 +72,12 @@ pub struct Summary {
     pub chief_eccentricity: f64,
     /// Chief inclination [deg].
     pub chief_inclination_deg: f64,
+    /// The instant of t = 0 as ISO 8601 and time scale (absent without `chief.epoch`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub epoch: Option<String>,
+    /// Greenwich mean sidereal time at the epoch [deg] (absent without `chief.epoch`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gmst_at_epoch_deg: Option<f64>,
     /// Period of the initial osculating chief orbit [s].
     pub period_s: f64,
     /// Drift convention (`abs_y` or `signed_y`).
@@ -307,6 +313,8 @@ impl Summary {
             chief_altitude_km: shared.chief.altitude_as_given_km(),
             chief_eccentricity: shared.chief.eccentricity,
             chief_inclination_deg: shared.chief.inclination_deg,
+            epoch: shared.epoch.map(|e| e.text()),
+            gmst_at_epoch_deg: shared.epoch.map(|e| e.gmst_at_epoch_rad().to_degrees()),
             period_s: period,
             drift_convention: convention.name().into(),
             drift_rate_m_per_orbit: mean_drift / orbits,

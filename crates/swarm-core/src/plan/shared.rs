@@ -4,6 +4,7 @@
 
 use crate::constants::MU_EARTH_M3_S2;
 use crate::dynamics::{ChiefDynamics, Drag, GravityField, Model, RelativeDrag, RelativeModel};
+use crate::epoch::RunEpoch;
 use crate::frames::{elements_to_hybrid, ClassicalElements};
 use crate::integrate::{adams, Method};
 use crate::propagation::{
@@ -92,6 +93,8 @@ pub struct SharedPlan {
     pub samples_per_orbit: u32,
     /// `output.trajectory_every` (1: every sample).
     pub trajectory_every: u32,
+    /// The instant of t = 0 (`chief.epoch`), if given.
+    pub epoch: Option<RunEpoch>,
 }
 
 impl SharedPlan {
@@ -188,6 +191,7 @@ impl SharedPlan {
             orbits: output.orbits,
             samples_per_orbit: output.samples_per_orbit,
             trajectory_every: output.trajectory_every.unwrap_or(1),
+            epoch: chief.run_epoch()?,
         })
     }
 

@@ -5,7 +5,8 @@
 //! The frame is the pseudo-inertial frame of the equations of motion: Earth-centred, axes
 //! fixed, the z axis the Earth's rotation axis (the J2 symmetry axis), without precession,
 //! nutation or polar motion. It stands for GCRF/J2000 to the extent those are neglected; with
-//! no epoch, the x axis has no defined direction in the sky (issue 14 adds epochs).
+//! no epoch, the x axis has no defined direction in the sky; with `[chief] epoch` it is read as
+//! EME2000-like (crate::epoch).
 //!
 //! The conversion is the inverse of the one the inertial formulation applies to its samples:
 //! the chief's ECI state from its hybrid elements (Morgan et al., App. A), the LVLH axes from

@@ -15,6 +15,7 @@
 //! raan_deg = 0.0
 //! arg_perigee_deg = 0.0
 //! true_anomaly_deg = 45.0
+//! epoch = "2025-03-01T12:00:00 UTC"  # optional: the instant of t = 0 (UTC, TAI, TT, TDB, GPS)
 //! [dynamics]
 //! model = "j2"                 # "hcw" | "kepler" | "j2" | "j2_drag"
 //! formulation = "relative"     # or "inertial" (ECI truth model, converted to LVLH)

@@ -7,6 +7,7 @@ use super::error::ScenarioError;
 use crate::atmosphere::Atmosphere;
 use crate::constants::R_EARTH_M;
 use crate::dynamics::{DragVelocity, Model};
+use crate::epoch::RunEpoch;
 use crate::integrate::{adams, DenseOutput, Method};
 use crate::propagation::Formulation;
 use serde::{Deserialize, Serialize};
@@ -44,6 +45,11 @@ pub struct ChiefConfig {
     /// True anomaly [deg].
     #[serde(default = "default_true_anomaly")]
     pub true_anomaly_deg: f64,
+    /// The instant of t = 0: ISO 8601 with a time scale (`"2025-03-01T12:00:00 UTC"`; UTC if
+    /// none; UTC, TAI, TT, TDB or GPS), read by [`crate::epoch::RunEpoch::parse`]. Optional:
+    /// without it, time runs from 0 with no date, and OEM export is refused.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub epoch: Option<String>,
 }
 
 fn default_inclination() -> f64 {
@@ -63,6 +69,7 @@ impl Default for ChiefConfig {
             raan_deg: 0.0,
             arg_perigee_deg: 0.0,
             true_anomaly_deg: default_true_anomaly(),
+            epoch: None,
         }
     }
 }
@@ -102,7 +109,19 @@ impl ChiefConfig {
         }
     }
 
+    /// The epoch of t = 0, if one is given.
+    ///
+    /// # Errors
+    /// `chief.epoch` cannot be read, or is outside the allowed scales or years.
+    pub fn run_epoch(&self) -> Result<Option<RunEpoch>, ScenarioError> {
+        self.epoch
+            .as_deref()
+            .map(|text| RunEpoch::parse(text).map_err(|e| ScenarioError::new("chief.epoch", e)))
+            .transpose()
+    }
+
     pub(crate) fn validate(&self) -> Result<(), ScenarioError> {
+        self.run_epoch()?;
         let a_km = match (self.altitude_km, self.semi_major_axis_km) {
             (Some(_), Some(_)) => {
                 return Err(ScenarioError::new(
