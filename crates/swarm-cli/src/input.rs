@@ -4,11 +4,15 @@ use crate::args::LimitArgs;
 use crate::error::CliError;
 use std::path::Path;
 use swarm_core::plan::MemoryEstimate;
+use swarm_core::plan::SharedPlan;
 use swarm_core::scenario::ScenarioError;
+use swarm_results::czml::{CzmlSink, BYTES_PER_POSITION};
 use swarm_results::limits::{check_memory, show_bytes, MemoryLimit};
+use swarm_results::oem::OemRequest;
 use swarm_results::output_size::{
     available_space, check_output, OutputEstimate, WARN_OUTPUT_BYTES,
 };
+use swarm_results::run_folder::Exports;
 
 /// The text of `path`.
 ///
@@ -106,58 +110,52 @@ pub fn check_output_fits(
     Ok(())
 }
 
-/// The OEM export asked with `--oem` (`deputies`) of a run of `n_deputies` with `epoch`.
+/// The exports asked with `--oem` and `--czml`, checked, and what they cost.
+pub struct ExportPlan {
+    /// What the run writes.
+    pub exports: Exports,
+    /// Their files [bytes, estimated].
+    pub output_bytes: u64,
+    /// The memory the CZML positions take until the end of the run [bytes].
+    pub memory_bytes: u64,
+}
+
+/// Checks `--oem deputies` and `--czml` for a run of `n_deputies` under `shared`: both need
+/// `chief.epoch`, and the deputies must exist.
 ///
 /// # Errors
-/// No `chief.epoch`, or a bad deputy list, naming the key and the file.
-pub fn oem_request(
+/// No epoch, or a bad deputy list, naming the key and the file.
+pub fn export_plan(
     path: &Path,
     deputies: Option<&[usize]>,
+    czml: bool,
     n_deputies: usize,
-    epoch: Option<&swarm_core::epoch::RunEpoch>,
-) -> Result<Option<swarm_results::oem::OemRequest>, CliError> {
-    deputies
-        .map(|d| {
-            swarm_results::oem::OemRequest::new(d, n_deputies, epoch)
-                .map_err(|e| CliError::input(format!("{}: {e}", path.display())))
-        })
+    shared: &SharedPlan,
+) -> Result<ExportPlan, CliError> {
+    let in_file = |e: String| CliError::input(format!("{}: {e}", path.display()));
+    let oem = deputies
+        .map(|d| OemRequest::new(d, n_deputies, shared.epoch.as_ref()))
         .transpose()
-}
-
-/// Refuses `--czml` without `chief.epoch`, naming the key and the file.
-///
-/// # Errors
-/// `--czml` is asked and there is no epoch.
-pub fn check_czml(
-    path: &Path,
-    czml: bool,
-    epoch: Option<&swarm_core::epoch::RunEpoch>,
-) -> Result<(), CliError> {
-    if czml && epoch.is_none() {
-        return Err(CliError::input(format!(
-            "{}: chief.epoch: a CZML export needs the epoch of t = 0: give [chief] epoch, \
-             ISO 8601 with a time scale, e.g. epoch = \"2025-03-01T12:00:00 UTC\"",
-            path.display()
-        )));
+        .map_err(|e| in_file(e.to_string()))?;
+    if czml && shared.epoch.is_none() {
+        return Err(in_file(
+            "chief.epoch: a CZML export needs the epoch of t = 0: give [chief] epoch, ISO 8601 \
+             with a time scale, e.g. epoch = \"2025-03-01T12:00:00 UTC\""
+                .into(),
+        ));
     }
-    Ok(())
-}
-
-/// The files of `--oem` and `--czml` for `kept` samples of `n_deputies` [bytes, estimated],
-/// and the memory the CZML positions take until the end of the run [bytes].
-pub fn export_sizes(
-    oem: Option<&swarm_results::oem::OemRequest>,
-    czml: bool,
-    kept: usize,
-    n_deputies: usize,
-) -> (u64, u64) {
-    let oem_bytes = oem.map_or(0, |r| r.estimated_bytes(kept));
-    let czml_memory = if czml {
-        swarm_results::czml::CzmlSink::memory_bytes(kept, n_deputies)
+    let kept = shared.trajectory_stride().kept();
+    let memory_bytes = if czml {
+        CzmlSink::memory_bytes(kept, n_deputies)
     } else {
         0
     };
     // About 75 bytes per position in the document (a time and three numbers).
-    let czml_bytes = czml_memory / swarm_results::czml::BYTES_PER_POSITION * 75;
-    (oem_bytes.saturating_add(czml_bytes), czml_memory)
+    let czml_bytes = memory_bytes / BYTES_PER_POSITION * 75;
+    let oem_bytes = oem.as_ref().map_or(0, |r| r.estimated_bytes(kept));
+    Ok(ExportPlan {
+        exports: Exports { oem, czml },
+        output_bytes: oem_bytes.saturating_add(czml_bytes),
+        memory_bytes,
+    })
 }

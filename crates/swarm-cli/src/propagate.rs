@@ -4,8 +4,7 @@
 use crate::args::PropagateArgs;
 use crate::error::CliError;
 use crate::input::{
-    check_czml, check_fits, check_output_fits, export_sizes, load, oem_request, resolved,
-    scenario_error, write_error,
+    check_fits, check_output_fits, export_plan, load, resolved, scenario_error, write_error,
 };
 use crate::progress::{Interrupted, OrbitBar, ProgressSink};
 use crate::session::{Invocation, Session};
@@ -19,29 +18,25 @@ use swarm_core::propagation::{
 use swarm_core::scenario::deserialize_toml;
 use swarm_results::czml::CzmlSink;
 use swarm_results::files::write_whole;
-use swarm_results::oem::{OemRequest, OemSink};
+use swarm_results::oem::OemSink;
 use swarm_results::output_size::{propagate_output, OutputEstimate};
-use swarm_results::run_folder::CsvSink;
+use swarm_results::run_folder::{CsvSink, Exports};
 
 /// Runs the command.
 pub fn run(args: &PropagateArgs, invocation: &Invocation) -> Result<(), CliError> {
     let (scenario, text) = load(&args.scenario, deserialize_toml)?;
     let plan = PropagatePlan::new(&scenario).map_err(|e| scenario_error(&args.scenario, &e))?;
-    let oem = oem_request(
+    let exports = export_plan(
         &args.scenario,
         args.oem.as_deref(),
-        plan.problem.deputies0.len(),
-        plan.shared.epoch.as_ref(),
-    )?;
-    check_czml(&args.scenario, args.czml, plan.shared.epoch.as_ref())?;
-    let (export_bytes, czml_memory) = export_sizes(
-        oem.as_ref(),
         args.czml,
-        plan.shared.trajectory_stride().kept(),
         plan.problem.deputies0.len(),
-    );
+        &plan.shared,
+    )?;
     let mut memory = plan.memory_estimate();
-    memory.kept_samples_bytes = memory.kept_samples_bytes.saturating_add(czml_memory);
+    memory.kept_samples_bytes = memory
+        .kept_samples_bytes
+        .saturating_add(exports.memory_bytes);
     check_fits(
         &args.scenario,
         &memory,
@@ -52,7 +47,7 @@ pub fn run(args: &PropagateArgs, invocation: &Invocation) -> Result<(), CliError
     check_output_fits(
         &args.scenario,
         &propagate_output(&plan).plus(OutputEstimate {
-            total_bytes: export_bytes,
+            total_bytes: exports.output_bytes,
             states_bytes: 0,
         }),
         &args.limits,
@@ -68,7 +63,7 @@ pub fn run(args: &PropagateArgs, invocation: &Invocation) -> Result<(), CliError
         &text,
         resolved(&scenario),
     )?;
-    session.end(execute(args, &plan, oem.as_ref()))
+    session.end(execute(args, &plan, &exports.exports))
 }
 
 /// states.csv and chief.csv, and the OEM files and CZML document if asked.
@@ -91,11 +86,7 @@ impl SampleSink for Files {
     }
 }
 
-fn execute(
-    args: &PropagateArgs,
-    plan: &PropagatePlan,
-    oem: Option<&OemRequest>,
-) -> Result<(), CliError> {
+fn execute(args: &PropagateArgs, plan: &PropagatePlan, exports: &Exports) -> Result<(), CliError> {
     let out = &args.out.dir;
     let io_err = write_error(out);
     let csv = CsvSink::create(
@@ -104,27 +95,8 @@ fn execute(
         FrameConversion::new(args.frame.frame(), plan.shared.chief_dynamics),
     )
     .map_err(&io_err)?;
-    let oem = match (oem, plan.shared.epoch) {
-        (Some(request), Some(epoch)) => Some(
-            OemSink::create(
-                out,
-                request,
-                epoch,
-                (0.0, plan.shared.t_end_s()),
-                plan.shared.trajectory_stride(),
-                plan.shared.chief_dynamics,
-            )
-            .map_err(&io_err)?,
-        ),
-        _ => None,
-    };
-    let czml = args.czml.then(|| {
-        CzmlSink::new(
-            plan.problem.deputies0.len(),
-            plan.shared.trajectory_stride(),
-            plan.shared.chief_dynamics,
-        )
-    });
+    let oem = OemSink::for_plan(out, exports.oem.as_ref(), &plan.shared).map_err(&io_err)?;
+    let czml = CzmlSink::for_plan(exports.czml, plan.problem.deputies0.len(), &plan.shared);
     let mut sink = Files { csv, oem, czml };
 
     let start = Instant::now();

@@ -4,8 +4,7 @@
 use crate::args::RunArgs;
 use crate::error::CliError;
 use crate::input::{
-    check_czml, check_fits, check_output_fits, export_sizes, load, oem_request, resolved,
-    scenario_error, write_error,
+    check_fits, check_output_fits, export_plan, load, resolved, scenario_error, write_error,
 };
 use crate::interrupt;
 use crate::progress::OrbitBar;
@@ -32,21 +31,17 @@ pub fn run(args: &RunArgs, invocation: &Invocation) -> Result<(), CliError> {
     let (scenario, text) = load(&args.scenario, deserialize_toml)?;
     // Everything that can be checked is checked before anything is written: once.
     let plan = RunPlan::new(&scenario).map_err(|e| scenario_error(&args.scenario, &e))?;
-    let oem = oem_request(
+    let exports = export_plan(
         &args.scenario,
         args.oem.as_deref(),
-        plan.swarm.deputies,
-        plan.shared.epoch.as_ref(),
-    )?;
-    check_czml(&args.scenario, args.czml, plan.shared.epoch.as_ref())?;
-    let (export_bytes, czml_memory) = export_sizes(
-        oem.as_ref(),
         args.czml,
-        plan.shared.trajectory_stride().kept(),
         plan.swarm.deputies,
-    );
+        &plan.shared,
+    )?;
     let mut memory = plan.memory_estimate();
-    memory.kept_samples_bytes = memory.kept_samples_bytes.saturating_add(czml_memory);
+    memory.kept_samples_bytes = memory
+        .kept_samples_bytes
+        .saturating_add(exports.memory_bytes);
     check_fits(
         &args.scenario,
         &memory,
@@ -57,7 +52,7 @@ pub fn run(args: &RunArgs, invocation: &Invocation) -> Result<(), CliError> {
     check_output_fits(
         &args.scenario,
         &run_output(&plan, args.files()).plus(OutputEstimate {
-            total_bytes: export_bytes,
+            total_bytes: exports.output_bytes,
             states_bytes: 0,
         }),
         &args.limits,
@@ -73,11 +68,7 @@ pub fn run(args: &RunArgs, invocation: &Invocation) -> Result<(), CliError> {
         &text,
         resolved(&scenario),
     )?;
-    let exports = Exports {
-        oem,
-        czml: args.czml,
-    };
-    session.end(execute(args, &plan, &exports))
+    session.end(execute(args, &plan, &exports.exports))
 }
 
 fn execute(args: &RunArgs, plan: &RunPlan, exports: &Exports) -> Result<(), CliError> {

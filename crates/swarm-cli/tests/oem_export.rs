@@ -20,6 +20,20 @@ fn scenario(dir: &Path, chief_extra: &str, output_extra: &str) -> std::path::Pat
     write(dir, "s.toml", &text)
 }
 
+/// Runs `swarm-cli command input --out out extra...`.
+fn cli(command: &str, input: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    bin()
+        .args([
+            command,
+            input.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
 /// `key = value` lines of the header and metadata.
 type Meta = Vec<(String, String)>;
 /// State lines: the epoch as written and the six numbers.
@@ -70,23 +84,19 @@ fn oem_files_hold_the_eci_states_of_the_run_at_the_epoch_plus_each_sample_time()
         "trajectory_every = 3",
     );
     let out = d.path().join("out");
-    let o = bin()
-        .args([
-            "run",
-            input.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .args([
+    let o = cli(
+        "run",
+        &input,
+        &out,
+        &[
             "--keep-trajectories",
             "--frame",
             "eci",
             "--oem",
             "4,1,4",
             "-q",
-        ])
-        .output()
-        .unwrap();
+        ],
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let epoch = RunEpoch::parse(EPOCH).unwrap();
 
@@ -158,16 +168,7 @@ fn propagate_writes_the_chief_oem_alone_when_no_deputy_is_named() {
                 [output]\norbits = 0.5\nsamples_per_orbit = 10\n";
     let input = write(d.path(), "p.toml", text);
     let out = d.path().join("out");
-    let o = bin()
-        .args([
-            "propagate",
-            input.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .args(["--oem", "-q"])
-        .output()
-        .unwrap();
+    let o = cli("propagate", &input, &out, &["--oem", "-q"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let (meta, data) = read_oem(&out.join("chief.oem"));
     assert_eq!(value(&meta, "TIME_SYSTEM"), "TT");
@@ -191,16 +192,7 @@ fn oem_requests_that_cannot_be_met_are_refused_before_anything_is_written() {
     ] {
         let input = scenario(d.path(), chief, "");
         let out = d.path().join("refused");
-        let o = bin()
-            .args([
-                "run",
-                input.to_str().unwrap(),
-                "--out",
-                out.to_str().unwrap(),
-            ])
-            .args(["--oem", oem, "-q"])
-            .output()
-            .unwrap();
+        let o = cli("run", &input, &out, &["--oem", oem, "-q"]);
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{chief} {oem}: {err}");
         assert!(err.contains(says), "{chief} {oem}: {err}");
@@ -208,16 +200,7 @@ fn oem_requests_that_cannot_be_met_are_refused_before_anything_is_written() {
     }
     let input = scenario(d.path(), "", "");
     let out = d.path().join("refused");
-    let o = bin()
-        .args([
-            "run",
-            input.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--czml",
-        ])
-        .output()
-        .unwrap();
+    let o = cli("run", &input, &out, &["--czml"]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(
@@ -238,16 +221,12 @@ fn the_czml_document_holds_every_position_and_recolours_collided_deputies() {
         );
     let input = write(d.path(), "c.toml", &text);
     let out = d.path().join("out");
-    let o = bin()
-        .args([
-            "run",
-            input.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .args(["--keep-trajectories", "--frame", "eci", "--czml", "-q"])
-        .output()
-        .unwrap();
+    let o = cli(
+        "run",
+        &input,
+        &out,
+        &["--keep-trajectories", "--frame", "eci", "--czml", "-q"],
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let doc: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("swarm.czml")).unwrap()).unwrap();

@@ -10,6 +10,33 @@ use swarm_core::epoch::RunEpoch;
 use swarm_results::czml::{self, CzmlPositions};
 use swarm_results::oem::{write_file, ExportError};
 
+/// The epoch (`epoch` named if it cannot be read) and the times of a `(n,)` array `t_s`.
+fn times(epoch: &str, t_s: &PyReadonlyArrayDyn<'_, f64>) -> PyResult<(RunEpoch, Vec<f64>)> {
+    let epoch = RunEpoch::parse(epoch).map_err(|e| argument("epoch", e))?;
+    let (t, shape) = flat("t_s", t_s)?;
+    if shape.len() != 1 {
+        return Err(argument(
+            "t_s",
+            format!("expected shape (n,), got {shape:?}"),
+        ));
+    }
+    Ok((epoch, t.to_vec()))
+}
+
+/// An export error as a Python exception: `ScenarioError` naming the argument, or
+/// `SwarmError` for a write that failed.
+fn export_error(py: Python<'_>, path: &std::path::Path, e: ExportError) -> PyErr {
+    match e {
+        ExportError::Input(key, why) => argument(&key, why),
+        ExportError::Io(e) => errors::of_kind(
+            py,
+            swarm_core::error::ErrorKind::Output,
+            format!("{}: {e}", path.display()),
+            None,
+        ),
+    }
+}
+
 /// Writes one object's CCSDS OEM 2.0 file at `path`: `t_s` (n,) seconds after `epoch`
 /// (ISO 8601 with a time scale, as `[chief] epoch`), `states` (n, 6) ECI `[m, m/s]`. Returns
 /// the path written.
@@ -22,29 +49,13 @@ pub fn write_oem<'py>(
     t_s: PyReadonlyArrayDyn<'py, f64>,
     states: PyReadonlyArrayDyn<'py, f64>,
 ) -> PyResult<PathBuf> {
-    let epoch = RunEpoch::parse(epoch).map_err(|e| argument("epoch", e))?;
-    let (t, shape) = flat("t_s", &t_s)?;
-    if shape.len() != 1 {
-        return Err(argument(
-            "t_s",
-            format!("expected shape (n,), got {shape:?}"),
-        ));
-    }
+    let (epoch, t) = times(epoch, &t_s)?;
     let s: Vec<[f64; 6]> = rows("states", &states, 6, false)?
         .into_iter()
         .map(|r| std::array::from_fn(|k| r[k]))
         .collect();
-    let t = t.to_vec();
     py.detach(|| write_file(&path, object_name, &epoch, &t, &s))
-        .map_err(|e| match e {
-            ExportError::Input(key, why) => argument(&key, why),
-            ExportError::Io(e) => errors::of_kind(
-                py,
-                swarm_core::error::ErrorKind::Output,
-                format!("{}: {e}", path.display()),
-                None,
-            ),
-        })
+        .map_err(|e| export_error(py, &path, e))
 }
 
 /// Writes a CZML document at `path`: `t_s` (n_t,) seconds after `epoch`, `chief` (n_t, 6) and
@@ -61,14 +72,7 @@ pub fn write_czml<'py>(
     states: PyReadonlyArrayDyn<'py, f64>,
     first_collision_s: Option<PyReadonlyArrayDyn<'py, f64>>,
 ) -> PyResult<PathBuf> {
-    let epoch = RunEpoch::parse(epoch).map_err(|e| argument("epoch", e))?;
-    let (t, shape) = flat("t_s", &t_s)?;
-    if shape.len() != 1 {
-        return Err(argument(
-            "t_s",
-            format!("expected shape (n,), got {shape:?}"),
-        ));
-    }
+    let (epoch, t) = times(epoch, &t_s)?;
     let nt = t.len();
     let chief_m: Vec<[f64; 3]> = rows("chief", &chief, 6, false)?
         .into_iter()
@@ -88,19 +92,11 @@ pub fn write_czml<'py>(
         None => None,
     };
     let positions = CzmlPositions {
-        t_s: t.to_vec(),
+        t_s: t,
         chief_m,
         deputies_m,
         n_deputies: n,
     };
     py.detach(|| czml::write_file(&path, &epoch, &positions, first.as_deref()))
-        .map_err(|e| match e {
-            ExportError::Input(key, why) => argument(&key, why),
-            ExportError::Io(e) => errors::of_kind(
-                py,
-                swarm_core::error::ErrorKind::Output,
-                format!("{}: {e}", path.display()),
-                None,
-            ),
-        })
+        .map_err(|e| export_error(py, &path, e))
 }

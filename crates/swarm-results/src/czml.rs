@@ -13,6 +13,7 @@ use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use swarm_core::dynamics::ChiefDynamics;
 use swarm_core::epoch::RunEpoch;
+use swarm_core::plan::SharedPlan;
 use swarm_core::propagation::{
     FrameConversion, SampleSink, SampleStride, SampleWindow, SinkError, TrajectoryFrame,
 };
@@ -184,18 +185,7 @@ pub fn write_file(
             ));
         }
     }
-    let (Some(dir), Some(name)) = (path.parent(), path.file_name().and_then(|n| n.to_str())) else {
-        return Err(bad(
-            "path",
-            format!("{} is not a file path", path.display()),
-        ));
-    };
-    let dir = if dir.as_os_str().is_empty() {
-        Path::new(".")
-    } else {
-        dir
-    };
-    let mut f = PendingFile::create(dir, name)?;
+    let mut f = crate::oem::pending_at(path)?;
     write_document(f.w(), "swarmrs", epoch, p, first_collision_s)?;
     Ok(f.finish()?)
 }
@@ -223,6 +213,17 @@ impl CzmlSink {
             stride,
             frame: FrameConversion::new(TrajectoryFrame::Eci, chief_dynamics),
         }
+    }
+
+    /// The sink of a run of `n_deputies` under `shared` if `asked`.
+    pub fn for_plan(asked: bool, n_deputies: usize, shared: &SharedPlan) -> Option<Self> {
+        asked.then(|| {
+            CzmlSink::new(
+                n_deputies,
+                shared.trajectory_stride(),
+                shared.chief_dynamics,
+            )
+        })
     }
 
     /// The memory the positions of `kept` samples of `n_deputies` take [bytes].

@@ -15,6 +15,7 @@ use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use swarm_core::dynamics::ChiefDynamics;
 use swarm_core::epoch::RunEpoch;
+use swarm_core::plan::SharedPlan;
 use swarm_core::propagation::{
     FrameConversion, SampleSink, SampleStride, SampleWindow, SinkError, TrajectoryFrame,
 };
@@ -185,9 +186,22 @@ pub fn write_file(
     if let Some(k) = states.iter().position(|s| s.iter().any(|v| !v.is_finite())) {
         return Err(input("states", format!("states[{k}] is not finite")));
     }
+    let mut f = pending_at(path)?;
+    write_header(f.w(), object, epoch, t_s[0], t_s[t_s.len() - 1])?;
+    for (t, s) in t_s.iter().zip(states) {
+        write_state(f.w(), epoch, *t, s)?;
+    }
+    Ok(f.finish()?)
+}
+
+/// A [`PendingFile`] at `path` (its folder, `.` if none, and its name).
+///
+/// # Errors
+/// A path without a file name (`path` named), or the I/O error.
+pub fn pending_at(path: &Path) -> Result<PendingFile, ExportError> {
     let (Some(dir), Some(name)) = (path.parent(), path.file_name().and_then(|n| n.to_str())) else {
-        return Err(input(
-            "path",
+        return Err(ExportError::Input(
+            "path".into(),
             format!("{} is not a file path", path.display()),
         ));
     };
@@ -196,12 +210,7 @@ pub fn write_file(
     } else {
         dir
     };
-    let mut f = PendingFile::create(dir, name)?;
-    write_header(f.w(), object, epoch, t_s[0], t_s[t_s.len() - 1])?;
-    for (t, s) in t_s.iter().zip(states) {
-        write_state(f.w(), epoch, *t, s)?;
-    }
-    Ok(f.finish()?)
+    Ok(PendingFile::create(dir, name)?)
 }
 
 /// The deputies a run exports besides the chief.
@@ -296,6 +305,29 @@ impl OemSink {
             stride,
             frame: FrameConversion::new(TrajectoryFrame::Eci, chief_dynamics),
         })
+    }
+
+    /// The sink of `request` for a run of `shared` (every kept sample from 0 to the end), or
+    /// `None` without a request or an epoch.
+    ///
+    /// # Errors
+    /// The I/O error.
+    pub fn for_plan(
+        dir: &Path,
+        request: Option<&OemRequest>,
+        shared: &SharedPlan,
+    ) -> io::Result<Option<Self>> {
+        match (request, shared.epoch) {
+            (Some(request), Some(epoch)) => Ok(Some(OemSink::create(
+                dir,
+                request,
+                epoch,
+                (0.0, shared.t_end_s()),
+                shared.trajectory_stride(),
+                shared.chief_dynamics,
+            )?)),
+            _ => Ok(None),
+        }
     }
 
     /// Leaves the files under their `.partial` names; returns the paths.

@@ -289,24 +289,8 @@ pub fn run_into(
             }
             None => None,
         },
-        oem: match (&exports.oem, plan.shared.epoch) {
-            (Some(request), Some(epoch)) => Some(OemSink::create(
-                dir,
-                request,
-                epoch,
-                (0.0, plan.shared.t_end_s()),
-                plan.shared.trajectory_stride(),
-                plan.shared.chief_dynamics,
-            )?),
-            _ => None,
-        },
-        czml: exports.czml.then(|| {
-            CzmlSink::new(
-                plan.swarm.deputies,
-                plan.shared.trajectory_stride(),
-                plan.shared.chief_dynamics,
-            )
-        }),
+        oem: OemSink::for_plan(dir, exports.oem.as_ref(), &plan.shared)?,
+        czml: CzmlSink::for_plan(exports.czml, plan.swarm.deputies, &plan.shared),
     };
     let output = match run_plan(plan, Some(&mut streamed), progress) {
         Ok(o) => o,
