@@ -197,7 +197,7 @@ pub fn run_with_reburns(
         &problem,
         reburns.as_mut().map(|r| r as &mut dyn ImpulseHook),
         &settings,
-        &plan.shared.times,
+        plan.shared.times,
         &mut t,
     )
     .expect("propagation");

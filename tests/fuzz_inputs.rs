@@ -48,6 +48,7 @@ use swarm_core::guidance::{
     burn_velocity, BurnLaw, DeltaV, GuidanceLaw, GuidanceOptions, KeplerianEnergyFrame,
 };
 use swarm_core::plan::{PropagatePlan, RunPlan, SweepPlan};
+use swarm_core::propagation::SampleGrid;
 use swarm_core::scenario::{deserialize_toml, parse_sweep, Scenario, ScenarioError};
 use swarm_core::tracking::parse_tracking_scenario;
 use swarm_model::guidance::reburn::ReburnSchedule;
@@ -1118,7 +1119,16 @@ fn all_finite(name: &str, v: &[f64]) -> Result<(), String> {
 /// Sample times as the propagator requires them: finite, >= 0, never decreasing, ending after
 /// t = 0. (They start at t = 0 unless `orbits x samples_per_orbit` is below 1e-9, when the end
 /// is the only sample.)
-fn check_times(times: &[f64]) -> Result<(), String> {
+fn check_times(grid: SampleGrid) -> Result<(), String> {
+    // Every sample of a grid up to 10^6 samples; beyond, the first and last two (the samples
+    // between are k dt, increasing when dt is finite and >= 0, which these show).
+    let times = if grid.len() <= 1_000_000 {
+        grid.to_vec()
+    } else {
+        let n = grid.len();
+        [0, 1, n - 2, n - 1].map(|k| grid.at(k)).to_vec()
+    };
+    let times = &times[..];
     all_finite("shared.times", times)?;
     if !times.last().is_some_and(|t| *t > 0.0) || times.iter().any(|t| *t < 0.0) {
         return Err(format!(
@@ -1144,7 +1154,7 @@ fn check_run_plan(mut plan: RunPlan) -> Result<(), String> {
         return Err(format!("the memory estimate saturates: {estimate:?}"));
     }
     // The large vectors are checked as numbers, the rest through its Debug text.
-    check_times(&std::mem::take(&mut plan.shared.times))?;
+    check_times(plan.shared.times)?;
     all_finite(
         "deputy_half_cd_a_over_m_m2_kg",
         &std::mem::take(&mut plan.deputy_half_cd_a_over_m_m2_kg),
@@ -1160,12 +1170,12 @@ fn check_run_plan(mut plan: RunPlan) -> Result<(), String> {
     non_finite(&plan).map_or(Ok(()), Err)
 }
 
-fn check_propagate_plan(mut plan: PropagatePlan) -> Result<(), String> {
+fn check_propagate_plan(plan: PropagatePlan) -> Result<(), String> {
     let estimate = plan.memory_estimate();
     if estimate.total_bytes() == u64::MAX {
         return Err(format!("the memory estimate saturates: {estimate:?}"));
     }
-    check_times(&std::mem::take(&mut plan.shared.times))?;
+    check_times(plan.shared.times)?;
     non_finite(&plan).map_or(Ok(()), Err)
 }
 
@@ -1785,21 +1795,27 @@ fn an_infinite_ballistic_coefficient_is_refused() {
 }
 
 /// `output.orbits = 1e6` in examples/altitude.toml (40 points) planned 480 MB of sample
-/// times per point, 19 GB in all, before the memory check could refuse it.
+/// times per point, 19 GB in all, before the memory check could refuse it. Plans compute their
+/// sample times now: the same sweep plans in a few kilobytes per point. What plans still keep,
+/// the drag of every deputy, is bounded: 80 points of 10^7 deputies (6 GiB) are refused.
 #[test]
 fn a_sweep_whose_plans_would_not_fit_is_refused_before_planning() {
     let text = edited("altitude", "orbits = 500.0", "orbits = 1e6");
+    let plan = SweepPlan::new(parse_sweep(&text).unwrap()).unwrap();
+    assert_eq!(plan.plans.len(), 40);
+    assert_eq!(plan.plans[0].shared.times.len(), 60_000_001);
+    let text = edited("altitude", "deputies = 500", "deputies = 10000000").replacen(
+        "\"swarm.seed\" = [1, 2, 3, 4, 5]",
+        "\"swarm.seed\" = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]",
+        1,
+    );
     let e = sweep_path(&text).unwrap_err();
     assert_eq!(e.key, "sweep", "{e}");
     assert!(
-        e.message.contains("40 points") && e.message.contains("GiB"),
+        e.message.contains("80 points") && e.message.contains("GiB"),
         "{e}"
     );
-    assert!(e.message.contains("60000001 samples"), "{e}");
-    // Ten times fewer orbits fit (1.8 GiB of plans).
-    let text = edited("altitude", "orbits = 500.0", "orbits = 1e5");
-    let plan = SweepPlan::new(parse_sweep(&text).unwrap()).unwrap();
-    assert_eq!(plan.plans.len(), 40);
+    assert!(e.message.contains("10000000 deputies"), "{e}");
 }
 
 /// `output.history_orbits = 1e308` made the formation's history end infinite in an accepted

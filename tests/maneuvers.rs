@@ -86,7 +86,7 @@ fn without_drag_every_reburn_matches_the_chiefs_energy() {
     let initial = swarm_core::experiment::initial_swarm(&plan).unwrap();
     let problem = swarm_core::experiment::swarm_problem(&plan, &initial);
     let mut sample_times = times.clone();
-    sample_times.push(*common.times.last().unwrap());
+    sample_times.push(common.times.end_s());
     let mut t = Trajectory::default();
     let mut reburns = plan.reburn_hook().unwrap();
     swarm_core::propagation::propagate_swarm_with_impulses(

@@ -46,6 +46,9 @@ pub struct TrackArgs {
     /// The output folder.
     #[command(flatten)]
     pub out: OutArgs,
+    /// Memory and output limits.
+    #[command(flatten)]
+    pub limits: LimitArgs,
     /// Print nothing on success.
     #[arg(long, short)]
     pub quiet: bool,

@@ -101,7 +101,7 @@ fn execute(args: &PropagateArgs, plan: &PropagatePlan, exports: &Exports) -> Res
 
     let start = Instant::now();
     let p = plan;
-    let t_end_s = p.times().last().copied().unwrap_or(0.0);
+    let t_end_s = p.times().end_s();
     let bar = OrbitBar::new(args.quiet, t_end_s / p.period_s());
     let mut shown = ProgressSink {
         inner: &mut sink,

@@ -75,7 +75,7 @@ fn execute(args: &RunArgs, plan: &RunPlan, exports: &Exports) -> Result<(), CliE
     let out = &args.out.dir;
     let io_err = write_error(out);
     let files = args.files();
-    let orbits = plan.shared.times.last().copied().unwrap_or(0.0) / plan.shared.period_s;
+    let orbits = plan.shared.times.end_s() / plan.shared.period_s;
     let bar = OrbitBar::new(args.quiet, orbits);
     let result = run_into(out, plan, files, exports, &mut |fraction| {
         bar.update(fraction);

@@ -6,7 +6,7 @@
 
 use crate::args::TrackArgs;
 use crate::error::CliError;
-use crate::input::{load, resolved, scenario_error, write_error};
+use crate::input::{check_fits, check_output_fits, load, resolved, scenario_error, write_error};
 use crate::interrupt;
 use crate::progress::FlightBar;
 use crate::session::{Invocation, Session};
@@ -19,6 +19,7 @@ use swarm_core::tracking::{
     TrackingError, TrackingOutput, TrackingScenario, TrackingSummary,
 };
 use swarm_results::files::{write_whole, PendingFile};
+use swarm_results::output_size::tracking_output;
 
 /// Runs the command.
 pub fn run(args: &TrackArgs, invocation: &Invocation) -> Result<(), CliError> {
@@ -26,6 +27,22 @@ pub fn run(args: &TrackArgs, invocation: &Invocation) -> Result<(), CliError> {
     let prepared = scenario
         .prepare()
         .map_err(|e| scenario_error(&args.scenario, &e))?;
+    // What cannot fit is refused before anything is written.
+    check_fits(
+        &args.scenario,
+        &prepared.memory_estimate(),
+        &args.limits,
+        ("reference.positions_m", prepared.positions_m.len()),
+        "output.orbits",
+    )?;
+    check_output_fits(
+        &args.scenario,
+        &tracking_output(&prepared),
+        &args.limits,
+        &args.out.dir,
+        "output.orbits",
+        args.quiet,
+    )?;
     let session = Session::start(
         "track",
         &args.out,

@@ -59,7 +59,7 @@ fn propagate_writes_the_contract_files_and_matches_the_library() {
     assert_eq!(chief.len(), p.times().len());
     // t_s from 0, both ends included; deputies numbered from 0 in file order.
     assert_eq!(states[0][0], 0.0);
-    assert_eq!(states.last().unwrap()[0], *p.times().last().unwrap());
+    assert_eq!(states.last().unwrap()[0], p.times().end_s());
     for (j, d) in scenario.deputies.iter().enumerate() {
         assert_eq!(states[j][1], j as f64);
         assert_eq!(&states[j][2..5], &d.position_m[..]);

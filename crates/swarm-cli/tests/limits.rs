@@ -165,6 +165,52 @@ fn max_memory_overrides_the_machine_for_run_propagate_and_sweep() {
 }
 
 /// The peak resident memory [kB] of `swarm-cli ARGS` (VmHWM, read until the process ends).
+/// `track` checks its memory (the chief of every truth model over the whole run, the unclosed
+/// J2 references and the flights' history) and its output (history.csv) before it writes
+/// anything, as the other commands do; it had no check.
+#[test]
+fn track_refuses_a_run_that_cannot_fit_before_writing_anything() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example("tracking.toml")).unwrap();
+    let long = dir.path().join("long.toml");
+    std::fs::write(
+        &long,
+        text.replacen("orbits = 20.0", "orbits = 100000.0", 1),
+    )
+    .unwrap();
+    let track = |input: &Path, out: &str, extra: &[&str]| {
+        common::bin()
+            .args(["track", input.to_str().unwrap(), "--out"])
+            .arg(dir.path().join(out))
+            .args(["-q"])
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    // 10^5 orbits: about 4 GB of chiefs, 3 GB of references and 5.4 GB of history.
+    let o = track(&long, "m", &["--max-memory", "1G"]);
+    let err = refused_naming(&o, "reference.positions_m", &dir.path().join("m"));
+    assert!(
+        err.contains("--max-memory") && err.contains("chief"),
+        "{err}"
+    );
+    let o = track(&long, "o", &["--max-output", "100M"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("output.orbits") && err.contains("--max-output"),
+        "{err}"
+    );
+    assert!(!dir.path().join("o").exists(), "{err}");
+    // The shipped example fits both.
+    let ok = track(&example("tracking.toml"), "ok", &["--max-memory", "200M"]);
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+}
+
 fn peak_rss_kb(args: &[&str]) -> u64 {
     let mut child = common::bin().args(args).spawn().unwrap();
     let status = format!("/proc/{}/status", child.id());
@@ -212,6 +258,49 @@ fn a_formation_runs_in_memory_that_does_not_grow_with_its_length() {
         "peak RSS {peaks:?} kB: grows with the run"
     );
     eprintln!("peak RSS of 300 and 3000 orbits: {peaks:?} kB");
+}
+
+/// `run` and `propagate` take memory that does not grow with the number of samples: the sample
+/// times are computed when asked for (not kept, 8 B a sample before) and `run` writes its
+/// curves as it measures them (CF and drift, about 40 B a sample kept until the end before).
+/// Ten times the samples (10^5 against 10^6, two deputies, 1000 per orbit) take the same
+/// memory. Measured: `run` 21 MB at 10^6 samples, against 97 MB before.
+#[test]
+fn run_and_propagate_take_memory_that_does_not_grow_with_the_samples() {
+    let dir = tempfile::tempdir().unwrap();
+    let nominal = std::fs::read_to_string(example("nominal.toml")).unwrap();
+    let propagate = std::fs::read_to_string(example("propagate_nominal.toml")).unwrap();
+    let mut peaks = Vec::new();
+    for orbits in [100.0, 1000.0] {
+        let run = nominal
+            .replacen("orbits = 500.0", &format!("orbits = {orbits:?}"), 1)
+            .replacen("samples_per_orbit = 60", "samples_per_orbit = 1000", 1)
+            .replacen("deputies = 500", "deputies = 2", 1);
+        // Every 1000th sample kept: the files stay small, the samples are all computed.
+        let prop = propagate.replacen(
+            "orbits = 10.0\nsamples_per_orbit = 60",
+            &format!("orbits = {orbits:?}\nsamples_per_orbit = 1000\ntrajectory_every = 1000"),
+            1,
+        );
+        assert!(run != nominal && prop != propagate);
+        for (command, text) in [("run", run), ("propagate", prop)] {
+            let input = dir.path().join(format!("{command}{orbits}.toml"));
+            std::fs::write(&input, text).unwrap();
+            let out = dir.path().join(format!("{command}{orbits}"));
+            let (i, o) = (input.to_str().unwrap(), out.to_str().unwrap());
+            peaks.push(peak_rss_kb(&[command, i, "--out", o, "-q"]));
+            assert!(out.join("summary.json").exists() || out.join("report.json").exists());
+        }
+    }
+    // Kept per sample, the 900,000 more would add about 43 MB to `run`, 7 MB to `propagate`.
+    for (k, command) in ["run", "propagate"].iter().enumerate() {
+        let (small, large) = (peaks[k], peaks[k + 2]);
+        assert!(
+            large < small + 4_000,
+            "{command}: peak RSS {small} and {large} kB: grows with the samples"
+        );
+    }
+    eprintln!("peak RSS of run, propagate at 10^5 and 10^6 samples: {peaks:?} kB");
 }
 
 /// Threads the system will not give are an input error naming RAYON_NUM_THREADS, before

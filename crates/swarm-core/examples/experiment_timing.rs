@@ -46,7 +46,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut report = None;
     for _ in 0..3 {
         let start = Instant::now();
-        let r = propagate_swarm(&problem, &common.settings, &common.times, &mut Discard)?;
+        let r = propagate_swarm(&problem, &common.settings, common.times, &mut Discard)?;
         prop = prop.min(start.elapsed().as_secs_f64());
         report = Some(r);
     }

@@ -38,7 +38,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         |s: &PropagationSettings| -> Result<(Trajectory, f64, f64), Box<dyn std::error::Error>> {
             let mut t = Trajectory::default();
             let start = Instant::now();
-            let r = propagate_swarm(&problem, s, &common.times, &mut t)?;
+            let r = propagate_swarm(&problem, s, common.times, &mut t)?;
             let wall = start.elapsed().as_secs_f64();
             Ok((
                 t,

@@ -181,12 +181,12 @@ pub fn run<'py>(
     let frame = frame_of(frame)?;
     let plan = scenario.run_plan().map_err(|e| errors::scenario(py, &e))?;
     let n = plan.swarm.deputies;
-    let mut estimate = plan.memory_estimate();
+    let mut estimate = plan.memory_estimate().keeping_curves(&plan.shared);
     if keep_trajectories {
         estimate = estimate.keeping_samples(&plan.shared, n);
     }
     errors::check_fits(&estimate, ("swarm.deputies", n), plan.shared.step_key())?;
-    let orbits = plan.shared.times.last().copied().unwrap_or(0.0) / plan.shared.period_s;
+    let orbits = plan.shared.times.end_s() / plan.shared.period_s;
     let shown = OrbitProgress::new(orbits, progress);
     let result = detached_reporting(
         py,
@@ -248,7 +248,7 @@ pub fn propagate<'py>(
         .memory_estimate()
         .keeping_samples(&prepared.shared, n);
     errors::check_fits(&estimate, ("deputy", n), prepared.shared.step_key())?;
-    let t_end_s = prepared.times().last().copied().unwrap_or(0.0);
+    let t_end_s = prepared.times().end_s();
     let shown = OrbitProgress::new(t_end_s / prepared.period_s(), progress);
     let result = detached_reporting(
         py,

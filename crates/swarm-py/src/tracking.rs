@@ -236,6 +236,11 @@ pub fn run_tracking<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = scenario.inner.clone();
     let prepared = scenario.prepared(py)?;
+    errors::check_fits(
+        &prepared.memory_estimate(),
+        ("reference.positions_m", prepared.positions_m.len()),
+        "output.orbits",
+    )?;
     // `detached` gives the panic handling and the signal checks; its flag stops the flights.
     let result = detached(py, |cancel| {
         run_tracking_with_progress(&prepared, &|_, _| {}, cancel)

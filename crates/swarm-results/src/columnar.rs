@@ -77,7 +77,8 @@ impl Column {
     }
 }
 
-fn batch(columns: &[(&str, Column)]) -> io::Result<RecordBatch> {
+/// The record batch of `columns`.
+pub(crate) fn batch(columns: &[(&str, Column)]) -> io::Result<RecordBatch> {
     let mut fields = Vec::with_capacity(columns.len());
     let mut arrays = Vec::with_capacity(columns.len());
     for (name, c) in columns {
@@ -100,7 +101,7 @@ pub fn write_parquet(dir: &Path, name: &str, columns: &[(&str, Column)]) -> io::
 }
 
 /// A Parquet file written batch by batch, renamed to its name when closed.
-struct ParquetFile {
+pub(crate) struct ParquetFile {
     writer: ArrowWriter<File>,
     schema: Arc<Schema>,
     partial: PathBuf,
@@ -108,7 +109,8 @@ struct ParquetFile {
 }
 
 impl ParquetFile {
-    fn create(dir: &Path, name: &str, schema: Arc<Schema>) -> io::Result<Self> {
+    /// Creates `dir/name.partial` for batches of `schema`.
+    pub(crate) fn create(dir: &Path, name: &str, schema: Arc<Schema>) -> io::Result<Self> {
         let target = dir.join(name);
         let partial = dir.join(format!("{name}.partial"));
         let file = crate::files::create_partial(&partial)?;
@@ -121,7 +123,8 @@ impl ParquetFile {
         })
     }
 
-    fn write(&mut self, b: &RecordBatch) -> io::Result<()> {
+    /// Adds the rows of `b` (to the row group in progress).
+    pub(crate) fn write(&mut self, b: &RecordBatch) -> io::Result<()> {
         self.writer.write(b).map_err(io::Error::other)
     }
 
@@ -130,14 +133,16 @@ impl ParquetFile {
         self.writer.flush().map_err(io::Error::other)
     }
 
-    fn finish(self) -> io::Result<PathBuf> {
+    /// Closes the file and renames it to its name.
+    pub(crate) fn finish(self) -> io::Result<PathBuf> {
         let file = self.writer.into_inner().map_err(io::Error::other)?;
         file.sync_all()?;
         std::fs::rename(&self.partial, &self.target)?;
         Ok(self.target)
     }
 
-    fn abandon(self) -> PathBuf {
+    /// Closes the file under its `.partial` name; returns that path.
+    pub(crate) fn abandon(self) -> PathBuf {
         // Close what can be closed: the row groups written so far stay readable.
         let _ = self.writer.close();
         self.partial

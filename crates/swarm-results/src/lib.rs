@@ -12,6 +12,7 @@
 //! - [`limits`]: the memory a run may take, checked against the core's estimate.
 
 pub mod columnar;
+pub mod curve_files;
 pub mod czml;
 pub mod files;
 pub mod folder;

@@ -254,13 +254,17 @@ pub fn check_memory(
         key,
         format!(
             "{value}makes the run need about {} of memory (estimate: deputies {}, sample windows {}, \
-             sample times {}, chief {}{}), more than the {} of {} (allowed: a run that fits; \
+             chief {}{}{}), more than the {} of {} (allowed: a run that fits; \
              {override_hint} overrides)",
             show_bytes(total),
             show_bytes(estimate.deputies_bytes),
             show_bytes(estimate.windows_bytes),
-            show_bytes(estimate.times_bytes),
             show_bytes(estimate.chief_bytes),
+            if estimate.curves_bytes > 0 {
+                format!(", curves {}", show_bytes(estimate.curves_bytes))
+            } else {
+                String::new()
+            },
             if estimate.kept_samples_bytes > 0 {
                 format!(", samples kept {}", show_bytes(estimate.kept_samples_bytes))
             } else {
@@ -299,7 +303,7 @@ mod tests {
             base_bytes: 1,
             deputies_bytes: 3_000_000_000,
             windows_bytes: 1,
-            times_bytes: 1,
+            curves_bytes: 1,
             chief_bytes: 1,
             kept_samples_bytes: 0,
         };

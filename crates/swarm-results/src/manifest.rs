@@ -102,13 +102,15 @@ impl Manifest {
         }
     }
 
-    /// Writes the input copy and this manifest into `dir` (at the start of a command).
+    /// Writes this manifest and then the input copy into `dir` (at the start of a command):
+    /// in that order, so that a command killed between the two leaves a manifest saying it is
+    /// running beside whatever it wrote, never a file without a manifest.
     ///
     /// # Errors
     /// The I/O error.
     pub fn begin(&self, dir: &Path, input: &[u8]) -> io::Result<()> {
-        write_whole(dir, INPUT_COPY, input)?;
-        self.write(dir)
+        self.write(dir)?;
+        write_whole(dir, INPUT_COPY, input).map(|_| ())
     }
 
     /// Records the end: `status`, the error if any, the end time and the status of every

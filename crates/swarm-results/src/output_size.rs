@@ -11,6 +11,7 @@ use crate::run_folder::RunFiles;
 use std::path::Path;
 use swarm_core::plan::{PropagatePlan, RunPlan, SweepPlan};
 use swarm_core::scenario::ScenarioError;
+use swarm_core::tracking::PreparedTracking;
 
 /// A states.csv row (`t_s,deputy` and six values): measured 138 B (run) and 140 B (propagate).
 pub const CSV_STATE_ROW_BYTES: u64 = 140;
@@ -27,6 +28,8 @@ pub const CSV_METRICS_SAMPLE_BYTES: u64 = 88;
 pub const PARQUET_METRICS_SAMPLE_BYTES: u64 = 48;
 /// A deputy's rows of deputies.csv (182 B) and deployment.csv (60 B).
 pub const DEPUTY_ROW_BYTES: u64 = 242;
+/// A history.csv row of `track` (20 numbers): measured 356 B on examples/tracking.toml.
+pub const CSV_HISTORY_ROW_BYTES: u64 = 400;
 /// Above this size a command says how large its output will be before it starts.
 pub const WARN_OUTPUT_BYTES: u64 = 1 << 30;
 
@@ -105,6 +108,23 @@ pub fn propagate_output(plan: &PropagatePlan) -> OutputEstimate {
     OutputEstimate {
         total_bytes: states_bytes.saturating_add(samples.saturating_mul(CSV_CHIEF_ROW_BYTES)),
         states_bytes,
+    }
+}
+
+/// The output of `track`: history.csv (with `output.history`, a row per control instant of
+/// every flight) and summary.json and cases.csv (a few kilobytes per case).
+pub fn tracking_output(p: &PreparedTracking) -> OutputEstimate {
+    let flights = (p.cases.len() as u64).saturating_mul(p.positions_m.len() as u64);
+    let history = if p.flight.keep_history {
+        flights
+            .saturating_mul(p.flight.intervals() as u64 + 1)
+            .saturating_mul(CSV_HISTORY_ROW_BYTES)
+    } else {
+        0
+    };
+    OutputEstimate {
+        total_bytes: history.saturating_add((p.cases.len() as u64).saturating_mul(4_000)),
+        states_bytes: 0,
     }
 }
 

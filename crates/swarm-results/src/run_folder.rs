@@ -2,7 +2,8 @@
 //! burns.csv (with `[maneuvers]`) and, on request, states, chief and deployment.csv. What the
 //! CLI's `run` writes and what every sweep point writes, in one place.
 
-use crate::columnar::{Column, Format, ParquetSink};
+use crate::columnar::{Format, ParquetSink};
+use crate::curve_files::CurveFiles;
 use crate::czml::CzmlSink;
 use crate::files::{write_row, write_whole, PendingFile};
 use crate::oem::{OemRequest, OemSink};
@@ -10,9 +11,8 @@ use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use swarm_core::epoch::RunEpoch;
 use swarm_core::experiment::{
-    header, run as run_plan, BurnColumns, RunError, RunOutput, BURN_COLUMNS,
-    COLLISION_FRACTION_COLUMNS, COLLISION_FRACTION_SAMPLED_COLUMN, DEPLOYMENT_COLUMNS,
-    DEPUTY_COLUMNS, DRIFT_COLUMNS,
+    header, run_streaming, BurnColumns, RunError, RunOutput, BURN_COLUMNS, DEPLOYMENT_COLUMNS,
+    DEPUTY_COLUMNS,
 };
 use swarm_core::plan::RunPlan;
 use swarm_core::propagation::{
@@ -292,12 +292,22 @@ pub fn run_into(
         oem: OemSink::for_plan(dir, exports.oem.as_ref(), &plan.shared)?,
         czml: CzmlSink::for_plan(exports.czml, plan.swarm.deputies, &plan.shared),
     };
-    let output = match run_plan(plan, Some(&mut streamed), progress) {
+    let mut curves = CurveFiles::create(
+        dir,
+        files.format,
+        plan.shared.period_s,
+        plan.metrics.collision_check,
+    )?;
+    let output = match run_streaming(plan, Some(&mut streamed), Some(&mut curves), progress) {
         Ok(o) => o,
         Err(error) => {
             let kept = streamed.abandon();
+            // The metrics up to the failure are results: complete files, as summary.json.
             if let Some(partial) = error.partial() {
-                write_outputs(dir, partial, files.format)?;
+                curves.finish()?;
+                write_outputs(dir, partial)?;
+            } else {
+                curves.discard();
             }
             return Err(RunFolderError::Run {
                 error: Box::new(error),
@@ -309,88 +319,18 @@ pub fn run_into(
         write_deployment(dir, &output)?;
     }
     streamed.finish(dir, plan.shared.epoch.as_ref(), &output.first_collision_s)?;
-    write_outputs(dir, &output, files.format)?;
+    curves.finish()?;
+    write_outputs(dir, &output)?;
     Ok(output)
 }
 
-/// Writes a run's collision_fraction, drift, deputies.csv and summary.json into `dir`.
+/// Writes a run's deputies.csv and summary.json into `dir` (its curves were streamed).
 ///
 /// # Errors
 /// The I/O error.
-pub fn write_outputs(dir: &Path, o: &RunOutput, format: Format) -> io::Result<()> {
-    match format {
-        Format::Csv => write_curves_csv(dir, o)?,
-        Format::Parquet => write_curves_parquet(dir, o)?,
-    }
+fn write_outputs(dir: &Path, o: &RunOutput) -> io::Result<()> {
     write_deputies(dir, o)?;
     write_whole(dir, "summary.json", (o.summary.to_json() + "\n").as_bytes()).map(|_| ())
-}
-
-fn write_curves_csv(dir: &Path, o: &RunOutput) -> io::Result<()> {
-    let curves = o.curves();
-    let mut f = PendingFile::create(dir, "collision_fraction.csv")?;
-    match &curves.collision_fraction_continuous {
-        Some(continuous) => {
-            writeln!(
-                f.w(),
-                "{},{COLLISION_FRACTION_SAMPLED_COLUMN}",
-                header(&COLLISION_FRACTION_COLUMNS)
-            )?;
-            for k in 0..curves.t_s.len() {
-                let (orbit, t) = (curves.orbit[k], curves.t_s[k]);
-                let sampled = curves.collision_fraction_sampled[k];
-                writeln!(f.w(), "{orbit},{t},{},{sampled}", continuous[k])?;
-            }
-        }
-        None => {
-            writeln!(f.w(), "{}", header(&COLLISION_FRACTION_COLUMNS))?;
-            for k in 0..curves.t_s.len() {
-                let (orbit, t) = (curves.orbit[k], curves.t_s[k]);
-                writeln!(f.w(), "{orbit},{t},{}", curves.collision_fraction[k])?;
-            }
-        }
-    }
-    f.finish()?;
-
-    let mut f = PendingFile::create(dir, "drift.csv")?;
-    writeln!(f.w(), "{}", header(&DRIFT_COLUMNS))?;
-    for ((orbit, t), d) in curves
-        .orbit
-        .iter()
-        .zip(&curves.t_s)
-        .zip(&curves.mean_drift_m)
-    {
-        writeln!(f.w(), "{orbit},{t},{d}")?;
-    }
-    f.finish().map(|_| ())
-}
-
-/// The same columns as the CSVs, in Parquet.
-fn write_curves_parquet(dir: &Path, o: &RunOutput) -> io::Result<()> {
-    let curves = o.curves();
-    let [c_orbit, c_t, c_cf] = COLLISION_FRACTION_COLUMNS;
-    let mut cf = vec![
-        (c_orbit, Column::F64(curves.orbit.clone())),
-        (c_t, Column::F64(curves.t_s.clone())),
-    ];
-    match &curves.collision_fraction_continuous {
-        Some(continuous) => {
-            cf.push((c_cf, Column::F64(continuous.clone())));
-            cf.push((
-                COLLISION_FRACTION_SAMPLED_COLUMN,
-                Column::F64(curves.collision_fraction_sampled.clone()),
-            ));
-        }
-        None => cf.push((c_cf, Column::F64(curves.collision_fraction.clone()))),
-    }
-    crate::columnar::write_parquet(dir, "collision_fraction.parquet", &cf)?;
-    let [d_orbit, d_t, d_drift] = DRIFT_COLUMNS;
-    let drift = [
-        (d_orbit, Column::F64(curves.orbit.clone())),
-        (d_t, Column::F64(curves.t_s.clone())),
-        (d_drift, Column::F64(curves.mean_drift_m.clone())),
-    ];
-    crate::columnar::write_parquet(dir, "drift.parquet", &drift)
 }
 
 fn write_deployment(dir: &Path, o: &RunOutput) -> io::Result<()> {

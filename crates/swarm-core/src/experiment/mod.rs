@@ -131,14 +131,14 @@ pub struct InitialSwarm {
 pub struct RunOutput {
     /// The summary (the contents of summary.json).
     pub summary: Summary,
-    /// CF(t), one point per sample.
+    /// CF(t), one point per sample (empty when the curves were streamed, [`run_streaming`]).
     pub collision_fraction: Vec<CfPoint>,
     /// The initial swarm.
     pub initial: InitialSwarm,
     /// Drift of each deputy [m] in the scenario's convention.
     pub drift_m: Vec<f64>,
     /// The mean drift after each sample (same times as `collision_fraction`) [m]: the curves of
-    /// the paper's Figs. 3-9, panel a.
+    /// the paper's Figs. 3-9, panel a (empty when streamed).
     pub mean_drift_curve_m: Vec<f64>,
     /// First-collision time of each deputy [s] (infinity: never), under the scenario's check.
     pub first_collision_s: Vec<f64>,
@@ -208,10 +208,12 @@ pub fn swarm_problem(plan: &RunPlan, initial: &InitialSwarm) -> SwarmProblem {
 
 /// The sink that computes the metrics, forwards samples to an optional extra sink and reports
 /// progress.
-struct MetricsSink<'f, 'p> {
+struct MetricsSink<'f, 'c, 'p> {
     drift: DriftAccumulator,
     collisions: CollisionAccumulator,
     forward: Option<&'f mut dyn SampleSink>,
+    /// Where the curves go as they are made (else they are kept).
+    curves: Option<&'c mut dyn CurveSink>,
     progress: &'p mut (dyn FnMut(f64) -> bool + Send),
     t_end: f64,
     metrics_s: f64,
@@ -223,7 +225,7 @@ struct MetricsSink<'f, 'p> {
     reburns: BurnAccumulator,
 }
 
-impl SampleSink for MetricsSink<'_, '_> {
+impl SampleSink for MetricsSink<'_, '_, '_> {
     fn on_window(&mut self, w: &SampleWindow<'_>) -> Result<(), SinkError> {
         let start = Instant::now();
         for k in 0..w.len() {
@@ -235,6 +237,11 @@ impl SampleSink for MetricsSink<'_, '_> {
         self.collisions.add_samples(w);
         self.reburns.add(w.burns());
         self.metrics_s += start.elapsed().as_secs_f64();
+        if let Some(c) = self.curves.as_deref_mut() {
+            c.on_curve_points(self.collisions.curve(), &self.drift_curve)?;
+            self.collisions.clear_curve();
+            self.drift_curve.clear();
+        }
         if let Some(f) = self.forward.as_deref_mut() {
             f.on_window(w)?;
         }
@@ -272,6 +279,17 @@ pub fn run_experiment(
     run(&RunPlan::new(scenario)?, forward, progress)
 }
 
+/// Receives the per-sample curves of a run (CF and mean drift, the paper's Figs. 3-9) window
+/// by window as they are made, so that a run need not hold them ([`run_streaming`]).
+pub trait CurveSink: Send {
+    /// The points of the samples just measured: CF and the mean drift [m] after each (the same
+    /// samples, in time order).
+    ///
+    /// # Errors
+    /// The sink's error, which stops the run.
+    fn on_curve_points(&mut self, cf: &[CfPoint], mean_drift_m: &[f64]) -> Result<(), SinkError>;
+}
+
 /// Runs the experiment of `plan`. Samples go to `forward` as well, if given (e.g. the CLI's
 /// `--keep-trajectories` writer); `progress(fraction_done)` is called after every window and
 /// cancels the run by returning false.
@@ -283,6 +301,21 @@ pub fn run(
     forward: Option<&mut dyn SampleSink>,
     progress: &mut (dyn FnMut(f64) -> bool + Send),
 ) -> Result<RunOutput, RunError> {
+    run_streaming(plan, forward, None, progress)
+}
+
+/// [`run`], with the curves sent to `curves` as they are made instead of kept: the output's
+/// `collision_fraction` and `mean_drift_curve_m` are then empty, and the run's memory does not
+/// grow with its number of samples.
+///
+/// # Errors
+/// See [`RunError`].
+pub fn run_streaming(
+    plan: &RunPlan,
+    forward: Option<&mut dyn SampleSink>,
+    curves: Option<&mut dyn CurveSink>,
+    progress: &mut (dyn FnMut(f64) -> bool + Send),
+) -> Result<RunOutput, RunError> {
     let start = Instant::now();
     let shared = &plan.shared;
     let initial = initial_swarm(plan)?;
@@ -290,7 +323,7 @@ pub fn run(
     let problem = swarm_problem(plan, &initial);
     let metrics = &plan.metrics;
     let continuous = metrics.collision_check == CollisionCheck::Continuous;
-    let t_end = *shared.times.last().unwrap_or(&1.0);
+    let t_end = shared.times.end_s();
     let mut sink = MetricsSink {
         drift: DriftAccumulator::new(n, shared.period_s),
         collisions: CollisionAccumulator::new(metrics.collision_distance_m, n, continuous),
@@ -299,7 +332,13 @@ pub fn run(
         t_end,
         metrics_s: 0.0,
         last_t_s: 0.0,
-        drift_curve: Vec::with_capacity(shared.times.len()),
+        // Kept for the caller, or one window's worth for `curves`.
+        drift_curve: Vec::with_capacity(if curves.is_some() {
+            shared.settings.window_samples.min(shared.times.len())
+        } else {
+            shared.times.len()
+        }),
+        curves,
         drift_convention: metrics.drift,
         reburns: BurnAccumulator::new(n),
     };
@@ -309,11 +348,11 @@ pub fn run(
             &problem,
             reburns.as_mut().map(|r| r as &mut dyn ImpulseHook),
             &shared.settings,
-            &shared.times,
+            shared.times,
             &mut sink,
         ),
         Formulation::Inertial => {
-            propagate_inertial(&problem, &shared.settings, &shared.times, &mut sink)
+            propagate_inertial(&problem, &shared.settings, shared.times, &mut sink)
         }
     };
     let (report, failure, cancelled) = match result {

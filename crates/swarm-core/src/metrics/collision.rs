@@ -113,9 +113,14 @@ impl CollisionAccumulator {
         }
     }
 
-    /// The CF curve, one point per sample.
+    /// The CF curve, one point per sample since the start or the last [`Self::clear_curve`].
     pub fn curve(&self) -> &[CfPoint] {
         &self.curve
+    }
+
+    /// Forgets the curve's points so far (after they were handed on), keeping the counts.
+    pub fn clear_curve(&mut self) {
+        self.curve.clear();
     }
 
     /// Final CF of `check` [0..1].

@@ -4,7 +4,9 @@ use super::run::chief_half_b;
 use super::shared::SharedPlan;
 use crate::dynamics::DragProperties;
 use crate::integrate::Stats;
-use crate::propagation::{Formulation, PropagationReport, PropagationSettings, SwarmProblem};
+use crate::propagation::{
+    Formulation, PropagationReport, PropagationSettings, SampleGrid, SwarmProblem,
+};
 use crate::scenario::{Scenario, ScenarioError};
 
 /// Everything a `propagate` uses, resolved once from a validated scenario.
@@ -91,8 +93,8 @@ impl PropagatePlan {
     }
 
     /// Sample times [s].
-    pub fn times(&self) -> &[f64] {
-        &self.shared.times
+    pub fn times(&self) -> SampleGrid {
+        self.shared.times
     }
 
     /// Period of the initial osculating chief orbit [s].

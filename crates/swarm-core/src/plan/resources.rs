@@ -11,7 +11,8 @@
 //! - the two output windows (the one being integrated, the one being measured): 6 numbers per
 //!   deputy and sample each, at most about 32 MB each by [`super::window_samples`];
 //! - the continuous collision check: its per-window copy of the states and its cell grid;
-//! - the sample times, 8 bytes a sample;
+//! - the per-sample curves, where a caller keeps them (Python's `run`), [`CURVE_BYTES_PER_SAMPLE`];
+//!   the CLI streams them to files, and the sample times are computed, not kept;
 //! - the chief's dense output, about 270 bytes per step of the window in progress, where
 //!   `integrator.step_s` or `integrator.h_max_s` force the steps.
 
@@ -20,6 +21,7 @@ use super::{PropagatePlan, RunPlan, SweepPlan};
 use crate::integrate::Method;
 use crate::metrics::CollisionCheck;
 use crate::propagation::DeputyStepper;
+use crate::tracking::{PreparedTracking, ReferenceKind};
 
 /// Memory of the process before the run's buffers: code, the thread pool, allocator arenas.
 pub const BASE_MEMORY_BYTES: u64 = 32 << 20;
@@ -37,8 +39,24 @@ pub const CONTINUOUS_BYTES_PER_DEPUTY_SAMPLE: u64 = 160;
 /// The continuous check's fixed memory per deputy (its per-deputy results).
 pub const CONTINUOUS_BYTES_PER_DEPUTY: u64 = 700;
 
+/// The curves a run keeps per sample for its caller ([`crate::experiment::run`]): a CF point
+/// (32 B, in a vector that may hold twice its length) and the mean drift (8 B, reserved), then
+/// the six columns of [`crate::experiment::RunOutput::curves`] (48 B) while both exist.
+pub const CURVE_BYTES_PER_SAMPLE: u64 = 120;
+
 /// The chief's dense output per integration step kept for the window in progress.
 pub const CHIEF_BYTES_PER_STEP: u64 = 300;
+
+/// A tracking run's chief ephemeris per orbit and truth model with the adaptive methods: every
+/// flight reads it, so it is kept for the whole run (measured 11.5 KB per orbit at rtol
+/// 1e-12, `examples/tracking.toml` at 20 and 1000 orbits).
+pub const TRACK_CHIEF_BYTES_PER_ORBIT: u64 = 20_000;
+
+/// A tracking run's unclosed J2 reference (`j2_natural`) per deputy and orbit (measured 22 KB).
+pub const TRACK_NATURAL_REFERENCE_BYTES_PER_ORBIT: u64 = 30_000;
+
+/// A tracking history row (`output.history`), kept until written (measured about 250 B).
+pub const TRACK_HISTORY_ROW_BYTES: u64 = 300;
 
 /// The parts of a memory estimate [bytes], each named by the key that sets its size.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -51,8 +69,9 @@ pub struct MemoryEstimate {
     /// The two output windows and the continuous check's copies (`swarm.deputies` times the
     /// window's samples).
     pub windows_bytes: u64,
-    /// The sample times (`output.orbits` times `output.samples_per_orbit`).
-    pub times_bytes: u64,
+    /// The per-sample curves a caller keeps ([`MemoryEstimate::keeping_curves`];
+    /// `output.orbits` times `output.samples_per_orbit`); 0 where they are streamed.
+    pub curves_bytes: u64,
     /// The chief's dense output over a window (`integrator.step_s` / `integrator.h_max_s`).
     pub chief_bytes: u64,
     /// Every sample kept in memory, where a caller asks for them (Python's
@@ -67,7 +86,7 @@ impl MemoryEstimate {
         self.base_bytes
             .saturating_add(self.deputies_bytes)
             .saturating_add(self.windows_bytes)
-            .saturating_add(self.times_bytes)
+            .saturating_add(self.curves_bytes)
             .saturating_add(self.chief_bytes)
             .saturating_add(self.kept_samples_bytes)
     }
@@ -84,6 +103,15 @@ impl MemoryEstimate {
         }
     }
 
+    /// The estimate with the run's per-sample curves kept in memory
+    /// ([`CURVE_BYTES_PER_SAMPLE`] per sample), as [`crate::experiment::run`] keeps them.
+    pub fn keeping_curves(self, plan: &SharedPlan) -> Self {
+        MemoryEstimate {
+            curves_bytes: (plan.times.len() as u64).saturating_mul(CURVE_BYTES_PER_SAMPLE),
+            ..self
+        }
+    }
+
     /// This estimate for `jobs` runs side by side (a sweep's points): every part but the
     /// process's base, `jobs` times.
     pub fn times_jobs(self, jobs: u64) -> Self {
@@ -92,7 +120,7 @@ impl MemoryEstimate {
             base_bytes: self.base_bytes,
             deputies_bytes: m(self.deputies_bytes),
             windows_bytes: m(self.windows_bytes),
-            times_bytes: m(self.times_bytes),
+            curves_bytes: m(self.curves_bytes),
             chief_bytes: m(self.chief_bytes),
             kept_samples_bytes: m(self.kept_samples_bytes),
         }
@@ -103,7 +131,7 @@ impl MemoryEstimate {
         let parts = [
             (self.deputies_bytes.max(self.windows_bytes), deputies_key),
             (
-                self.times_bytes.saturating_add(self.kept_samples_bytes),
+                self.curves_bytes.saturating_add(self.kept_samples_bytes),
                 "output.samples_per_orbit",
             ),
             (self.chief_bytes, step_key),
@@ -146,7 +174,7 @@ impl SharedPlan {
             base_bytes: BASE_MEMORY_BYTES,
             deputies_bytes: deputies,
             windows_bytes: windows,
-            times_bytes: (self.times.len() as u64).saturating_mul(8),
+            curves_bytes: 0,
             chief_bytes: (chief_steps as u64).saturating_mul(CHIEF_BYTES_PER_STEP),
             kept_samples_bytes: 0,
         }
@@ -164,7 +192,9 @@ impl SharedPlan {
 }
 
 impl RunPlan {
-    /// The memory this run will take (see the module's model).
+    /// The memory this run will take with its curves streamed (the CLI's `run` and sweep
+    /// points; see the module's model). A caller that keeps the curves adds
+    /// [`MemoryEstimate::keeping_curves`].
     pub fn memory_estimate(&self) -> MemoryEstimate {
         let continuous = self.metrics.collision_check == CollisionCheck::Continuous;
         self.shared.memory_estimate(self.swarm.deputies, continuous)
@@ -182,6 +212,54 @@ impl SweepPlan {
             .max_by_key(|p| p.memory_estimate().total_bytes())?;
         let at_once = jobs.clamp(1, self.plans.len()) as u64;
         Some((largest.memory_estimate().times_jobs(at_once), largest))
+    }
+}
+
+impl PreparedTracking {
+    /// The memory of this tracking run: the chief of every truth model over the whole run
+    /// (`chief_bytes`, set by `output.orbits`, or by the forced step where that is finer), and,
+    /// per deputy (`deputies_bytes`), the unclosed J2 reference where a case flies it and every
+    /// flight's history rows with `output.history`.
+    pub fn memory_estimate(&self) -> MemoryEstimate {
+        let f = &self.flight;
+        let deputies = self.positions_m.len() as u64;
+        let flights = (self.cases.len() as u64).saturating_mul(deputies);
+        let forced_step_s = match f.method {
+            Method::Rk4 => f.fixed_step_s,
+            _ => f.h_max_s,
+        };
+        let forced =
+            ((f.t_final_s() / forced_step_s).ceil() as u64).saturating_mul(CHIEF_BYTES_PER_STEP);
+        let adaptive = (f.orbits.ceil() as u64).saturating_mul(TRACK_CHIEF_BYTES_PER_ORBIT);
+        let chief = forced
+            .max(adaptive)
+            .saturating_mul(self.truths.len() as u64);
+        let natural = if self
+            .cases
+            .iter()
+            .any(|c| c.reference == ReferenceKind::J2Natural)
+        {
+            deputies
+                .saturating_mul(f.orbits.ceil() as u64)
+                .saturating_mul(TRACK_NATURAL_REFERENCE_BYTES_PER_ORBIT)
+        } else {
+            0
+        };
+        let history = if f.keep_history {
+            flights
+                .saturating_mul(f.intervals() as u64 + 1)
+                .saturating_mul(TRACK_HISTORY_ROW_BYTES)
+        } else {
+            0
+        };
+        MemoryEstimate {
+            base_bytes: BASE_MEMORY_BYTES,
+            deputies_bytes: natural.saturating_add(history),
+            windows_bytes: 0,
+            curves_bytes: 0,
+            chief_bytes: chief,
+            kept_samples_bytes: 0,
+        }
     }
 }
 

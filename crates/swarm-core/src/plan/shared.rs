@@ -8,7 +8,7 @@ use crate::epoch::RunEpoch;
 use crate::frames::{elements_to_hybrid, ClassicalElements};
 use crate::integrate::{adams, Method};
 use crate::propagation::{
-    sample_times, DeputyDynamics, DeputyStepper, Formulation, PropagationSettings, SampleStride,
+    DeputyDynamics, DeputyStepper, Formulation, PropagationSettings, SampleGrid, SampleStride,
 };
 use crate::scenario::{
     ChiefConfig, DeputyStepperName, DragConfig, DynamicsConfig, IntegratorConfig, Kind,
@@ -85,8 +85,8 @@ pub struct SharedPlan {
     pub deputy_dynamics: DeputyDynamics,
     /// Integration settings, every default resolved.
     pub settings: PropagationSettings,
-    /// Sample times [s].
-    pub times: Vec<f64>,
+    /// Sample times [s], computed on demand (three numbers whatever the length of the run).
+    pub times: SampleGrid,
     /// Length of the run [orbits].
     pub orbits: f64,
     /// Output samples per orbit.
@@ -175,7 +175,7 @@ impl SharedPlan {
                 ),
             ));
         }
-        let times = sample_times(period_s, output.orbits, output.samples_per_orbit);
+        let times = SampleGrid::new(period_s, output.orbits, output.samples_per_orbit);
         Ok(SharedPlan {
             chief: chief.clone(),
             chief_elements: el,
@@ -197,7 +197,7 @@ impl SharedPlan {
 
     /// The end of the run [s].
     pub fn t_end_s(&self) -> f64 {
-        self.times.last().copied().unwrap_or(0.0)
+        self.times.end_s()
     }
 
     /// The samples a trajectory output keeps (`output.trajectory_every`).

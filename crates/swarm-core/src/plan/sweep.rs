@@ -15,37 +15,28 @@ pub struct SweepPlan {
 }
 
 /// The most memory the plans of a sweep's points may hold together [bytes]. Every point is
-/// planned before the first runs, and each plan keeps its sample times (8 bytes a sample,
-/// `output.orbits` x `output.samples_per_orbit`) and its deputies' drag (8 bytes a deputy,
-/// `swarm.deputies`): `output.orbits = 1e6` in examples/altitude.toml (40 points at 60
-/// samples per orbit) would hold 19 GB before anything ran, and abort.
-/// 4 GiB holds about 17,000 points of examples/nominal.toml.
+/// planned before the first runs, and each plan keeps its deputies' drag (8 bytes a deputy,
+/// `swarm.deputies`); its sample times are computed when asked for, not kept. 4 GiB holds
+/// about 500 points of 10^6 deputies.
 pub const MAX_SWEEP_PLAN_BYTES: u64 = 4 << 30;
 
 /// What the plan of a valid `scenario` keeps in memory [bytes] (see [`MAX_SWEEP_PLAN_BYTES`]):
-/// its sample times and one drag value per deputy. Values out of their range count nothing
+/// the plan itself and one drag value per deputy. Values out of their range count nothing
 /// (planning refuses them, naming the key).
-fn planned_bytes(scenario: &Scenario) -> (u64, u64, u64) {
-    let o = &scenario.output;
-    let samples = o.orbits * f64::from(o.samples_per_orbit);
-    let samples = if o.orbits > 0.0 && o.orbits <= 1e6 && samples <= 1e8 {
-        samples.ceil() as u64 + 1
-    } else {
-        0
-    };
+fn planned_bytes(scenario: &Scenario) -> (u64, u64) {
     let deputies = scenario
         .swarm
         .as_ref()
         .map_or(0, |s| s.deputies)
         .min(10_000_000) as u64;
-    let bytes = (std::mem::size_of::<RunPlan>() as u64) + 8 * (samples + deputies);
-    (bytes, samples, deputies)
+    let bytes = (std::mem::size_of::<RunPlan>() as u64) + 8 * deputies;
+    (bytes, deputies)
 }
 
 /// The error of a sweep whose plans would hold more than [`MAX_SWEEP_PLAN_BYTES`], if so.
 fn check_plan_memory(sweep: &Sweep) -> Result<(), ScenarioError> {
     let mut total = 0u64;
-    let mut largest = (0, (0, 0, 0));
+    let mut largest = (0, (0, 0));
     for p in &sweep.points {
         let b = planned_bytes(&p.scenario);
         total = total.saturating_add(b.0);
@@ -56,15 +47,13 @@ fn check_plan_memory(sweep: &Sweep) -> Result<(), ScenarioError> {
     if total <= MAX_SWEEP_PLAN_BYTES {
         return Ok(());
     }
-    let (index, (_, samples, deputies)) = largest;
+    let (index, (_, deputies)) = largest;
     Err(ScenarioError::new(
         "sweep",
         format!(
             "has {} points whose plans would hold {:.2} GiB before the first runs, more than \
-             the {} GiB allowed (each keeps its sample times, output.orbits x \
-             output.samples_per_orbit, and the drag of its swarm.deputies; the largest, point \
-             {index}, {samples} samples and {deputies} deputies): sweep fewer points, or fewer \
-             samples or deputies per point",
+             the {} GiB allowed (each keeps the drag of its swarm.deputies; the largest, point \
+             {index}, {deputies} deputies): sweep fewer points, or fewer deputies per point",
             sweep.points.len(),
             total as f64 / f64::from(1u32 << 30),
             MAX_SWEEP_PLAN_BYTES >> 30,

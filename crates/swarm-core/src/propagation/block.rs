@@ -5,6 +5,7 @@
 
 use super::ephemeris::{ChiefEphemeris, SegmentHint};
 use super::failure::{Body, Failure, FailureKind, PropagationError};
+use super::grid::SampleTimes;
 use super::impulse::{Burn, ImpulseHook};
 use super::problem::{DeputyDynamics, DeputyStepper, PropagationSettings, SwarmProblem};
 use crate::dynamics::{array6, DynamicsError, Hcw};
@@ -108,6 +109,8 @@ struct AdamsBlock {
     /// The stepper's state is at substep `substep` of the interval from sample `sample`.
     sample: usize,
     substep: usize,
+    /// The time of that point [s] (as of the end of the last window integrated).
+    t_s: f64,
     steps_per_sample: usize,
     /// Steps taken by the stepper (each two evaluations).
     steps: u64,
@@ -147,7 +150,7 @@ fn block_options(s: &PropagationSettings, adams: bool) -> IntegratorOptions {
 pub(super) fn start_blocks(
     problem: &SwarmProblem,
     settings: &PropagationSettings,
-    times: &[f64],
+    times: SampleTimes<'_>,
     eph: &ChiefEphemeris,
 ) -> Result<Vec<BlockRun>, PropagationError> {
     let n = problem.deputies0.len();
@@ -205,6 +208,7 @@ pub(super) fn start_blocks(
                 stepper: AdamsStepper::new(method.clone(), 6 * nb),
                 sample: 0,
                 substep: 0,
+                t_s: t0,
                 steps_per_sample: *steps_per_sample,
                 steps: 0,
                 f: vec![0.0; 6 * nb],
@@ -239,9 +243,16 @@ impl BlockRun {
 
     /// The earliest time any block may still need from the chief for its dense output.
     pub(super) fn oldest_needed_s(&self) -> f64 {
-        self.integrator
-            .as_ref()
-            .map_or(f64::INFINITY, Integrator::t_prev)
+        let Some(integ) = self.integrator.as_ref() else {
+            return f64::INFINITY;
+        };
+        match &self.adams {
+            // The Runge-Kutta integrator left behind by the stepper (after the start-up) is
+            // reset at the stepper's point before it steps again: only the stepper's point on
+            // is needed. Without this the chief was kept from the start (12 KB an orbit).
+            Some(ab) if integ.t() < ab.t_s => ab.t_s,
+            _ => integ.t_prev(),
+        }
     }
 
     /// The block's integrator work.
@@ -267,7 +278,9 @@ impl BlockRun {
 /// The window being integrated: its samples `s0..s1` ending at `t_w`, the end of the run, and
 /// the impulses known so far.
 pub(super) struct WindowSpan<'a> {
-    pub(super) times: &'a [f64],
+    pub(super) times: SampleTimes<'a>,
+    /// Samples `s0..s1` themselves.
+    pub(super) window_times: &'a [f64],
     pub(super) s0: usize,
     pub(super) s1: usize,
     pub(super) t_w: f64,
@@ -314,7 +327,7 @@ pub(super) fn integrate_block(
     eph: &ChiefEphemeris,
     w: &WindowSpan<'_>,
 ) {
-    let (times, s0, s1, t_w, t_final) = (w.times, w.s0, w.s1, w.t_w, w.t_final);
+    let (s0, t_w, t_final) = (w.s0, w.t_w, w.t_final);
     if run.failure.is_some() {
         return;
     }
@@ -331,8 +344,13 @@ pub(super) fn integrate_block(
     });
     let nb = run.n;
     let body = run.body(None);
-    let mut on_sample = |idx: usize, _t: f64, y: &[f64]| {
-        let k = idx - s0;
+    // The integrator reads the window's samples, indexed from s0.
+    debug_assert_eq!(
+        run.next_sample, s0,
+        "samples before the window were all emitted"
+    );
+    let mut next_in_window = run.next_sample - s0;
+    let mut on_sample = |k: usize, _t: f64, y: &[f64]| {
         out[k * nb * 6..(k + 1) * nb * 6].copy_from_slice(y);
     };
     loop {
@@ -343,8 +361,8 @@ pub(super) fn integrate_block(
                 let outcome = att.advance(
                     tb,
                     tb,
-                    &times[..s1],
-                    &mut run.next_sample,
+                    w.window_times,
+                    &mut next_in_window,
                     &[],
                     &mut on_sample,
                 );
@@ -376,8 +394,8 @@ pub(super) fn integrate_block(
                 let outcome = att.advance(
                     t_w,
                     bound,
-                    &times[..s1],
-                    &mut run.next_sample,
+                    w.window_times,
+                    &mut next_in_window,
                     &[],
                     &mut on_sample,
                 );
@@ -388,6 +406,7 @@ pub(super) fn integrate_block(
             }
         }
     }
+    run.next_sample = s0 + next_in_window;
     run.integrator = Some(att.map_system(|a| a.data));
 }
 
@@ -411,7 +430,7 @@ fn integrate_block_adams(
     });
     let d = 6 * run.n;
     let (atol, rtol) = (ab.atol, ab.rtol);
-    let dt = times.get(1).map_or(0.0, |t1| t1 - times[0]);
+    let dt = grid_step(times);
     let h = dt / ab.steps_per_sample as f64;
     let mut failure: Option<Failure> = None;
     while run.next_sample < s1 {
@@ -423,12 +442,12 @@ fn integrate_block_adams(
             continue;
         }
         let (t_new, next) = if i + 1 == ab.steps_per_sample {
-            (times[k + 1], (k + 1, 0))
+            (times.at(k + 1), (k + 1, 0))
         } else {
-            (times[k] + (i + 1) as f64 * h, (k, i + 1))
+            (times.at(k) + (i + 1) as f64 * h, (k, i + 1))
         };
         if let Some(hook) = w.impulses {
-            let t_here = times[k] + i as f64 * h;
+            let t_here = times.at(k) + i as f64 * h;
             let due = |tb: f64| tb < t_new && tb <= w.t_w;
             if w.burn_times.get(run.next_burn).is_some_and(|&tb| due(tb)) {
                 let mut burns = AdamsBurns {
@@ -453,7 +472,7 @@ fn integrate_block_adams(
             // Start-up (or the shorter last interval): the Runge-Kutta integrator, landing on
             // the grid point, from the stepper's state if the stepper has moved on.
             if ab.stepper.is_started() {
-                let t = times[k] + i as f64 * h;
+                let t = times.at(k) + i as f64 * h;
                 run.scratch.clear();
                 run.scratch.extend_from_slice(ab.stepper.y());
                 if let Err(o) = att.reset(t, &run.scratch) {
@@ -503,7 +522,7 @@ fn integrate_block_adams(
     // A burn at the window's last sample, which holds the state before it (as on the
     // Runge-Kutta path): applied here, the history restarting at the same point.
     if let (None, Some(hook)) = (&failure, w.impulses) {
-        let t_here = times[ab.sample] + ab.substep as f64 * h;
+        let t_here = times.at(ab.sample) + ab.substep as f64 * h;
         let due = |tb: f64| tb <= t_here && tb <= w.t_w;
         if w.burn_times.get(run.next_burn).is_some_and(|&tb| due(tb)) {
             let mut burns = AdamsBurns {
@@ -520,6 +539,7 @@ fn integrate_block_adams(
                 .err();
         }
     }
+    ab.t_s = times.at(ab.sample) + ab.substep as f64 * h;
     run.failure = failure;
     run.integrator = Some(att.map_system(|a| a.data));
 }
@@ -587,15 +607,25 @@ impl AdamsBurns<'_, '_> {
 
 /// True if the interval from sample `k` to `k + 1` has the grid's length `dt`, to 1e-9 of it
 /// plus the rounding of the times themselves (`k dt` is rounded to about 1e-16 of itself).
-fn uniform_interval(times: &[f64], k: usize, dt: f64) -> bool {
-    ((times[k + 1] - times[k]) - dt).abs() <= 1e-9 * dt + 1e-15 * times[k + 1].abs()
+fn uniform_interval(times: SampleTimes<'_>, k: usize, dt: f64) -> bool {
+    let (t0, t1) = (times.at(k), times.at(k + 1));
+    ((t1 - t0) - dt).abs() <= 1e-9 * dt + 1e-15 * t1.abs()
+}
+
+/// The step of a grid: its first interval (0 with a single sample).
+fn grid_step(times: SampleTimes<'_>) -> f64 {
+    if times.len() > 1 {
+        times.at(1) - times.at(0)
+    } else {
+        0.0
+    }
 }
 
 /// Checks that [`DeputyStepper::AdamsPece`] can run on `times`.
 fn check_adams(
     order: usize,
     steps_per_sample: usize,
-    times: &[f64],
+    times: SampleTimes<'_>,
 ) -> Result<AdamsPece, PropagationError> {
     let method = AdamsPece::new(order).map_err(PropagationError::Problem)?;
     if steps_per_sample == 0 {
@@ -603,13 +633,13 @@ fn check_adams(
             "adams steps_per_sample must be >= 1".into(),
         ));
     }
-    let dt = times.get(1).map_or(0.0, |t1| t1 - times[0]);
+    let dt = grid_step(times);
     let n = times.len();
     let uniform = n >= 2
-        && times[0] == 0.0
+        && times.at(0) == 0.0
         && dt > 0.0
         && (0..n.saturating_sub(2)).all(|k| uniform_interval(times, k, dt))
-        && times[n - 1] - times[n - 2] <= dt * (1.0 + 1e-9) + 1e-15 * times[n - 1].abs();
+        && times.at(n - 1) - times.at(n - 2) <= dt * (1.0 + 1e-9) + 1e-15 * times.at(n - 1).abs();
     if !uniform {
         return Err(PropagationError::Problem(
             "the Adams deputy stepper needs samples uniformly spaced from t = 0 (the last \

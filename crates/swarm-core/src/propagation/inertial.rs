@@ -4,6 +4,7 @@
 //! truth against which the relative models are validated, and a propagation mode of its own.
 
 use super::failure::{Body, Failure, PropagationError};
+use super::grid::SampleTimes;
 use super::problem::{check_problem, DeputyDynamics, PropagationSettings, SwarmProblem};
 use super::swarm::PropagationReport;
 use super::window::{SampleSink, SampleWindow};
@@ -71,14 +72,24 @@ fn unwrap(angle: f64, previous: f64) -> f64 {
 ///
 /// # Errors
 /// As [`super::propagate_swarm`].
-pub fn propagate_inertial(
+pub fn propagate_inertial<'t>(
     problem: &SwarmProblem,
     settings: &PropagationSettings,
-    times: &[f64],
+    times: impl Into<SampleTimes<'t>>,
+    sink: &mut dyn SampleSink,
+) -> Result<PropagationReport, PropagationError> {
+    propagate(problem, settings, times.into(), sink)
+}
+
+/// [`propagate_inertial`] once its sample times are known.
+fn propagate(
+    problem: &SwarmProblem,
+    settings: &PropagationSettings,
+    times: SampleTimes<'_>,
     sink: &mut dyn SampleSink,
 ) -> Result<PropagationReport, PropagationError> {
     let n = check_problem(problem, times)?;
-    let t_final = times[times.len() - 1];
+    let t_final = times.at(times.len() - 1);
     let system = inertial_system(problem)?;
     let y0 = initial_eci_states(problem)?;
     let mut opts = IntegratorOptions::new(settings.method, settings.rtol, settings.atol);
@@ -103,6 +114,7 @@ pub fn propagate_inertial(
     let w_max = settings.window_samples.max(1);
     let mut buffer = vec![0.0; w_max.min(times.len()) * n * 6];
     let mut chief_states: Vec<[f64; 6]> = Vec::with_capacity(w_max);
+    let mut window_times: Vec<f64> = Vec::with_capacity(w_max.min(times.len()));
     let mut prev_angles = (problem.chief0[3], problem.chief0[5]);
     let mut next = 0;
     let mut s0 = 0;
@@ -111,6 +123,9 @@ pub fn propagate_inertial(
         let s1 = (s0 + w_max).min(times.len());
         let w = s1 - s0;
         chief_states.clear();
+        times.fill(s0, s1, &mut window_times);
+        // The integrator reads the window's samples, indexed from s0.
+        let mut next_in_window = next - s0;
         let buf = &mut buffer[..w * n * 6];
         let mut on_sample = |idx: usize, t: f64, y: &[f64]| {
             let chief = CartesianState::from_array(&array6(&y[..6]));
@@ -128,7 +143,7 @@ pub fn propagate_inertial(
             };
             let c = lvlh_to_eci_rotation(x[3], x[4], x[5]);
             let omega = Vector3::new(f.omega_x_rad_s, 0.0, f.omega_z_rad_s);
-            let k = idx - s0;
+            let k = idx;
             for j in 0..n {
                 let d = CartesianState::from_array(&array6(&y[6 * (j + 1)..6 * (j + 2)]));
                 let rel = eci_to_lvlh(&chief, &c, &omega, &d);
@@ -136,20 +151,21 @@ pub fn propagate_inertial(
             }
         };
         let outcome = integ.advance(
-            times[s1 - 1],
+            times.at(s1 - 1),
             t_final,
-            &times[..s1],
-            &mut next,
+            &window_times,
+            &mut next_in_window,
             &[],
             &mut on_sample,
         );
+        next = s0 + next_in_window;
         if !outcome.is_ok() {
             return Err(fail(outcome));
         }
         if let Some(e) = conversion_error.take() {
             return Err(e.into());
         }
-        let window = SampleWindow::new(s0, &times[s0..s1], &chief_states, buf, n, n);
+        let window = SampleWindow::new(s0, &window_times, &chief_states, buf, n, n);
         sink.on_window(&window).map_err(PropagationError::Sink)?;
         s0 = s1;
     }

@@ -1,5 +1,6 @@
 //! Propagation of a chief and its deputies:
-//! - [`problem`]: what a run is given (chief, dynamics, deputies, settings, sample times);
+//! - [`problem`]: what a run is given (chief, dynamics, deputies, settings), and [`grid`] its
+//!   sample times;
 //! - [`ephemeris`] and [`chief_track`]: the chief, integrated once and ahead of the deputies;
 //! - [`swarm`] and its blocks: the parallel relative-motion propagator;
 //! - [`impulse`]: the hook through which re-burns reach the propagator;
@@ -13,6 +14,7 @@ pub mod chief_track;
 pub mod eci_output;
 pub mod ephemeris;
 pub mod failure;
+pub mod grid;
 pub mod impulse;
 pub mod inertial;
 pub mod problem;
@@ -24,6 +26,7 @@ pub use chief_track::{run_settings, ChiefTrack};
 pub use eci_output::{FrameConversion, SampleFrame, TrajectoryFrame};
 pub use ephemeris::{ChiefEphemeris, ChiefPropagator, SegmentHint};
 pub use failure::{Body, Failure, FailureKind, PropagationError, SinkError};
+pub use grid::{SampleGrid, SampleTimes};
 pub use impulse::{Burn, ImpulseHook};
 pub use inertial::propagate_inertial;
 pub use problem::{

@@ -2,6 +2,7 @@
 //! settings and the sample times.
 
 use super::failure::PropagationError;
+use super::grid::{SampleGrid, SampleTimes};
 use crate::dynamics::{ChiefDynamics, RelativeModel};
 use crate::integrate::{DenseOutput, Method};
 
@@ -89,22 +90,16 @@ pub struct SwarmProblem {
 }
 
 /// Sample times `k dt` for `k = 0..` up to and including `t_end`, with `t_end` itself last:
-/// the output grid of `orbits` periods at `samples_per_orbit`.
+/// the output grid of `orbits` periods at `samples_per_orbit`, as a list
+/// ([`SampleGrid`] computes the same samples without holding them).
 pub fn sample_times(period_s: f64, orbits: f64, samples_per_orbit: u32) -> Vec<f64> {
-    let dt = period_s / f64::from(samples_per_orbit);
-    let t_end = orbits * period_s;
-    let n = (orbits * f64::from(samples_per_orbit) - 1e-9)
-        .ceil()
-        .max(0.0) as usize;
-    let mut t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
-    t.push(t_end);
-    t
+    SampleGrid::new(period_s, orbits, samples_per_orbit).to_vec()
 }
 
 /// Checks a problem and its sample times; returns the number of deputies.
 pub(crate) fn check_problem(
     problem: &SwarmProblem,
-    times: &[f64],
+    times: SampleTimes<'_>,
 ) -> Result<usize, PropagationError> {
     let n = problem.deputies0.len();
     if n == 0 || problem.deputy_half_cd_a_over_m_m2_kg.len() != n {
@@ -117,11 +112,25 @@ pub(crate) fn check_problem(
 }
 
 /// Checks that sample times are non-empty, finite, sorted, >= 0 and end after 0.
-fn check_times(times: &[f64]) -> Result<(), PropagationError> {
-    let ok = !times.is_empty()
-        && times.iter().all(|t| t.is_finite() && *t >= 0.0)
-        && times.windows(2).all(|w| w[0] <= w[1])
-        && times[times.len() - 1] > 0.0;
+fn check_times(times: SampleTimes<'_>) -> Result<(), PropagationError> {
+    let ok = match times {
+        SampleTimes::List(times) => {
+            !times.is_empty()
+                && times.iter().all(|t| t.is_finite() && *t >= 0.0)
+                && times.windows(2).all(|w| w[0] <= w[1])
+                && times[times.len() - 1] > 0.0
+        }
+        // Sorted and >= 0 by construction when its step and end are.
+        SampleTimes::Grid(g) => {
+            let (first, last) = (g.at(0), g.end_s());
+            let step = if g.len() > 2 { g.at(1) - first } else { 0.0 };
+            first.is_finite()
+                && last.is_finite()
+                && step >= 0.0
+                && last > 0.0
+                && (g.len() < 2 || g.at(g.len() - 2) <= last)
+        }
+    };
     if ok {
         Ok(())
     } else {

@@ -21,6 +21,7 @@
 use super::block::{integrate_block, start_blocks, BlockRun, WindowSpan};
 use super::chief_track::{run_settings, ChiefTrack};
 use super::failure::{Failure, PropagationError};
+use super::grid::SampleTimes;
 use super::impulse::{Burn, ImpulseHook};
 use super::problem::{check_problem, PropagationSettings, SwarmProblem};
 use super::window::{SampleSink, SampleWindow};
@@ -54,13 +55,13 @@ fn now_and_previous<T>(pair: &mut [T; 2], current: usize) -> (&mut T, &mut T) {
 /// # Errors
 /// Invalid settings or problem, an integration failure of the chief or of a deputy block, or the
 /// sink's error. Windows completed before the failure have been delivered.
-pub fn propagate_swarm(
+pub fn propagate_swarm<'t>(
     problem: &SwarmProblem,
     settings: &PropagationSettings,
-    times: &[f64],
+    times: impl Into<SampleTimes<'t>>,
     sink: &mut dyn SampleSink,
 ) -> Result<PropagationReport, PropagationError> {
-    propagate_swarm_with_impulses(problem, None, settings, times, sink)
+    propagate(problem, None, settings, times.into(), sink)
 }
 
 /// The window waiting for the sink: its samples `p0..p1` in buffer `b`.
@@ -77,11 +78,22 @@ struct Pending {
 ///
 /// # Errors
 /// As [`propagate_swarm`]; an impulse the hook refuses fails its block.
-pub fn propagate_swarm_with_impulses(
+pub fn propagate_swarm_with_impulses<'t>(
+    problem: &SwarmProblem,
+    impulses: Option<&mut dyn ImpulseHook>,
+    settings: &PropagationSettings,
+    times: impl Into<SampleTimes<'t>>,
+    sink: &mut dyn SampleSink,
+) -> Result<PropagationReport, PropagationError> {
+    propagate(problem, impulses, settings, times.into(), sink)
+}
+
+/// [`propagate_swarm_with_impulses`] once its sample times are known.
+fn propagate(
     problem: &SwarmProblem,
     mut impulses: Option<&mut dyn ImpulseHook>,
     settings: &PropagationSettings,
-    times: &[f64],
+    times: SampleTimes<'_>,
     sink: &mut dyn SampleSink,
 ) -> Result<PropagationReport, PropagationError> {
     let n = check_problem(problem, times)?;
@@ -90,7 +102,7 @@ pub fn propagate_swarm_with_impulses(
             "block_size and window_samples must be >= 1".into(),
         ));
     }
-    let t_final = *times.last().unwrap_or(&0.0);
+    let t_final = times.last().unwrap_or(0.0);
     let settings = &run_settings(settings, t_final)?;
 
     // Chief, and the impulse times found on it as far as it is integrated (a block never steps
@@ -111,6 +123,10 @@ pub fn propagate_swarm_with_impulses(
         Vec::with_capacity(window_len),
     ];
     let mut window_burns: [Vec<Burn>; 2] = [Vec::new(), Vec::new()];
+    let mut window_times: [Vec<f64>; 2] = [
+        Vec::with_capacity(window_len),
+        Vec::with_capacity(window_len),
+    ];
     let mut pending: Option<Pending> = None;
     let mut s0 = 0;
     let mut current = 0;
@@ -118,7 +134,7 @@ pub fn propagate_swarm_with_impulses(
         let integrate = s0 < times.len();
         let s1 = (s0 + settings.window_samples).min(times.len());
         let w = s1 - s0;
-        let t_w = if integrate { times[s1 - 1] } else { t_final };
+        let t_w = if integrate { times.at(s1 - 1) } else { t_final };
         let chief_failure = if integrate {
             chief.cover(t_w).err()
         } else {
@@ -134,7 +150,7 @@ pub fn propagate_swarm_with_impulses(
             if let Some(Pending { p0, p1, b }) = pending {
                 let window = SampleWindow::new(
                     p0,
-                    &times[p0..p1],
+                    &window_times[b],
                     &chief_states[b],
                     &buffers[b][..(p1 - p0) * n * 6],
                     block_size,
@@ -148,8 +164,13 @@ pub fn propagate_swarm_with_impulses(
         let (buf_now, buf_prev) = now_and_previous(&mut buffers, current);
         let (chief_now, chief_prev) = now_and_previous(&mut chief_states, current);
         let (burns_now, burns_prev) = now_and_previous(&mut window_burns, current);
+        let (times_now, times_prev) = now_and_previous(&mut window_times, current);
+        if integrate {
+            times.fill(s0, s1, times_now);
+        }
         let span = WindowSpan {
             times,
+            window_times: times_now.as_slice(),
             s0,
             s1,
             t_w,
@@ -175,7 +196,7 @@ pub fn propagate_swarm_with_impulses(
                 Some(Pending { p0, p1, .. }) => {
                     let window = SampleWindow::new(
                         p0,
-                        &times[p0..p1],
+                        times_prev,
                         chief_prev,
                         &buf_prev[..(p1 - p0) * n * 6],
                         block_size,
@@ -200,7 +221,7 @@ pub fn propagate_swarm_with_impulses(
         }
         burns_now.sort_by(|a, b| a.t_s.total_cmp(&b.t_s).then(a.deputy.cmp(&b.deputy)));
         chief_now.clear();
-        for &t in &times[s0..s1] {
+        for &t in times_now.iter() {
             chief_now.push(
                 chief
                     .ephemeris()

@@ -35,8 +35,8 @@ fn the_contract_example_parses_and_prepares() {
     let p = PropagatePlan::new(&s).unwrap();
     let times = p.times();
     assert_eq!(times.len(), 601);
-    assert_eq!(times[0], 0.0);
-    assert!((times[600] - 10.0 * p.period_s()).abs() < 1e-9);
+    assert_eq!(times.at(0), 0.0);
+    assert!((times.at(600) - 10.0 * p.period_s()).abs() < 1e-9);
     assert_eq!(
         p.problem.deputies0,
         vec![[100.0, -250.0, 40.0, 0.0, -0.22, 0.0]]

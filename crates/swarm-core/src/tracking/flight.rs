@@ -295,11 +295,13 @@ pub fn fly(
     let fail = |o: Outcome<DynamicsError>| FlightError::Integration(Failure::of_outcome(&o, body));
     integ.reset(0.0, x0).map_err(fail)?;
     let chief = *eph.dynamics();
-    let samples = crate::propagation::sample_times(
+    // Computed per control interval, not kept: memory does not grow with the flight.
+    let grid = crate::propagation::SampleGrid::new(
         settings.period_s,
         settings.orbits,
         settings.samples_per_orbit,
     );
+    let mut samples: Vec<f64> = Vec::new();
     let first_orbit_end = settings.period_s * (1.0 + 1e-12);
     let mut acc = Accumulator::default();
     let mut next = 0;
@@ -337,7 +339,16 @@ pub fn fly(
                     Err(e) => acc.failure = Some(e.into()),
                 }
             };
-            let outcome = integ.advance(t_k, t_k, &samples, &mut next, &[], &mut on_sample);
+            // The samples up to t_k not emitted yet.
+            samples.clear();
+            let mut end = next;
+            while end < grid.len() && grid.at(end) <= t_k {
+                samples.push(grid.at(end));
+                end += 1;
+            }
+            let mut emitted = 0;
+            let outcome = integ.advance(t_k, t_k, &samples, &mut emitted, &[], &mut on_sample);
+            next += emitted;
             if outcome != Outcome::Finished {
                 return Err(fail(outcome));
             }
