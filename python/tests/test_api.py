@@ -156,6 +156,20 @@ def test_a_run_that_cannot_fit_in_memory_is_refused_before_it_starts() -> None:
         swarmrs.run(s, keep_trajectories=True)
 
 
+def test_a_tracking_run_that_cannot_fit_in_memory_is_refused_before_it_starts(
+    tmp_path: Path,
+) -> None:
+    # 10^6 orbits of examples/tracking.toml: the chief of each truth model over the whole run
+    # (20 KB an orbit, two models) and the unclosed J2 reference (30 KB an orbit) alone need
+    # about 70 GB. Refused at once, naming what makes it large.
+    text = (EXAMPLES / "tracking.toml").read_text()
+    path = tmp_path / "long.toml"
+    long = text.replace("orbits = 20.0", "orbits = 1000000.0", 1)
+    path.write_text(long.replace("history = true", "history = false", 1))
+    with pytest.raises(MemoryError, match=r"GB of memory"):
+        swarmrs.run_tracking(path)
+
+
 def test_frames_round_trip() -> None:
     rng = np.random.default_rng(1)
     el = np.column_stack(

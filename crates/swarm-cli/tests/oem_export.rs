@@ -175,6 +175,16 @@ fn propagate_writes_the_chief_oem_alone_when_no_deputy_is_named() {
     assert_eq!(data[0].0, "2025-03-01T12:00:00.000000000");
     assert_eq!(data.len(), 6);
     assert!(!out.join("deputy_0.oem").exists());
+    // report.json carries the epoch as summary.json does.
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert!(
+        report["epoch"]
+            .as_str()
+            .is_some_and(|e| e.starts_with("2025-03-01T12:00:00") && e.ends_with("TT")),
+        "{report}"
+    );
+    assert!(report["gmst_at_epoch_deg"].as_f64().is_some(), "{report}");
 }
 
 #[test]

@@ -128,6 +128,9 @@ pub struct PropagateReport {
     pub wall_time_s: f64,
     /// The integrators' work.
     pub report: PropagationReport,
+    /// The instant of t = 0 as ISO 8601 and time scale, and the Greenwich mean sidereal time
+    /// then [deg] (as in summary.json; absent without `chief.epoch`).
+    pub epoch: Option<(String, f64)>,
 }
 
 fn stats_json(s: &Stats) -> String {
@@ -140,10 +143,17 @@ fn stats_json(s: &Stats) -> String {
 impl PropagateReport {
     /// The report as JSON (the keys of report.json, in order).
     pub fn to_json(&self) -> String {
+        // The epoch's keys only with an epoch, so no other report changes.
+        let epoch = self.epoch.as_ref().map_or(String::new(), |(text, gmst)| {
+            format!(
+                ",\n  \"epoch\": {},\n  \"gmst_at_epoch_deg\": {gmst}",
+                serde_json::Value::from(text.as_str())
+            )
+        });
         format!(
             "{{\n  \"n_deputies\": {},\n  \"orbits\": {},\n  \"samples\": {},\n  \"period_s\": {},\n  \
              \"model\": \"{}\",\n  \"method\": \"{}\",\n  \"wall_time_s\": {},\n  \"blocks\": {},\n  \
-             \"chief_stats\": {},\n  \"deputy_stats\": {}\n}}",
+             \"chief_stats\": {},\n  \"deputy_stats\": {}{epoch}\n}}",
             self.n_deputies,
             self.orbits,
             self.samples,
@@ -170,6 +180,10 @@ impl PropagatePlan {
             method: self.shared.settings.method.name(),
             wall_time_s,
             report: *report,
+            epoch: self
+                .shared
+                .epoch
+                .map(|e| (e.text(), e.gmst_at_epoch_rad().to_degrees())),
         }
     }
 }
