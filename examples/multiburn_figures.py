@@ -72,7 +72,12 @@ def figure(r: swarmrs.RunResult, title: str) -> Any:
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
     swarmrs.plot.drift(r, ax=a)
     a.set_title(f"(a) mean drift, {r.summary['drift_rate_m_per_orbit'] * 1e3:.2f} mm/orbit")
-    b.plot(r.orbits, r.collision_fraction_sampled, label="sampled (60 per orbit, the paper's)")
+    per_orbit = r.summary["samples_per_orbit"]
+    b.plot(
+        r.orbits,
+        r.collision_fraction_sampled,
+        label=f"sampled ({per_orbit} per orbit, the paper's)",
+    )
     if r.collision_fraction_continuous is not None:
         b.plot(r.orbits, r.collision_fraction_continuous, "--", label="continuous")
     b.set_xlabel("orbits")
@@ -81,8 +86,9 @@ def figure(r: swarmrs.RunResult, title: str) -> Any:
     b.legend(fontsize=8)
     b.set_title(f"(b) collision fraction (X = 1 m), {first_collision_orbit(r)}")
     fig.suptitle(
-        f"{title}: {r.summary['n_deputies']} deputies, 500 km, i = 45 deg, J2 + drag, "
-        f"{r.summary['orbits']:g} orbits",
+        f"{title}: {r.summary['n_deputies']} deputies, "
+        f"{r.summary['chief_altitude_km']:g} km, i = {r.summary['chief_inclination_deg']:g} deg, "
+        f"model {r.summary['model']}, {r.summary['orbits']:g} orbits",
         fontsize=10,
     )
     return fig
