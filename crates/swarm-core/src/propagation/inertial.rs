@@ -127,7 +127,8 @@ fn propagate(
         // The integrator reads the window's samples, indexed from s0.
         let mut next_in_window = next - s0;
         let buf = &mut buffer[..w * n * 6];
-        let mut on_sample = |idx: usize, t: f64, y: &[f64]| {
+        // `k`: the sample's index in the window.
+        let mut on_sample = |k: usize, t: f64, y: &[f64]| {
             let chief = CartesianState::from_array(&array6(&y[..6]));
             let mut x = eci_to_hybrid(&chief);
             x[3] = unwrap(x[3], prev_angles.0);
@@ -143,7 +144,6 @@ fn propagate(
             };
             let c = lvlh_to_eci_rotation(x[3], x[4], x[5]);
             let omega = Vector3::new(f.omega_x_rad_s, 0.0, f.omega_z_rad_s);
-            let k = idx;
             for j in 0..n {
                 let d = CartesianState::from_array(&array6(&y[6 * (j + 1)..6 * (j + 2)]));
                 let rel = eci_to_lvlh(&chief, &c, &omega, &d);
