@@ -120,6 +120,18 @@ pub struct ExportPlan {
     pub memory_bytes: u64,
 }
 
+impl ExportPlan {
+    /// `estimate` with the memory the exports hold (counted as kept samples).
+    pub fn add_memory(&self, estimate: MemoryEstimate) -> MemoryEstimate {
+        MemoryEstimate {
+            kept_samples_bytes: estimate
+                .kept_samples_bytes
+                .saturating_add(self.memory_bytes),
+            ..estimate
+        }
+    }
+}
+
 /// Checks `--oem deputies` and `--czml` for a run of `n_deputies` under `shared`: both need
 /// `chief.epoch`, and the deputies must exist.
 ///

@@ -33,13 +33,9 @@ pub fn run(args: &PropagateArgs, invocation: &Invocation) -> Result<(), CliError
         plan.problem.deputies0.len(),
         &plan.shared,
     )?;
-    let mut memory = plan.memory_estimate();
-    memory.kept_samples_bytes = memory
-        .kept_samples_bytes
-        .saturating_add(exports.memory_bytes);
     check_fits(
         &args.scenario,
-        &memory,
+        &exports.add_memory(plan.memory_estimate()),
         &args.limits,
         ("deputy", plan.problem.deputies0.len()),
         plan.shared.step_key(),

@@ -38,13 +38,9 @@ pub fn run(args: &RunArgs, invocation: &Invocation) -> Result<(), CliError> {
         plan.swarm.deputies,
         &plan.shared,
     )?;
-    let mut memory = plan.memory_estimate();
-    memory.kept_samples_bytes = memory
-        .kept_samples_bytes
-        .saturating_add(exports.memory_bytes);
     check_fits(
         &args.scenario,
-        &memory,
+        &exports.add_memory(plan.memory_estimate()),
         &args.limits,
         ("swarm.deputies", plan.swarm.deputies),
         plan.shared.step_key(),
