@@ -33,6 +33,21 @@ unary! {
     exp => exp;
     /// Largest integer <= x.
     floor => floor;
+    /// Natural logarithm.
+    ln => log;
+}
+
+/// `x^y` for a real exponent.
+#[inline(always)]
+pub(crate) fn powf(x: f64, y: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.powf(y)
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::pow(x, y)
+    }
 }
 
 /// `(sin x, cos x)`, as std's `sin_cos` computes it: the two functions, one after the other.

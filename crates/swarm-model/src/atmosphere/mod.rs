@@ -14,6 +14,7 @@
 //! `build.rs` when the crate is compiled: a density call never allocates or initialises
 //! anything, and needs no `exp` (so that a block of deputies evaluates it in SIMD lanes).
 
+pub mod nrlmsise00;
 mod table;
 mod vallado;
 
