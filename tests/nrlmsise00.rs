@@ -119,3 +119,44 @@ fn matches_pymsis_on_the_fixture_grid() {
         );
     }
 }
+
+/// `Conditions::at_eci` finds the geodetic point, the longitude in the turned Earth and the
+/// mean local solar time the fixture's conditions were given as.
+#[test]
+fn conditions_from_an_inertial_position_are_the_geodetic_point_and_its_local_time() {
+    use swarm_model::atmosphere::nrlmsise00::SpaceWeather;
+    use swarm_model::geodetic::{geodetic_to_ecef, Geodetic};
+    let (lat_deg, lon_deg, alt_km): (f64, f64, f64) = (38.0, -77.0, 420.0);
+    let ecef = geodetic_to_ecef(&Geodetic {
+        lat_rad: lat_deg.to_radians(),
+        lon_rad: lon_deg.to_radians(),
+        alt_m: alt_km * 1e3,
+    });
+    // The Earth turned by 1 rad: the inertial position is the Earth-fixed one turned back.
+    let angle: f64 = 1.0;
+    let (s, c) = angle.sin_cos();
+    let eci = [
+        c * ecef[0] - s * ecef[1],
+        s * ecef[0] + c * ecef[1],
+        ecef[2],
+    ];
+    let ut_s = 3.0 * 3600.0;
+    let got = Conditions::at_eci(&eci, angle, 172.0, ut_s, &SpaceWeather::MODERATE);
+    assert!((got.lat_deg - lat_deg).abs() < 1e-10, "{got:?}");
+    assert!((got.lon_deg - (lon_deg + 360.0)).abs() < 1e-10, "{got:?}");
+    assert!((got.alt_km - alt_km).abs() < 1e-9, "{got:?}");
+    // 03:00 UT at 283 deg E: pymsis's local time, UT + longitude / 15 unreduced (21:52 local
+    // mean solar time the day before).
+    assert!((got.lst_h - (3.0 + 283.0 / 15.0)).abs() < 1e-12, "{got:?}");
+    assert_eq!((got.f107_sfu, got.f107a_sfu, got.ap), (150.0, 150.0, 15.0));
+    // The density there is NRLMSISE-00's at those conditions.
+    let direct = evaluate(&Conditions {
+        lat_deg,
+        lon_deg: 283.0,
+        alt_km,
+        lst_h: 3.0 + 283.0 / 15.0,
+        ..got
+    });
+    let rel = (evaluate(&got).mass_density_kg_m3 / direct.mass_density_kg_m3 - 1.0).abs();
+    assert!(rel < 1e-12, "{rel:e}");
+}

@@ -102,5 +102,36 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+/// One density evaluation: the smoothed Vallado table (the default, per deputy and RHS) against
+/// NRLMSISE-00 above 300 km (nine expansions) and below (four more for the lower thermosphere's
+/// nodes), each from an inertial position as a drag model would call it.
+fn atmosphere(c: &mut Criterion) {
+    use swarm_core::atmosphere::nrlmsise00::{evaluate, Conditions, SpaceWeather};
+    let mut g = c.benchmark_group("atmosphere");
+    g.bench_function("exponential_smooth", |bn| {
+        bn.iter(|| Atmosphere::default().density(black_box(500e3)).0)
+    });
+    for alt_km in [500.0, 200.0] {
+        let r = [6_378_137.0 + alt_km * 1e3, 1.0e5, 2.0e5];
+        g.bench_with_input(
+            BenchmarkId::new("nrlmsise00", format!("{alt_km} km")),
+            &r,
+            |bn, r| {
+                bn.iter(|| {
+                    let c = Conditions::at_eci(
+                        black_box(r),
+                        1.0,
+                        172.0,
+                        3600.0,
+                        &SpaceWeather::MODERATE,
+                    );
+                    evaluate(&c).mass_density_kg_m3
+                })
+            },
+        );
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench, atmosphere);
 criterion_main!(benches);

@@ -124,6 +124,23 @@ impl RunEpoch {
     }
 }
 
+impl RunEpoch {
+    /// The UTC day of the year (1 to 366) and the seconds of that day, `t_s` after the epoch:
+    /// the date an atmosphere model such as NRLMSISE-00 takes (a leap second counts as second
+    /// 86,400 of its day).
+    pub fn utc_day_of_year_and_seconds(&self, t_s: f64) -> (u16, f64) {
+        const DAYS_BEFORE_MONTH: [u16; 12] =
+            [0, 31, 59, 90, 120, 151, 181, 212, 243, 273, 304, 334];
+        let (y, mo, d, h, mi, s, ns) = utc_label(self.at(t_s));
+        let leap_year = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+        let month = usize::from(mo.clamp(1, 12)) - 1;
+        let day = DAYS_BEFORE_MONTH[month] + u16::from(d) + u16::from(leap_year && mo > 2);
+        let seconds =
+            f64::from(h) * 3600.0 + f64::from(mi) * 60.0 + f64::from(s) + f64::from(ns) * 1e-9;
+        (day, seconds)
+    }
+}
+
 /// The UTC calendar label of the instant `tai` (year, month, day, hour, minute, second,
 /// nanosecond), with second 60 during a leap second.
 ///
@@ -156,6 +173,21 @@ pub fn gmst82_rad(jd_ut1: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn utc_day_of_year_counts_leap_years_and_follows_the_run() {
+        let e = RunEpoch::parse("2025-03-01T12:00:00 UTC").unwrap();
+        assert_eq!(e.utc_day_of_year_and_seconds(0.0), (60, 43_200.0));
+        assert_eq!(e.utc_day_of_year_and_seconds(43_200.0 + 1.5), (61, 1.5));
+        let leap = RunEpoch::parse("2024-12-31T23:59:59 UTC").unwrap();
+        assert_eq!(leap.utc_day_of_year_and_seconds(0.0), (366, 86_399.0));
+        assert_eq!(leap.utc_day_of_year_and_seconds(1.0), (1, 0.0));
+        // An epoch in TT is the same instant 69.184 s earlier in UTC.
+        let tt = RunEpoch::parse("2025-03-01T00:01:00 TT").unwrap();
+        let (day, s) = tt.utc_day_of_year_and_seconds(0.0);
+        assert_eq!(day, 59);
+        assert!((s - (86_400.0 - 9.184)).abs() < 1e-6, "{s}");
+    }
 
     #[test]
     fn gmst_matches_vallados_example_3_5() {

@@ -26,6 +26,11 @@ pub const K_J2_M5_S2: f64 = 1.5 * J2_EARTH * MU_EARTH_M3_S2 * R_EARTH_M * R_EART
 /// Earth's rotation rate omega_e [rad/s], the value of Morgan et al., Eq. 58.
 pub const OMEGA_EARTH_RAD_S: f64 = 7.2921e-5;
 
+/// WGS-84 flattening of the reference ellipsoid [-] (1 / 298.257223563, NIMA TR8350.2), for
+/// geodetic latitude and altitude ([`crate::geodetic`]); the dynamics' altitudes are above the
+/// sphere of [`R_EARTH_M`].
+pub const WGS84_FLATTENING: f64 = 1.0 / 298.257_223_563;
+
 /// Seconds per (mean solar) day [s].
 pub const SECONDS_PER_DAY_S: f64 = 86_400.0;
 

@@ -8,7 +8,8 @@
 //! - [`constants`]: Earth constants with their sources;
 //! - [`frames`]: classical elements, ECI, the chief's hybrid elements and LVLH;
 //! - [`atmosphere`]: Vallado's exponential density, exact or smoothed (its table is built at
-//!   compile time);
+//!   compile time), and NRLMSISE-00 ([`atmosphere::nrlmsise00`]);
+//! - [`geodetic`]: Earth-fixed positions and WGS-84 geodetic latitude, longitude and altitude;
 //! - [`dynamics`]: gravity (J2), drag, the chief in hybrid elements (App. A), nonlinear
 //!   relative motion (App. B), HCW (Eq. 4), the ECI truth acceleration;
 //! - [`guidance`]: every burn law of Sections III-IV (Eqs. 5-41), the energies they match, and
@@ -77,6 +78,7 @@ pub mod atmosphere;
 pub mod constants;
 pub mod dynamics;
 pub mod frames;
+pub mod geodetic;
 pub mod guidance;
 pub(crate) mod math;
 pub mod roots;

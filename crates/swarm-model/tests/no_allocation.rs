@@ -180,3 +180,18 @@ fn every_law_and_the_reburn_decision_allocate_nothing() {
     std::hint::black_box(sum);
     assert_eq!(n, 0, "{n} allocations in the guidance");
 }
+
+#[test]
+fn nrlmsise00_allocates_nothing() {
+    use swarm_model::atmosphere::nrlmsise00::{evaluate, Conditions, SpaceWeather};
+    let mut sum = 0.0;
+    let n = allocations(|| {
+        for k in 0..CALLS / 10 {
+            let r = [6.9e6, 1.0e5 * (k as f64 * 1e-3).sin(), 2.0e6];
+            let c = Conditions::at_eci(&r, k as f64 * 1e-4, 80.0, 3600.0, &SpaceWeather::HIGH);
+            sum += evaluate(&c).mass_density_kg_m3;
+        }
+    });
+    assert_eq!(n, 0);
+    assert!(sum > 0.0 && sum.is_finite());
+}

@@ -48,7 +48,7 @@ pub struct Conditions {
     pub lat_deg: f64,
     /// East longitude [deg].
     pub lon_deg: f64,
-    /// Local apparent solar time [h].
+    /// Local solar time [h] (see [`Conditions::at_eci`]).
     pub lst_h: f64,
     /// F10.7 solar radio flux of the previous day [sfu, 1e-22 W/m^2/Hz].
     pub f107_sfu: f64,
@@ -56,6 +56,74 @@ pub struct Conditions {
     pub f107a_sfu: f64,
     /// Daily geomagnetic Ap index.
     pub ap: f64,
+}
+
+/// Solar and geomagnetic activity: NRLMSISE-00's drivers, held constant over a run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct SpaceWeather {
+    /// F10.7 solar radio flux of the previous day [sfu].
+    pub f107_sfu: f64,
+    /// 81-day centred mean of F10.7 [sfu].
+    pub f107a_sfu: f64,
+    /// Daily geomagnetic Ap index.
+    pub ap: f64,
+}
+
+impl SpaceWeather {
+    /// Quiet Sun at solar minimum (F10.7 = F10.7a = 70, Ap = 4).
+    pub const LOW: SpaceWeather = SpaceWeather {
+        f107_sfu: 70.0,
+        f107a_sfu: 70.0,
+        ap: 4.0,
+    };
+    /// Moderate activity (150, 150, Ap 15), NRLMSISE-00's reference conditions.
+    pub const MODERATE: SpaceWeather = SpaceWeather {
+        f107_sfu: 150.0,
+        f107a_sfu: 150.0,
+        ap: 15.0,
+    };
+    /// Solar maximum (F10.7 = 230, F10.7a = 200, Ap = 30).
+    pub const HIGH: SpaceWeather = SpaceWeather {
+        f107_sfu: 230.0,
+        f107a_sfu: 200.0,
+        ap: 30.0,
+    };
+}
+
+impl Conditions {
+    /// The conditions at the inertial position `r_eci_m` when the Earth has turned by
+    /// `earth_rotation_angle_rad` ([`crate::geodetic`]), on `day_of_year` at `ut_s` of UTC,
+    /// under `weather`: geodetic latitude, longitude (0 to 360 deg east) and altitude on
+    /// WGS-84, and the local solar time `UT + longitude / 15 deg` (the mean solar time
+    /// NRLMSISE-00's documentation asks for, which its coefficients were fitted with; the
+    /// equation of time, up to 16 minutes, is not added). The local time is not reduced to 24 h,
+    /// as pymsis passes it: the model's hour angle (0.2618 rad/h) is not exactly 2 pi / 24 h, so
+    /// reducing it would move the density by up to 1e-5.
+    pub fn at_eci(
+        r_eci_m: &[f64; 3],
+        earth_rotation_angle_rad: f64,
+        day_of_year: f64,
+        ut_s: f64,
+        weather: &SpaceWeather,
+    ) -> Self {
+        let g = crate::geodetic::ecef_to_geodetic(&crate::geodetic::eci_to_ecef_position(
+            r_eci_m,
+            earth_rotation_angle_rad,
+        ));
+        let lon_deg = math::rem_euclid(g.lon_rad.to_degrees(), 360.0);
+        Conditions {
+            day_of_year,
+            ut_s,
+            alt_km: g.alt_m * 1e-3,
+            lat_deg: g.lat_rad.to_degrees(),
+            lon_deg,
+            lst_h: ut_s / 3600.0 + lon_deg / 15.0,
+            f107_sfu: weather.f107_sfu,
+            f107a_sfu: weather.f107a_sfu,
+            ap: weather.ap,
+        }
+    }
 }
 
 /// The atmosphere's composition and temperature at one point.
