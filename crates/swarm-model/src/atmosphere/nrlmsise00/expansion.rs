@@ -1,6 +1,6 @@
 //! The G(L) expansions of NRLMSISE-00: a parameter's relative variation with latitude, season,
 //! local time, solar flux, geomagnetic activity, longitude and universal time (Hedin, J.
-//! Geophys. Res. 96(A2), 1991, Eqs. A22-A24; Picone et al., 2002), as the sum of the model's
+//! Geophys. Res. 96(A2), 1991, appendix; Picone et al., 2002), as the sum of the model's
 //! terms with every switch on and the daily-Ap form of the geomagnetic term (switch 9 = 1).
 //!
 //! [`upper`] is the thermospheric expansion (the Fortran GLOBE7), [`lower`] the reduced one of
@@ -103,7 +103,7 @@ impl Basis {
     }
 }
 
-/// The saturating function of the daily Ap (Hedin 1991, Eq. A24b) with shape coefficients
+/// The saturating function of the daily Ap (Hedin 1991, appendix) with shape coefficients
 /// `rate` and `ratio`, at `apd` = Ap - 4.
 fn daily_ap_function(rate: f64, ratio: f64, apd: f64) -> f64 {
     let rate = if rate < 0.0 { 1.0e-5 } else { rate };
@@ -150,7 +150,7 @@ pub(super) fn upper(p: &[f64; 150], b: &Basis) -> f64 {
     let terdiurnal = f2
         * ((p[39] * plg[3][3] + (p[93] * plg[3][4] + p[46] * plg[3][6]) * cd14) * b.sin_lt[2]
             + (p[40] * plg[3][3] + (p[94] * plg[3][4] + p[48] * plg[3][6]) * cd14) * b.cos_lt[2]);
-    // Geomagnetic activity from the daily Ap (Eq. A24b's saturating function of Ap - 4).
+    // Geomagnetic activity from the daily Ap (a saturating function of Ap - 4).
     let apdf = daily_ap_function(p[43], p[44], b.ap_minus_4);
     let magnetic = apdf
         * (p[32]

@@ -13,10 +13,11 @@
 //! 200-1000 km, latitudes, local times and low to high activity (`tests/nrlmsise00.rs` in the
 //! workspace; fixture and its script in `tests/reference/`).
 //!
-//! One evaluation costs about 20 exponentials and powers and 40 sines and cosines (nine
-//! thermospheric expansions, four lower-thermosphere ones below 300 km): a few microseconds,
-//! too much for every deputy at every right-hand side of a large swarm; docs/MODELS.md says
-//! how the engine uses it.
+//! One evaluation computes nine thermospheric expansions of about ten cosines each (five
+//! lower-thermosphere ones more below 300 km) and a few dozen exponentials and powers: 6.2 us
+//! at 500 km and 8.6 us at 200 km on the project's machine (docs/BENCHMARKS.md section 15),
+//! too much for every deputy at every right-hand side of a large swarm; docs/MODELS.md
+//! ("NRLMSISE-00") has the plan for the dynamics.
 
 #[rustfmt::skip]
 mod coefficients;
