@@ -13,7 +13,7 @@ use crate::math;
 /// Degrees to radians, as the model was fitted with (1.74533E-2, not pi/180).
 pub(super) const DEG_TO_RAD: f64 = 1.74533e-2;
 /// One day of year in radians of the annual cycle (2 pi / 365).
-const DAY_TO_RAD: f64 = 1.72142e-2;
+pub(super) const DAY_TO_RAD: f64 = 1.72142e-2;
 /// One hour of local time in radians of the diurnal cycle.
 const HOUR_TO_RAD: f64 = 0.2618;
 /// One second of universal time in radians of the diurnal cycle.

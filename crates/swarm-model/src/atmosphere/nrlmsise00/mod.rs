@@ -216,7 +216,7 @@ pub fn evaluate(c: &Conditions) -> Composition {
         * (1.0
             + PDL[0][24]
                 * math::sin(expansion::DEG_TO_RAD * c.lat_deg)
-                * math::cos(1.72142e-2 * (c.day_of_year - PT[13])));
+                * math::cos(expansion::DAY_TO_RAD * (c.day_of_year - PT[13])));
     let mean_mass = PDM[2][4];
     let zhm = PDM[2][3] * PDL[1][5];
     // A species' fully mixed density at z and at its turbopause height zh, from its
