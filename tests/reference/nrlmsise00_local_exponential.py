@@ -13,7 +13,9 @@ DATE = np.datetime64("2003-06-21T03:00")
 
 
 def rho(lat: float, lon: float, alt: float, act: tuple[float, float, float]) -> float:
-    out = pymsis.calculate([DATE], [lon], [lat], [alt], [act[0]], [act[1]], [[act[2]] * 7], version=0)
+    out = pymsis.calculate(
+        [DATE], [lon], [lat], [alt], [act[0]], [act[1]], [[act[2]] * 7], version=0
+    )
     return float(np.squeeze(out)[0])
 
 
@@ -26,7 +28,9 @@ def main() -> None:
                 for act in [(70.0, 70.0, 4.0), (230.0, 200.0, 30.0)]:
                     r0 = rho(lat, lon, alt, act)
                     north = abs(rho(lat + step_deg, lon, alt, act) / r0 - 1)
-                    east = abs(rho(lat, lon + step_deg / np.cos(np.radians(lat)), alt, act) / r0 - 1)
+                    east = abs(
+                        rho(lat, lon + step_deg / np.cos(np.radians(lat)), alt, act) / r0 - 1
+                    )
                     horizontal = max(horizontal, north, east)
                     h_km = -1.0 / np.log(rho(lat, lon, alt + 1.0, act) / r0)
                     up = rho(lat, lon, alt + 5.0, act) / (r0 * np.exp(-5.0 / h_km))

@@ -51,7 +51,9 @@ def main() -> None:
     out = pymsis.calculate(dates, lon, lat, alt, f107, f107a, ap, version=0)
     path = pathlib.Path(__file__).with_name("nrlmsise00_pymsis.csv")
     with path.open("w") as f:
-        f.write(f"# pymsis {pymsis.__version__}, numpy {np.__version__}; {path.name} by {pathlib.Path(__file__).name}\n")
+        f.write(
+            f"# pymsis {pymsis.__version__}, numpy {np.__version__}; {path.name} by {pathlib.Path(__file__).name}\n"
+        )
         f.write(
             "day_of_year,ut_s,alt_km,lat_deg,lon_deg,f107_sfu,f107a_sfu,ap,"
             "mass_density_kg_m3,temperature_k,he_m3,o_m3,n2_m3,o2_m3,ar_m3,h_m3,n_m3,anomalous_o_m3\n"

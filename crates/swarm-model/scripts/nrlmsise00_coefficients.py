@@ -19,7 +19,12 @@ import sys
 # Name in the C file -> (Rust name, shape, rows kept (None: all), what it holds).
 ARRAYS = {
     "pt": ("PT", (150,), None, "Exospheric temperature T_inf"),
-    "pd": ("PD", (9, 150), None, "Densities at the lower boundary: He, O, N2, TLB, O2, Ar, H, N, hot O"),
+    "pd": (
+        "PD",
+        (9, 150),
+        None,
+        "Densities at the lower boundary: He, O, N2, TLB, O2, Ar, H, N, hot O",
+    ),
     "ps": ("PS", (150,), None, "Temperature gradient at the lower boundary (S)"),
     "pdl": ("PDL", (2, 25), None, "Turbopause and chemistry corrections"),
     "ptm": ("PTM", (10,), None, "Lower-boundary constants"),
@@ -31,7 +36,7 @@ ARRAYS = {
 
 def parse(text: str) -> dict[str, list[object]]:
     """Each array's initialiser as nested lists of floats (brace structure kept)."""
-    text = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
+    text = re.sub(r"/\*.*?\*/", "", text, flags=re.DOTALL)
     found: dict[str, list[object]] = {}
     for m in re.finditer(r"double\s+(\w+)\s*((?:\[\d+\])+)\s*=\s*", text):
         name = m.group(1)
@@ -77,10 +82,13 @@ def rust_row(values: list[float]) -> str:
 
 
 def main() -> None:
-    arrays = parse(open(sys.argv[1]).read())
+    with open(sys.argv[1]) as f:
+        arrays = parse(f.read())
     print("//! NRLMSISE-00 coefficients (Picone et al., 2002; NRL's BLOCK DATA GTD7BK), written by")
     print("//! `crates/swarm-model/scripts/nrlmsise00_coefficients.py`: do not edit by hand.")
-    print("//! Indices are those of the C release (0-based), so that `PT[30]` is the Fortran `PT(31)`.")
+    print(
+        "//! Indices are those of the C release (0-based), so that `PT[30]` is the Fortran `PT(31)`."
+    )
     print()
     for cname, (rname, shape, keep, what) in ARRAYS.items():
         data = filled(arrays[cname], shape)
