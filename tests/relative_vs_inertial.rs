@@ -271,3 +271,48 @@ fn sharp_table_costs_accuracy_at_band_edges() {
     }
     assert!(worst > 1e-3 && worst < 5e-2, "{worst}");
 }
+
+/// NRLMSISE-00 from 2025-03-01 12:00 UTC (GMST 2.93 rad) under `weather`.
+fn nrlmsise00(weather: swarm_core::atmosphere::nrlmsise00::SpaceWeather) -> Atmosphere {
+    use swarm_core::atmosphere::thermosphere::{EarthClock, Thermosphere};
+    Atmosphere::Nrlmsise00(Thermosphere {
+        weather,
+        clock: EarthClock {
+            earth_rotation_angle0_rad: 2.93,
+            day_of_year0: 60.5,
+            days_in_year: 365.0,
+        },
+    })
+}
+
+/// With NRLMSISE-00 the deputies' density comes from the chief's second-order model of
+/// `ln rho` (`swarm_model::dynamics::local_density`) and the truth evaluates the model at
+/// every spacecraft. Cases (a) and (b), deputies within 2 km with ballistic coefficients
+/// +-50 %, at low and high activity (F10.7 70 / 230). Measured (position, velocity):
+/// (a) low 9.7e-6 m, 1.7e-9 m/s (the truth's floor); (a) high 5.2e-4 m, 7.3e-8 m/s;
+/// (b) low 7.2e-4 m, 5.2e-8 m/s; (b) high 8.6e-3 m, 5.3e-7 m/s. What remains is the local
+/// model's third-order error (6e-8 of the density 2 km from a 500 km chief at high activity,
+/// `local_density`'s test), which the femtosat's large 1/2 C_d A/m turns into millimetres over
+/// ten orbits; the eccentric chief's perigee, 70 km lower, sees steeper gradients. The bounds
+/// sit 2.5x above the measurements (the floor's 1e-4 m, 1e-8 m/s for (a) low), and all within
+/// the core issue's 1 cm for J2 + drag.
+#[test]
+fn nrlmsise00_relative_model_matches_inertial_truth() {
+    use swarm_core::atmosphere::nrlmsise00::SpaceWeather;
+    let bounds = [
+        [(POSITION_TOL_M, VELOCITY_TOL_M_S), (1.3e-3, 2e-7)],
+        [(1.8e-3, 1.3e-7), (2.2e-2, 1.4e-6)],
+    ];
+    for ((label, chief), bound) in cases()[..2].iter().zip(bounds) {
+        for ((activity, weather), (max_dp, max_dv)) in [("low", SpaceWeather::LOW), ("high", SpaceWeather::HIGH)]
+            .into_iter()
+            .zip(bound)
+        {
+            let (dp, dv) =
+                disagreement(*chief, "j2_drag", DragVelocity::Exact, nrlmsise00(weather));
+            println!("nrlmsise00 {activity:4} {label}: position {dp:.2e} m, velocity {dv:.2e} m/s");
+            assert!(dp < max_dp, "{activity} {label}: position {dp} m");
+            assert!(dv < max_dv, "{activity} {label}: velocity {dv} m/s");
+        }
+    }
+}

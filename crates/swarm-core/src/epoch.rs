@@ -139,6 +139,16 @@ impl RunEpoch {
             f64::from(h) * 3600.0 + f64::from(mi) * 60.0 + f64::from(s) + f64::from(ns) * 1e-9;
         (day, seconds)
     }
+
+    /// Days of the epoch's UTC year (365 or 366).
+    pub fn utc_days_in_year(&self) -> u16 {
+        let (y, ..) = utc_label(self.at(0.0));
+        if (y % 4 == 0 && y % 100 != 0) || y % 400 == 0 {
+            366
+        } else {
+            365
+        }
+    }
 }
 
 /// The UTC calendar label of the instant `tai` (year, month, day, hour, minute, second,

@@ -218,7 +218,7 @@ impl SampleSink for ParquetSink {
             if !self.stride.keeps(w.first_sample + k) {
                 continue;
             }
-            let frame = self.frame.at(&w.chief[k])?;
+            let frame = self.frame.at(w.t_s[k], &w.chief[k])?;
             chief[0].push(w.t_s[k]);
             for (c, v) in chief[1..].iter_mut().zip(frame.chief_row(&w.chief[k])) {
                 c.push(v);

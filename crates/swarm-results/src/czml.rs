@@ -259,7 +259,7 @@ impl SampleSink for CzmlSink {
             if !self.stride.keeps(w.first_sample + k) {
                 continue;
             }
-            let frame = self.frame.at(&w.chief[k])?;
+            let frame = self.frame.at(w.t_s[k], &w.chief[k])?;
             let p = &mut self.positions;
             p.t_s.push(w.t_s[k]);
             p.chief_m.push(xyz(frame.chief_row(&w.chief[k])));

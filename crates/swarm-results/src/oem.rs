@@ -351,7 +351,7 @@ impl SampleSink for OemSink {
                 continue;
             }
             let t = w.t_s[k];
-            let frame = self.frame.at(&w.chief[k])?;
+            let frame = self.frame.at(w.t_s[k], &w.chief[k])?;
             for (object, f) in &mut self.files {
                 let state = match object {
                     None => frame.chief_row(&w.chief[k]),

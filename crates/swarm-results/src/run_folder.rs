@@ -83,7 +83,7 @@ impl SampleSink for CsvSink {
                 continue;
             }
             let t = w.t_s[k];
-            let frame = self.frame.at(&w.chief[k])?;
+            let frame = self.frame.at(w.t_s[k], &w.chief[k])?;
             write_row(self.chief.w(), t, None, &frame.chief_row(&w.chief[k]))?;
             let out = self.states.w();
             for j in 0..w.n_deputies() {

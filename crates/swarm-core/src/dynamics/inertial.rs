@@ -19,19 +19,20 @@ pub struct InertialBodies {
 }
 
 impl InertialBodies {
-    /// The ECI acceleration [m/s^2] of a body at position `r` [m] and velocity `v` [m/s]
-    /// ([`swarm_model::dynamics::inertial::acceleration_eci`]).
+    /// The ECI acceleration [m/s^2] of a body at position `r` [m] and velocity `v` [m/s],
+    /// `t_s` after the epoch ([`swarm_model::dynamics::inertial::acceleration_eci`]).
     ///
     /// # Errors
     /// [`DynamicsError::BelowSurface`] with drag below the surface.
     #[inline]
     pub fn acceleration(
         &self,
+        t_s: f64,
         r: &[f64; 3],
         v: &[f64; 3],
         drag: Option<&Drag>,
     ) -> Result<[f64; 3], DynamicsError> {
-        acceleration_eci(&self.field, r, v, drag)
+        acceleration_eci(&self.field, t_s, r, v, drag)
     }
 
     /// Specific energy `v^2/2 + U` of a body at ECI state `s` [m^2/s^2], conserved without drag.
@@ -47,7 +48,7 @@ impl OdeSystem for InertialBodies {
         6 * self.drag.len()
     }
 
-    fn rhs(&self, _t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), DynamicsError> {
+    fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), DynamicsError> {
         for ((s, d), drag) in y
             .as_chunks::<6>()
             .0
@@ -55,7 +56,7 @@ impl OdeSystem for InertialBodies {
             .zip(dydt.chunks_exact_mut(6))
             .zip(&self.drag)
         {
-            let a = self.acceleration(&[s[0], s[1], s[2]], &[s[3], s[4], s[5]], drag.as_ref())?;
+            let a = self.acceleration(t, &[s[0], s[1], s[2]], &[s[3], s[4], s[5]], drag.as_ref())?;
             d[..3].copy_from_slice(&s[3..]);
             d[3..].copy_from_slice(&a);
         }

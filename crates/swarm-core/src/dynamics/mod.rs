@@ -15,8 +15,8 @@ pub use inertial::InertialBodies;
 pub use model::Model;
 pub use swarm_model::dynamics::{
     chief, drag, gravity, hcw, hcw_closed_form, relative, ChiefDynamics, ChiefFrame, Drag,
-    DragProperties, DragVelocity, DynamicsError, Gravity, GravityField, Hcw, RelativeDrag,
-    RelativeModel,
+    DragProperties, DragVelocity, DynamicsError, Gravity, GravityField, Hcw, LocalDensity,
+    RelativeDrag, RelativeModel,
 };
 
 use crate::integrate::OdeSystem;
@@ -30,10 +30,9 @@ impl OdeSystem for ChiefDynamics {
     }
 
     #[inline]
-    fn rhs(&self, _t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), DynamicsError> {
+    fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), DynamicsError> {
         let x: &[f64; 6] = y.try_into().map_err(|_| DynamicsError::Dimension)?;
-        let f = self.frame(x)?;
-        dydt.copy_from_slice(&f.xdot);
+        dydt.copy_from_slice(&self.derivative_at(t, x)?);
         Ok(())
     }
 }

@@ -4,6 +4,7 @@
 
 use crate::constants::MU_EARTH_M3_S2;
 use crate::dynamics::{ChiefDynamics, Drag, GravityField, Model, RelativeDrag, RelativeModel};
+use crate::atmosphere::Atmosphere;
 use crate::epoch::RunEpoch;
 use crate::frames::{elements_to_hybrid, ClassicalElements};
 use crate::integrate::{adams, Method};
@@ -116,10 +117,15 @@ impl SharedPlan {
         let el = chief.elements();
         let chief0 = elements_to_hybrid(&el, MU_EARTH_M3_S2);
         let period_s = chief.period_s();
-        let atmosphere = drag.atmosphere;
+        let epoch = chief.run_epoch()?;
         let model = dynamics.model;
         let field = GravityField::earth(model.gravity());
         let with_drag = model.has_drag();
+        let atmosphere = if with_drag {
+            drag.atmosphere(epoch.as_ref())?
+        } else {
+            Atmosphere::default()
+        };
         let chief_dynamics = ChiefDynamics {
             field,
             drag: with_drag.then_some(Drag {
@@ -191,7 +197,7 @@ impl SharedPlan {
             orbits: output.orbits,
             samples_per_orbit: output.samples_per_orbit,
             trajectory_every: output.trajectory_every.unwrap_or(1),
-            epoch: chief.run_epoch()?,
+            epoch,
         })
     }
 

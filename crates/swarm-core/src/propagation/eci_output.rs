@@ -123,16 +123,17 @@ impl FrameConversion {
         }
     }
 
-    /// The conversion of a sample whose chief has hybrid elements `x`.
+    /// The conversion of a sample at `t_s` whose chief has hybrid elements `x` (the time
+    /// matters to NRLMSISE-00's drag term of the frame's rotation).
     ///
     /// # Errors
     /// The chief has no LVLH frame there (`r <= 0` or `h <= 0`, or below the surface with drag).
-    pub fn at(&self, x: &[f64; 6]) -> Result<SampleFrame, SinkError> {
+    pub fn at(&self, t_s: f64, x: &[f64; 6]) -> Result<SampleFrame, SinkError> {
         let Some(dynamics) = &self.eci else {
             return Ok(SampleFrame::Lvlh);
         };
         let f = dynamics
-            .frame(x)
+            .rates_at(t_s, x)
             .map_err(|e| format!("cannot convert the sample to ECI: {e}"))?;
         Ok(SampleFrame::Eci {
             chief: hybrid_to_eci(x),
@@ -176,7 +177,7 @@ mod tests {
         let r: f64 = 6.878e6;
         let x = [r, 3.0, (3.986_004_418e14 * r).sqrt(), 0.3, 0.8, 1.1];
         let conv = FrameConversion::new(TrajectoryFrame::Eci, dynamics);
-        let at = conv.at(&x).unwrap();
+        let at = conv.at(0.0, &x).unwrap();
         let rel = [120.0, -340.0, 55.0, 0.02, -0.15, 0.004];
         let eci = CartesianState::from_array(&at.deputy_row(&rel));
         let f = dynamics.frame(&x).unwrap();
@@ -193,8 +194,8 @@ mod tests {
         }
         assert_eq!(at.chief_row(&x), chief.to_array());
         let lvlh = FrameConversion::new(TrajectoryFrame::Lvlh, dynamics);
-        assert_eq!(lvlh.at(&x).unwrap().deputy_row(&rel), rel);
-        assert_eq!(lvlh.at(&x).unwrap().chief_row(&x), x);
-        assert!(conv.at(&[0.0; 6]).is_err());
+        assert_eq!(lvlh.at(0.0, &x).unwrap().deputy_row(&rel), rel);
+        assert_eq!(lvlh.at(0.0, &x).unwrap().chief_row(&x), x);
+        assert!(conv.at(0.0, &[0.0; 6]).is_err());
     }
 }

@@ -3,8 +3,11 @@
 //!
 //! Deputies are propagated relative to this chief; the chief quantities they need (frame rates,
 //! their derivatives, J2 and drag terms) are recomputed from the interpolated hybrid state with
-//! the chief's equations of motion ([`ChiefDynamics::frame`]).
+//! the chief's equations of motion ([`ChiefDynamics::frame`]); with NRLMSISE-00 the
+//! atmosphere around the chief comes from a series fitted once per chief step
+//! ([`DensitySeries`]).
 
+use super::density_series::DensitySeries;
 use crate::dynamics::{ChiefDynamics, ChiefFrame, DynamicsError};
 use crate::integrate::solver::dense_eval_fixed;
 use crate::integrate::{Integrator, IntegratorOptions, Method, Outcome, Stats, Tolerance};
@@ -16,6 +19,26 @@ struct Segment {
     t0: f64,
     t1: f64,
     coef: Vec<f64>,
+    /// The atmosphere around the chief over the step (NRLMSISE-00 only).
+    density: Option<DensitySeries>,
+}
+
+impl Segment {
+    /// The chief's hybrid state at `t` [s] inside the segment.
+    #[inline]
+    fn state_at(&self, t: f64) -> [f64; 6] {
+        dense_eval_fixed::<6>(&self.coef, (t - self.t0) / (self.t1 - self.t0))
+    }
+
+    /// The chief's frame at `t` [s] inside the segment.
+    #[inline]
+    fn frame_at(&self, dynamics: &ChiefDynamics, t: f64) -> Result<ChiefFrame, DynamicsError> {
+        let x = self.state_at(t);
+        match &self.density {
+            None => dynamics.frame(&x),
+            Some(series) => dynamics.frame_with_density(&x, Some(&series.at(t))),
+        }
+    }
 }
 
 /// The chief's dense trajectory over a sliding time range.
@@ -103,11 +126,8 @@ impl ChiefEphemeris {
     /// Outside the covered range, or the chief dynamics' error.
     #[inline]
     pub fn frame_at_hinted(&self, t: f64, hint: &SegmentHint) -> Result<ChiefFrame, DynamicsError> {
-        let seg = self.segment_hinted(t, Some(hint))?;
-        self.dynamics.frame(&dense_eval_fixed::<6>(
-            &seg.coef,
-            (t - seg.t0) / (seg.t1 - seg.t0),
-        ))
+        self.segment_hinted(t, Some(hint))?
+            .frame_at(&self.dynamics, t)
     }
 
     /// The chief's hybrid state at `t` [s].
@@ -116,11 +136,7 @@ impl ChiefEphemeris {
     /// [`DynamicsError::OutsideEphemeris`] if `t` is not covered.
     #[inline]
     pub fn state_at(&self, t: f64) -> Result<[f64; 6], DynamicsError> {
-        let seg = self.segment(t)?;
-        Ok(dense_eval_fixed::<6>(
-            &seg.coef,
-            (t - seg.t0) / (seg.t1 - seg.t0),
-        ))
+        Ok(self.segment(t)?.state_at(t))
     }
 
     /// The chief's frame quantities at `t` [s].
@@ -129,7 +145,7 @@ impl ChiefEphemeris {
     /// Outside the covered range, or the chief dynamics' error.
     #[inline]
     pub fn frame_at(&self, t: f64) -> Result<ChiefFrame, DynamicsError> {
-        self.dynamics.frame(&self.state_at(t)?)
+        self.segment(t)?.frame_at(&self.dynamics, t)
     }
 
     /// The `(start, end)` times [s] of the covered steps that end after `t` [s], in order.
@@ -148,11 +164,23 @@ impl ChiefEphemeris {
         }
     }
 
-    fn push(&mut self, t0: f64, t1: f64, coef: &[f64]) {
+    /// Appends the chief's step from `t0` to `t1` with dense coefficients `coef`.
+    ///
+    /// # Errors
+    /// With NRLMSISE-00, the chief below the model inside the step.
+    fn push(&mut self, t0: f64, t1: f64, coef: &[f64]) -> Result<(), DynamicsError> {
         let mut buf = self.spare.pop().unwrap_or_default();
         buf.clear();
         buf.extend_from_slice(coef);
-        self.segments.push_back(Segment { t0, t1, coef: buf });
+        let mut segment = Segment {
+            t0,
+            t1,
+            coef: buf,
+            density: None,
+        };
+        segment.density = DensitySeries::fit(&self.dynamics, t0, t1, |t| segment.state_at(t))?;
+        self.segments.push_back(segment);
+        Ok(())
     }
 
     /// Removes every segment (e.g. before restarting the chief after an event).
@@ -231,7 +259,8 @@ impl ChiefPropagator {
         while self.integrator.t() < t_until.min(t_stop) {
             self.integrator.step(t_stop)?;
             let (t0, t1, coef) = self.integrator.dense_coefficients()?;
-            eph.push(t0, t1, coef);
+            eph.push(t0, t1, coef)
+                .map_err(|error| Outcome::SystemError { t_s: t0, error })?;
         }
         Ok(())
     }

@@ -135,7 +135,7 @@ fn propagate(
             x[5] = unwrap(x[5], prev_angles.1);
             prev_angles = (x[3], x[5]);
             chief_states.push(x);
-            let f = match dynamics.frame(&x) {
+            let f = match dynamics.rates_at(t, &x) {
                 Ok(f) => f,
                 Err(e) => {
                     conversion_error.get_or_insert(Failure::of_dynamics(e, t, Body::Chief));

@@ -11,6 +11,7 @@
 
 mod block;
 pub mod chief_track;
+pub mod density_series;
 pub mod eci_output;
 pub mod ephemeris;
 pub mod failure;

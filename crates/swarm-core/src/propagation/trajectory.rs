@@ -105,7 +105,7 @@ impl SampleSink for Trajectory {
             if !self.stride.keeps(w.first_sample + k) {
                 continue;
             }
-            let frame = self.frame.at(&w.chief[k])?;
+            let frame = self.frame.at(w.t_s[k], &w.chief[k])?;
             self.t_s.push(w.t_s[k]);
             self.chief.push(frame.chief_row(&w.chief[k]));
             for j in 0..w.n_deputies() {

@@ -4,6 +4,8 @@
 
 use super::check::{finite, in_range, show};
 use super::error::ScenarioError;
+use crate::atmosphere::nrlmsise00::SpaceWeather;
+use crate::atmosphere::thermosphere::{EarthClock, Thermosphere};
 use crate::atmosphere::Atmosphere;
 use crate::constants::R_EARTH_M;
 use crate::dynamics::{DragVelocity, Model};
@@ -635,6 +637,88 @@ impl<K: Kind> OutputConfig<K> {
     }
 }
 
+/// `drag.atmosphere`: the density model a scenario names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AtmosphereName {
+    /// Vallado's exponential table as printed.
+    Exponential,
+    /// The table smoothed by a 5 km Gaussian (the default).
+    #[default]
+    ExponentialSmooth,
+    /// NRLMSISE-00 under `[drag.space_weather]` (needs `chief.epoch`).
+    Nrlmsise00,
+}
+
+/// `[drag.space_weather]`: NRLMSISE-00's drivers, constant over the run. Defaults: moderate
+/// activity (F10.7 = F10.7a = 150 sfu, Ap = 15).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpaceWeatherConfig {
+    /// F10.7 of the previous day [sfu].
+    #[serde(default = "default_f107")]
+    pub f107_sfu: f64,
+    /// 81-day centred mean of F10.7 [sfu].
+    #[serde(default = "default_f107")]
+    pub f107a_sfu: f64,
+    /// Daily Ap.
+    #[serde(default = "default_ap")]
+    pub ap: f64,
+}
+
+fn default_f107() -> f64 {
+    SpaceWeather::MODERATE.f107_sfu
+}
+fn default_ap() -> f64 {
+    SpaceWeather::MODERATE.ap
+}
+
+impl Default for SpaceWeatherConfig {
+    fn default() -> Self {
+        SpaceWeatherConfig {
+            f107_sfu: default_f107(),
+            f107a_sfu: default_f107(),
+            ap: default_ap(),
+        }
+    }
+}
+
+/// The range of F10.7 and its mean the scenario accepts [sfu]: the solar cycle's span with a
+/// margin (daily values from about 60 to 400 sfu were observed since 1947; NRLMSISE-00 was
+/// fitted within it).
+pub const F107_RANGE_SFU: (f64, f64) = (50.0, 400.0);
+
+/// The range of the daily Ap the scenario accepts (the index's definition).
+pub const AP_RANGE: (f64, f64) = (0.0, 400.0);
+
+impl SpaceWeatherConfig {
+    pub(crate) fn validate(&self) -> Result<(), ScenarioError> {
+        let (lo, hi) = F107_RANGE_SFU;
+        for (key, v) in [
+            ("drag.space_weather.f107_sfu", self.f107_sfu),
+            ("drag.space_weather.f107a_sfu", self.f107a_sfu),
+        ] {
+            in_range(key, v, (lo..=hi).contains(&v), &format!("{lo} to {hi}"))?;
+        }
+        let (lo, hi) = AP_RANGE;
+        in_range(
+            "drag.space_weather.ap",
+            self.ap,
+            (lo..=hi).contains(&self.ap),
+            &format!("{lo} to {hi}"),
+        )
+    }
+
+    /// As the model takes it.
+    pub fn weather(&self) -> SpaceWeather {
+        SpaceWeather {
+            f107_sfu: self.f107_sfu,
+            f107a_sfu: self.f107a_sfu,
+            ap: self.ap,
+        }
+    }
+}
+
 /// Drag properties of one spacecraft, as a TOML table.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -664,9 +748,11 @@ pub struct DragConfig {
     pub mass_kg: f64,
     /// The chief's properties (default: the deputies' mean `1/2 C_d A/m`).
     pub chief: Option<SpacecraftDrag>,
-    /// Density model: `exponential_smooth` (default) or `exponential`.
+    /// Density model: `exponential_smooth` (default), `exponential` or `nrlmsise00`.
     #[serde(default)]
-    pub atmosphere: Atmosphere,
+    pub atmosphere: AtmosphereName,
+    /// NRLMSISE-00's space weather (only with `atmosphere = "nrlmsise00"`).
+    pub space_weather: Option<SpaceWeatherConfig>,
     /// Deputy velocity relative to the atmosphere: `exact` (default) or `paper_eq70`.
     #[serde(default)]
     pub deputy_velocity: DragVelocity,
@@ -698,7 +784,8 @@ impl Default for DragConfig {
             area_m2: default_area(),
             mass_kg: default_mass(),
             chief: None,
-            atmosphere: Atmosphere::default(),
+            atmosphere: AtmosphereName::default(),
+            space_weather: None,
             deputy_velocity: DragVelocity::default(),
             cd_sigma: None,
             area_sigma_m2: None,
@@ -797,7 +884,45 @@ impl DragConfig {
         if let Some(c) = &self.chief {
             check_drag("drag.chief.", c.cd, c.area_m2, c.mass_kg)?;
         }
+        if let Some(w) = &self.space_weather {
+            if self.atmosphere != AtmosphereName::Nrlmsise00 {
+                return Err(ScenarioError::new(
+                    "drag.space_weather",
+                    "applies to drag.atmosphere = \"nrlmsise00\" only",
+                ));
+            }
+            w.validate()?;
+        }
         Ok(())
+    }
+
+    /// The density model of a run whose t = 0 is `epoch`.
+    ///
+    /// # Errors
+    /// NRLMSISE-00 without an epoch (it needs the date and the Earth's orientation).
+    pub fn atmosphere(&self, epoch: Option<&RunEpoch>) -> Result<Atmosphere, ScenarioError> {
+        Ok(match self.atmosphere {
+            AtmosphereName::Exponential => Atmosphere::Exponential,
+            AtmosphereName::ExponentialSmooth => Atmosphere::ExponentialSmooth,
+            AtmosphereName::Nrlmsise00 => {
+                let Some(epoch) = epoch else {
+                    return Err(ScenarioError::new(
+                        "drag.atmosphere",
+                        "\"nrlmsise00\" needs chief.epoch (the date and the Earth's \
+                         orientation set its density)",
+                    ));
+                };
+                let (day, seconds) = epoch.utc_day_of_year_and_seconds(0.0);
+                Atmosphere::Nrlmsise00(Thermosphere {
+                    weather: self.space_weather.unwrap_or_default().weather(),
+                    clock: EarthClock {
+                        earth_rotation_angle0_rad: epoch.earth_rotation_angle_rad(0.0),
+                        day_of_year0: f64::from(day) + seconds / crate::constants::SECONDS_PER_DAY_S,
+                        days_in_year: f64::from(epoch.utc_days_in_year()),
+                    },
+                })
+            }
+        })
     }
 }
 
@@ -818,6 +943,9 @@ pub fn validate_shared<K: Kind>(
     output.validate()?;
     if let Some(d) = drag {
         d.validate()?;
+        if dynamics.model.has_drag() {
+            d.atmosphere(chief.run_epoch()?.as_ref())?;
+        }
     }
     if dynamics.model == Model::Hcw && dynamics.formulation == Formulation::Inertial {
         return Err(ScenarioError::new(

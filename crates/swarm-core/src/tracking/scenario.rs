@@ -48,7 +48,7 @@ use crate::plan::SharedPlan;
 use crate::propagation::Formulation;
 use crate::scenario::check::in_range;
 use crate::scenario::{
-    deserialize_toml, validate_shared, ChiefConfig, DragConfig, DynamicsConfig, IntegratorConfig,
+    deserialize_toml, validate_shared, AtmosphereName, ChiefConfig, DragConfig, DynamicsConfig, IntegratorConfig,
     OutputConfig, ScenarioError, TrackKind,
 };
 use serde::{Deserialize, Serialize};
@@ -381,6 +381,18 @@ impl TrackingScenario {
             &self.output,
             self.drag.as_ref(),
         )?;
+        if self
+            .drag
+            .as_ref()
+            .is_some_and(|d| d.atmosphere == AtmosphereName::Nrlmsise00)
+        {
+            return Err(ScenarioError::new(
+                "drag.atmosphere",
+                "\"nrlmsise00\" is not available to `track` yet (its references and controllers \
+                 take the chief's frame without a time); use exponential or exponential_smooth, \
+                 or `run` / `propagate`",
+            ));
+        }
         if self.drag.as_ref().is_some_and(DragConfig::is_heterogeneous) {
             return Err(ScenarioError::new(
                 "drag",

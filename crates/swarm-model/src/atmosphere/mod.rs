@@ -13,9 +13,15 @@
 //! 4 % above 150 km (tests below). Its density is interpolated from a table computed by
 //! `build.rs` when the crate is compiled: a density call never allocates or initialises
 //! anything, and needs no `exp` (so that a block of deputies evaluates it in SIMD lanes).
+//!
+//! [`Atmosphere::Nrlmsise00`] is the empirical NRLMSISE-00 ([`nrlmsise00`]) driven by constant
+//! space weather and the run's clock ([`thermosphere`]): its density depends on the geodetic
+//! position, the local time and the date, not on the altitude alone, so the dynamics evaluate
+//! it at the spacecraft's inertial position and time ([`thermosphere::Thermosphere`]).
 
 pub mod nrlmsise00;
 mod table;
+pub mod thermosphere;
 mod vallado;
 
 use crate::math;
@@ -23,8 +29,8 @@ use table::SMOOTH_RHO;
 use vallado::{band, smooth_log_density, BASE_ALTITUDE_KM, NOMINAL_DENSITY_KG_M3, SCALE_HEIGHT_KM};
 use vallado::{SMOOTH_TABLE_STEP_KM, SMOOTH_TABLE_TOP_KM};
 
-/// An atmospheric density model: density and its derivative with respect to altitude.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+/// An atmospheric density model.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Atmosphere {
@@ -33,17 +39,38 @@ pub enum Atmosphere {
     /// Vallado's table with its ln(rho) smoothed by a 5 km Gaussian (the default).
     #[default]
     ExponentialSmooth,
+    /// NRLMSISE-00 under constant space weather, on the run's clock.
+    Nrlmsise00(thermosphere::Thermosphere),
 }
 
 impl Atmosphere {
     /// The names accepted in scenario files.
-    pub const NAMES: &'static str = "exponential, exponential_smooth";
+    pub const NAMES: &'static str = "exponential, exponential_smooth, nrlmsise00";
+
+    /// True if the density depends on the altitude alone (the exponential tables), so that
+    /// [`Atmosphere::density`] is the model itself.
+    #[inline]
+    pub fn is_altitude_only(&self) -> bool {
+        !matches!(self, Atmosphere::Nrlmsise00(_))
+    }
 
     /// Density rho [kg/m^3] and d rho / d altitude [kg/m^4] at geometric altitude `alt_m` [m].
+    ///
+    /// For [`Atmosphere::Nrlmsise00`], whose density depends on where and when as well, this is
+    /// its profile above the point of the equator on the inertial x axis at `t = 0` (the
+    /// derivative by a central difference over 1 m); the dynamics use
+    /// [`thermosphere::Thermosphere::density_eci`] instead.
     #[inline]
     pub fn density(self, alt_m: f64) -> (f64, f64) {
         let alt_km = alt_m * 1e-3;
         match self {
+            Atmosphere::Nrlmsise00(th) => {
+                let at = |a: f64| {
+                    th.density_eci(0.0, &[crate::constants::R_EARTH_M + a, 0.0, 0.0])
+                        .rho_kg_m3
+                };
+                (at(alt_m), 0.5 * (at(alt_m + 1.0) - at(alt_m - 1.0)))
+            }
             Atmosphere::Exponential => {
                 let k = band(alt_km);
                 let h = SCALE_HEIGHT_KM[k];

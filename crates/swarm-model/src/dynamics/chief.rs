@@ -7,7 +7,9 @@
 
 use super::drag::Drag;
 use super::gravity::GravityField;
+use super::local_density::{nrlmsise00_local_density, LocalDensity};
 use super::DynamicsError;
+use crate::atmosphere::Atmosphere;
 use crate::constants::{OMEGA_EARTH_RAD_S, R_EARTH_M};
 use crate::math;
 
@@ -57,20 +59,125 @@ pub struct ChiefFrame {
     pub v_atm_m_s: [f64; 3],
     /// `C |V_a|` of the chief [1/s] (Eq. 55 with `C = 1/2 C_d A/m rho`); 0 without drag.
     pub c_va: f64,
+    /// The atmosphere at and around the chief (zero without drag).
+    pub density: LocalDensity,
+}
+
+/// [`DynamicsError::Degenerate`] unless `r > 0` and `h > 0`.
+#[inline(always)]
+fn check_hybrid(x: &[f64; 6]) -> Result<(), DynamicsError> {
+    let (r, h) = (x[0], x[2]);
+    if r > 0.0 && h > 0.0 {
+        Ok(())
+    } else {
+        Err(DynamicsError::Degenerate { r_m: r, h_m2_s: h })
+    }
 }
 
 impl ChiefDynamics {
-    /// Derivative and frame quantities at hybrid state `x`.
+    /// Derivative and frame quantities at hybrid state `x` with an atmosphere that does not
+    /// depend on time (every model but NRLMSISE-00, for which this is the frame at `t = 0`:
+    /// use [`ChiefDynamics::frame_at`]).
     ///
     /// # Errors
-    /// [`DynamicsError::BelowSurface`] when drag is on and the chief is below the surface;
-    /// [`DynamicsError::Degenerate`] for r <= 0 or h <= 0.
+    /// As [`ChiefDynamics::frame_at`].
     #[inline]
     pub fn frame(&self, x: &[f64; 6]) -> Result<ChiefFrame, DynamicsError> {
-        let [r, vx, h, _raan, inc, th] = *x;
-        if !(r > 0.0 && h > 0.0) {
-            return Err(DynamicsError::Degenerate { r_m: r, h_m2_s: h });
+        self.frame_at(0.0, x)
+    }
+
+    /// Derivative and frame quantities at hybrid state `x`, `t_s` after the epoch (the time
+    /// matters to NRLMSISE-00 alone).
+    ///
+    /// # Errors
+    /// [`DynamicsError::BelowSurface`] when drag is on and the chief is below the surface (or
+    /// below NRLMSISE-00's lowest altitude, 72.5 km); [`DynamicsError::Degenerate`] for
+    /// r <= 0 or h <= 0.
+    #[inline]
+    pub fn frame_at(&self, t_s: f64, x: &[f64; 6]) -> Result<ChiefFrame, DynamicsError> {
+        check_hybrid(x)?;
+        let density = self.local_density(t_s, x, true)?;
+        self.frame_with_density(x, density.as_ref())
+    }
+
+    /// The time derivative of hybrid state `x` `t_s` after the epoch (Eqs. 45-50): the
+    /// `xdot` of [`ChiefDynamics::frame_at`], with NRLMSISE-00 evaluated once, at the chief
+    /// (the frame's other quantities then lack the density's derivatives).
+    ///
+    /// # Errors
+    /// As [`ChiefDynamics::frame_at`].
+    #[inline]
+    pub fn derivative_at(&self, t_s: f64, x: &[f64; 6]) -> Result<[f64; 6], DynamicsError> {
+        Ok(self.rates_at(t_s, x)?.xdot)
+    }
+
+    /// [`ChiefDynamics::frame_at`] with NRLMSISE-00 evaluated once, at the chief: `xdot` and
+    /// the rotation rates are exact, `alpha_x_rad_s2` lacks the density's rate of change and
+    /// [`ChiefFrame::density`] its derivatives (the same frame as `frame_at` with the
+    /// exponential tables).
+    ///
+    /// # Errors
+    /// As [`ChiefDynamics::frame_at`].
+    #[inline]
+    pub fn rates_at(&self, t_s: f64, x: &[f64; 6]) -> Result<ChiefFrame, DynamicsError> {
+        check_hybrid(x)?;
+        let density = self.local_density(t_s, x, false)?;
+        self.frame_with_density(x, density.as_ref())
+    }
+
+    /// The atmosphere at and around the chief (`None` without drag): with an exponential table
+    /// its density and radial log-derivative at the chief's altitude; with NRLMSISE-00 the
+    /// model of [`super::local_density`], with its derivatives if `full`.
+    ///
+    /// # Errors
+    /// [`DynamicsError::BelowSurface`] below the surface or NRLMSISE-00's lowest altitude.
+    #[inline]
+    pub fn local_density(
+        &self,
+        t_s: f64,
+        x: &[f64; 6],
+        full: bool,
+    ) -> Result<Option<LocalDensity>, DynamicsError> {
+        let Some(d) = &self.drag else {
+            return Ok(None);
+        };
+        let alt = x[0] - R_EARTH_M;
+        if alt < 0.0 {
+            return Err(DynamicsError::BelowSurface { altitude_m: alt });
         }
+        match &d.atmosphere {
+            Atmosphere::Nrlmsise00(th) => nrlmsise00_local_density(th, t_s, x, full)
+                .map(Some)
+                .map_err(|e| DynamicsError::BelowSurface {
+                    altitude_m: e.alt_m,
+                }),
+            table => {
+                let (rho, drho) = table.density(alt);
+                let dln_rho_dr_per_m = drho / rho;
+                Ok(Some(LocalDensity {
+                    rho_kg_m3: rho,
+                    dln_rho_dt_per_s: dln_rho_dr_per_m * x[1],
+                    gradient_per_m: [dln_rho_dr_per_m, 0.0, 0.0],
+                    hessian_per_m2: [0.0; 6],
+                }))
+            }
+        }
+    }
+
+    /// Derivative and frame quantities at hybrid state `x` with the atmosphere `density` at
+    /// the chief (`None` without drag; from [`ChiefDynamics::local_density`] or an
+    /// interpolation of it along the chief's path).
+    ///
+    /// # Errors
+    /// [`DynamicsError::Degenerate`] for r <= 0 or h <= 0.
+    #[inline]
+    pub fn frame_with_density(
+        &self,
+        x: &[f64; 6],
+        density: Option<&LocalDensity>,
+    ) -> Result<ChiefFrame, DynamicsError> {
+        check_hybrid(x)?;
+        let [r, vx, h, _raan, inc, th] = *x;
         let k = self.field.k_j2_m5_s2;
         let mu = self.field.mu_m3_s2;
         let (si, ci) = math::sin_cos(inc);
@@ -88,17 +195,12 @@ impl ChiefDynamics {
         let va = math::sqrt(
             v_atm_m_s[0] * v_atm_m_s[0] + v_atm_m_s[1] * v_atm_m_s[1] + v_atm_m_s[2] * v_atm_m_s[2],
         );
-        let (c_va, drho_dr_over_rho, b_rho) = match &self.drag {
-            Some(d) => {
-                let alt = r - R_EARTH_M;
-                if alt < 0.0 {
-                    return Err(DynamicsError::BelowSurface { altitude_m: alt });
-                }
-                let (rho, drho) = d.atmosphere.density(alt);
-                let b_rho = d.half_cd_a_over_m_m2_kg * rho;
-                (b_rho * va, drho / rho, b_rho)
+        let (c_va, dln_rho_dt, b_rho) = match (&self.drag, density) {
+            (Some(d), Some(l)) => {
+                let b_rho = d.half_cd_a_over_m_m2_kg * l.rho_kg_m3;
+                (b_rho * va, l.dln_rho_dt_per_s, b_rho)
             }
-            None => (0.0, 0.0, 0.0),
+            _ => (0.0, 0.0, 0.0),
         };
 
         // Eqs. 45-50.
@@ -129,8 +231,8 @@ impl ChiefDynamics {
             ];
             let dva_norm =
                 (v_atm_m_s[0] * dva[0] + v_atm_m_s[1] * dva[1] + v_atm_m_s[2] * dva[2]) / va;
-            // C|V_a| = b rho |V_a|, d/dt = b (rho' rdot |V_a| + rho d|V_a|/dt).
-            let dc_va = b_rho * (drho_dr_over_rho * rdot * va + dva_norm);
+            // C|V_a| = b rho |V_a|, d/dt = b rho (d ln rho/dt |V_a| + d|V_a|/dt).
+            let dc_va = b_rho * (dln_rho_dt * va + dva_norm);
             let g = r2 * ct * si / h; // t2 = -c_va * we * g
             let dg = (2.0 * r * rdot * ct * si - r2 * st * thdot * si + r2 * ct * ci * incdot) / h
                 - g * hdot / h;
@@ -159,6 +261,7 @@ impl ChiefDynamics {
             zeta,
             v_atm_m_s,
             c_va,
+            density: density.copied().unwrap_or_default(),
         })
     }
 
@@ -173,11 +276,12 @@ impl ChiefDynamics {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::atmosphere::Atmosphere;
     use crate::dynamics::drag::DragProperties;
     use crate::dynamics::gravity::Gravity;
 
-    fn models() -> [ChiefDynamics; 3] {
+    fn models() -> [ChiefDynamics; 4] {
+        use crate::atmosphere::nrlmsise00::SpaceWeather;
+        use crate::atmosphere::thermosphere::{EarthClock, Thermosphere};
         let j2 = GravityField::earth(Gravity::J2);
         [
             ChiefDynamics {
@@ -195,23 +299,40 @@ mod tests {
                     Atmosphere::ExponentialSmooth,
                 )),
             },
+            ChiefDynamics {
+                field: j2,
+                drag: Some(Drag::new(
+                    &DragProperties::MORGAN_FEMTOSAT,
+                    Atmosphere::Nrlmsise00(Thermosphere {
+                        weather: SpaceWeather::HIGH,
+                        clock: EarthClock {
+                            earth_rotation_angle0_rad: 0.4,
+                            day_of_year0: 172.25,
+                            days_in_year: 365.0,
+                        },
+                    }),
+                )),
+            },
         ]
     }
 
     /// alpha_x_rad_s2 and alpha_z_rad_s2 equal the derivatives of omega_x_rad_s, omega_z_rad_s along the flow, checked by
-    /// central differences of the frame rates along `x +- dt * xdot` (second-order accurate).
+    /// central differences of the frame rates along `(t, x) +- dt * (1, xdot)` (second-order
+    /// accurate; with NRLMSISE-00 the density's rate of change along the motion enters
+    /// alpha_x).
     #[test]
     fn alpha_is_the_derivative_of_omega() {
         let x0 = [6.88e6, 12.0, 5.24e10, 0.3, 0.8, 0.7];
+        let t0 = 1_000.0;
         for m in models() {
-            let f = m.frame(&x0).unwrap();
+            let f = m.frame_at(t0, &x0).unwrap();
             let dt = 1e-2;
             let step = |s: f64| {
                 let mut x = x0;
                 for k in 0..6 {
                     x[k] += s * dt * f.xdot[k];
                 }
-                m.frame(&x).unwrap()
+                m.frame_at(t0 + s * dt, &x).unwrap()
             };
             let (fp, fm) = (step(1.0), step(-1.0));
             let ax = (fp.omega_x_rad_s - fm.omega_x_rad_s) / (2.0 * dt);
@@ -227,6 +348,29 @@ mod tests {
                 f.alpha_z_rad_s2
             );
         }
+    }
+
+    /// With NRLMSISE-00 the frame's `d ln rho / dt` is the rate of the density along the
+    /// motion: against a central difference over `(t, x) +- dt (1, xdot)` with dt = 1 s at
+    /// eight places along the orbit. Measured: 2.6e-9 /s at most, of rates up to 1.4e-3 /s
+    /// (2e-6 of the rate: the truncation of the gradient's central differences over 1 km).
+    #[test]
+    fn density_rate_follows_the_motion() {
+        let m = models()[3];
+        let mut worst = 0.0f64;
+        for k in 0..8 {
+            let x0 = [6.88e6, 12.0, 5.24e10, 0.3, 0.8, 0.8 * f64::from(k)];
+            let t0 = 700.0 * f64::from(k);
+            let f = m.frame_at(t0, &x0).unwrap();
+            let dt = 1.0;
+            let ln_rho = |s: f64| {
+                let x: [f64; 6] = core::array::from_fn(|i| x0[i] + s * dt * f.xdot[i]);
+                math::ln(m.rates_at(t0 + s * dt, &x).unwrap().density.rho_kg_m3)
+            };
+            let fd = (ln_rho(1.0) - ln_rho(-1.0)) / (2.0 * dt);
+            worst = worst.max((fd - f.density.dln_rho_dt_per_s).abs());
+        }
+        assert!(worst < 5e-9, "{worst:e}");
     }
 
     /// omega_y = -i' sin th + Omega' cos th sin i vanishes (Eq. 52) and

@@ -4,17 +4,21 @@
 use super::drag::Drag;
 use super::gravity::GravityField;
 use super::DynamicsError;
+use crate::atmosphere::nrlmsise00::MIN_ALTITUDE_KM;
+use crate::atmosphere::Atmosphere;
 use crate::constants::{OMEGA_EARTH_RAD_S, R_EARTH_M};
 use crate::math;
 
 /// The ECI acceleration [m/s^2] of a body at position `r` [m] and velocity `v` [m/s] in `field`,
-/// with `drag` if given.
+/// `t_s` after the epoch (the time matters to NRLMSISE-00 alone), with `drag` if given.
 ///
 /// # Errors
-/// [`DynamicsError::BelowSurface`] with drag below the surface.
+/// [`DynamicsError::BelowSurface`] with drag below the surface (or below NRLMSISE-00's lowest
+/// altitude, 72.5 km).
 #[inline]
 pub fn acceleration_eci(
     field: &GravityField,
+    t_s: f64,
     r: &[f64; 3],
     v: &[f64; 3],
     drag: Option<&Drag>,
@@ -27,7 +31,18 @@ pub fn acceleration_eci(
         if alt < 0.0 {
             return Err(DynamicsError::BelowSurface { altitude_m: alt });
         }
-        let (rho, _) = d.atmosphere.density(alt);
+        let rho = match &d.atmosphere {
+            Atmosphere::Nrlmsise00(th) => {
+                let at = th.density_eci(t_s, r);
+                if !(at.alt_m >= MIN_ALTITUDE_KM * 1e3) {
+                    return Err(DynamicsError::BelowSurface {
+                        altitude_m: at.alt_m,
+                    });
+                }
+                at.rho_kg_m3
+            }
+            table => table.density(alt).0,
+        };
         let va = [
             v[0] + OMEGA_EARTH_RAD_S * r[1],
             v[1] - OMEGA_EARTH_RAD_S * r[0],

@@ -12,12 +12,14 @@ pub mod drag;
 pub mod gravity;
 pub mod hcw;
 pub mod inertial;
+pub mod local_density;
 pub mod relative;
 
 pub use chief::{ChiefDynamics, ChiefFrame};
 pub use drag::{Drag, DragProperties};
 pub use gravity::{Gravity, GravityField};
 pub use hcw::{hcw_closed_form, Hcw};
+pub use local_density::LocalDensity;
 pub use relative::{DragVelocity, RelativeDrag, RelativeModel};
 
 use core::fmt;

@@ -38,7 +38,8 @@ pub enum DragVelocity {
 /// Drag settings of the relative model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RelativeDrag {
-    /// Density model (the same one the chief uses).
+    /// Density model (the same one the chief uses). With NRLMSISE-00 a deputy's density comes
+    /// from the chief frame's [`ChiefFrame::density`] ([`super::local_density`]).
     pub atmosphere: Atmosphere,
     /// Form of the deputy's atmosphere-relative velocity.
     pub velocity: DragVelocity,
@@ -304,7 +305,12 @@ impl RelativeModel {
         if alt < 0.0 {
             return Err(DynamicsError::BelowSurface { altitude_m: alt });
         }
-        let (rho, _) = d.atmosphere.density(alt);
+        let rho = if d.atmosphere.is_altitude_only() {
+            d.atmosphere.density(alt).0
+        } else {
+            // NRLMSISE-00: the chief's local model of ln rho at the deputy's offset.
+            f.density.at_offset(rj - f.x[0], s[1], s[2])
+        };
         drag_difference(d.velocity == DragVelocity::Exact, f, half_b, s, rho, a);
         Ok(())
     }

@@ -15,9 +15,9 @@ pub(super) const DEG_TO_RAD: f64 = 1.74533e-2;
 /// One day of year in radians of the annual cycle (2 pi / 365).
 pub(super) const DAY_TO_RAD: f64 = 1.72142e-2;
 /// One hour of local time in radians of the diurnal cycle.
-const HOUR_TO_RAD: f64 = 0.2618;
+pub(super) const HOUR_TO_RAD: f64 = 0.2618;
 /// One second of universal time in radians of the diurnal cycle.
-const SECOND_TO_RAD: f64 = 7.2722e-5;
+pub(super) const SECOND_TO_RAD: f64 = 7.2722e-5;
 
 /// What every expansion of one evaluation shares: associated Legendre functions of the
 /// latitude, the harmonics of local time, the seasonal cosines' argument and the solar and

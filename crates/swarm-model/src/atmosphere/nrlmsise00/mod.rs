@@ -127,6 +127,29 @@ impl Conditions {
     }
 }
 
+impl Conditions {
+    /// The same conditions with the longitude, the local time and the universal time reduced
+    /// to one turn and rescaled so that the model's rounded radians per unit (1.74533E-2 per
+    /// degree, 0.2618 per hour, 7.2722E-5 per second) take one turn to exactly 2 pi: the
+    /// density is then continuous where the longitude, the local time or the time of day
+    /// wraps, as a propagation needs. With NRL's constants each wrap is a step of up to
+    /// 1.5e-5 rad in the diurnal phase (a few parts in 1e6 of the density, which an
+    /// integrator's error estimate sees); the rescaling moves the density from NRL's by as
+    /// much (tested).
+    pub fn with_continuous_angles(self) -> Self {
+        use core::f64::consts::TAU;
+        let lst_h = math::rem_euclid(self.lst_h, 24.0);
+        let ut_s = math::rem_euclid(self.ut_s, 86_400.0);
+        let lon_deg = math::rem_euclid(self.lon_deg, 360.0);
+        Conditions {
+            lon_deg: lon_deg * (TAU / 360.0) / expansion::DEG_TO_RAD,
+            lst_h: lst_h * (TAU / 24.0) / expansion::HOUR_TO_RAD,
+            ut_s: ut_s * (TAU / 86_400.0) / expansion::SECOND_TO_RAD,
+            ..self
+        }
+    }
+}
+
 /// The atmosphere's composition and temperature at one point.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Composition {
