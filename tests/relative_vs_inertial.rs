@@ -304,9 +304,10 @@ fn nrlmsise00_relative_model_matches_inertial_truth() {
         [(1.8e-3, 1.3e-7), (2.2e-2, 1.4e-6)],
     ];
     for ((label, chief), bound) in cases()[..2].iter().zip(bounds) {
-        for ((activity, weather), (max_dp, max_dv)) in [("low", SpaceWeather::LOW), ("high", SpaceWeather::HIGH)]
-            .into_iter()
-            .zip(bound)
+        for ((activity, weather), (max_dp, max_dv)) in
+            [("low", SpaceWeather::LOW), ("high", SpaceWeather::HIGH)]
+                .into_iter()
+                .zip(bound)
         {
             let (dp, dv) =
                 disagreement(*chief, "j2_drag", DragVelocity::Exact, nrlmsise00(weather));

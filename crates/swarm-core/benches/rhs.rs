@@ -133,5 +133,57 @@ fn atmosphere(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench, atmosphere);
+/// NRLMSISE-00 in the dynamics: the chief's local model (15 evaluations, once per Chebyshev
+/// point of each chief step), and a block of 32 deputies whose chief frame carries it (each
+/// deputy an `exp` of the local model, deputy by deputy), beside `deputy_rhs/block/j2_drag`.
+fn nrlmsise00_dynamics(c: &mut Criterion) {
+    use swarm_core::atmosphere::nrlmsise00::SpaceWeather;
+    use swarm_core::atmosphere::thermosphere::{EarthClock, Thermosphere};
+    let mut g = c.benchmark_group("nrlmsise00_dynamics");
+    let atmosphere = Atmosphere::Nrlmsise00(Thermosphere {
+        weather: SpaceWeather::MODERATE,
+        clock: EarthClock {
+            earth_rotation_angle0_rad: 2.93,
+            day_of_year0: 60.5,
+            days_in_year: 365.0,
+        },
+    });
+    let field = GravityField::earth(Gravity::J2);
+    let chief = ChiefDynamics {
+        field,
+        drag: Some(Drag::new(&DragProperties::MORGAN_FEMTOSAT, atmosphere)),
+    };
+    let model = RelativeModel {
+        field,
+        drag: Some(RelativeDrag {
+            atmosphere,
+            velocity: DragVelocity::Exact,
+        }),
+    };
+    let x = chief0();
+    g.bench_function("local_density", |bn| {
+        bn.iter(|| chief.local_density(1000.0, black_box(&x), true).unwrap())
+    });
+    let density = chief.local_density(1000.0, &x, true).unwrap();
+    let deps = deputies();
+    let y: Vec<f64> = deps.iter().flatten().copied().collect();
+    let b = DragProperties::MORGAN_FEMTOSAT.half_cd_area_over_mass_m2_kg();
+    let half_b = vec![b; deps.len()];
+    let mut dydt = vec![0.0; y.len()];
+    g.throughput(Throughput::Elements(32));
+    g.bench_function("block", |bn| {
+        bn.iter(|| {
+            let f = chief
+                .frame_with_density(black_box(&x), density.as_ref())
+                .unwrap();
+            model
+                .block_derivative(&f, &half_b, black_box(&y), &mut dydt)
+                .unwrap();
+            dydt[3]
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench, atmosphere, nrlmsise00_dynamics);
 criterion_main!(benches);

@@ -91,8 +91,12 @@ pub(crate) fn rem_euclid(x: f64, m: f64) -> f64 {
     }
     #[cfg(not(feature = "std"))]
     {
-        let r = libm::fmod(x, m);
-        if r < 0.0 {
+        // By the floor rather than libm's fmod, whose integer code keeps panics linked. Within
+        // an ulp of std's result (exact when x / m is exact).
+        let r = x - m * libm::floor(x / m);
+        if r >= m.abs() {
+            r - m.abs()
+        } else if r < 0.0 {
             r + m.abs()
         } else {
             r

@@ -56,7 +56,8 @@ impl OdeSystem for InertialBodies {
             .zip(dydt.chunks_exact_mut(6))
             .zip(&self.drag)
         {
-            let a = self.acceleration(t, &[s[0], s[1], s[2]], &[s[3], s[4], s[5]], drag.as_ref())?;
+            let a =
+                self.acceleration(t, &[s[0], s[1], s[2]], &[s[3], s[4], s[5]], drag.as_ref())?;
             d[..3].copy_from_slice(&s[3..]);
             d[3..].copy_from_slice(&a);
         }

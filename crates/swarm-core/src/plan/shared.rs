@@ -2,9 +2,9 @@
 //! the chief, the dynamics, the integration settings and the sample times, from the shared
 //! tables ([`crate::scenario::tables`]).
 
+use crate::atmosphere::Atmosphere;
 use crate::constants::MU_EARTH_M3_S2;
 use crate::dynamics::{ChiefDynamics, Drag, GravityField, Model, RelativeDrag, RelativeModel};
-use crate::atmosphere::Atmosphere;
 use crate::epoch::RunEpoch;
 use crate::frames::{elements_to_hybrid, ClassicalElements};
 use crate::integrate::{adams, Method};

@@ -36,9 +36,7 @@ pub struct DensitySeries {
 
 /// The Chebyshev points of [-1, 1] (`cos(pi (k + 1/2) / N)`, first kind).
 fn chebyshev_points() -> [f64; NODES] {
-    core::array::from_fn(|k| {
-        (std::f64::consts::PI * (k as f64 + 0.5) / NODES as f64).cos()
-    })
+    core::array::from_fn(|k| (std::f64::consts::PI * (k as f64 + 0.5) / NODES as f64).cos())
 }
 
 impl DensitySeries {
@@ -185,7 +183,10 @@ mod tests {
                 let want = dynamics.local_density(t, &x, true).unwrap().unwrap();
                 let g = want.gradient_per_m[0].abs();
                 let off = |a: &[f64], b: &[f64], scale: f64| {
-                    a.iter().zip(b).map(|(p, q)| (p - q).abs() / scale).fold(0.0, f64::max)
+                    a.iter()
+                        .zip(b)
+                        .map(|(p, q)| (p - q).abs() / scale)
+                        .fold(0.0, f64::max)
                 };
                 for (w, e) in worst.iter_mut().zip([
                     (got.rho_kg_m3 / want.rho_kg_m3 - 1.0).abs(),
@@ -198,7 +199,10 @@ mod tests {
             }
         }
         let longest = steps.iter().map(|(a, b)| b - a).fold(0.0, f64::max);
-        println!("{} steps (longest {longest:.1} s); worst {worst:?}", steps.len());
+        println!(
+            "{} steps (longest {longest:.1} s); worst {worst:?}",
+            steps.len()
+        );
         // Measured: 5.5e-10 in the density, 3.3e-10 /s in its rate (against the model's
         // differences, themselves of that order), below 1e-9 of the radial gradient in every
         // derivative. The bounds: 4x.

@@ -917,7 +917,8 @@ impl DragConfig {
                     weather: self.space_weather.unwrap_or_default().weather(),
                     clock: EarthClock {
                         earth_rotation_angle0_rad: epoch.earth_rotation_angle_rad(0.0),
-                        day_of_year0: f64::from(day) + seconds / crate::constants::SECONDS_PER_DAY_S,
+                        day_of_year0: f64::from(day)
+                            + seconds / crate::constants::SECONDS_PER_DAY_S,
                         days_in_year: f64::from(epoch.utc_days_in_year()),
                     },
                 })

@@ -48,8 +48,8 @@ use crate::plan::SharedPlan;
 use crate::propagation::Formulation;
 use crate::scenario::check::in_range;
 use crate::scenario::{
-    deserialize_toml, validate_shared, AtmosphereName, ChiefConfig, DragConfig, DynamicsConfig, IntegratorConfig,
-    OutputConfig, ScenarioError, TrackKind,
+    deserialize_toml, validate_shared, AtmosphereName, ChiefConfig, DragConfig, DynamicsConfig,
+    IntegratorConfig, OutputConfig, ScenarioError, TrackKind,
 };
 use serde::{Deserialize, Serialize};
 

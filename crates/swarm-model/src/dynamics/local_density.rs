@@ -114,39 +114,40 @@ pub fn nrlmsise00_local_density(
     let f = |a: f64, b: f64, c: f64| {
         let (radial, along, cross) = (r + a * d, b * d, c * d);
         let scale = radial / math::sqrt(radial * radial + along * along + cross * cross);
-        let p = [0, 1, 2].map(|k| {
-            scale * (radial * axes[0][k] + along * axes[1][k] + cross * axes[2][k])
-        });
+        let [xh, yh, zh] = axes;
+        let p = [
+            scale * (radial * xh[0] + along * yh[0] + cross * zh[0]),
+            scale * (radial * xh[1] + along * yh[1] + cross * zh[1]),
+            scale * (radial * xh[2] + along * yh[2] + cross * zh[2]),
+        ];
         math::ln(th.density_eci(t_s, &p).rho_kg_m3)
     };
-    let unit = |k: usize, s: f64| {
-        let mut o = [0.0; 3];
-        o[k] = s;
-        o
-    };
-    let on_axis: [[f64; 2]; 3] = core::array::from_fn(|k| {
-        [1.0, -1.0].map(|s| {
-            let [a, b, c] = unit(k, s);
-            f(a, b, c)
-        })
-    });
-    let gradient_per_m = on_axis.map(|[p, m]| (p - m) / (2.0 * d));
-    let diagonal = on_axis.map(|[p, m]| (p - 2.0 * f0 + m) / (d * d));
-    // Mixed second derivatives from the diagonal points and (+, +), (-, -):
+    // ln rho two steps along each axis, each pair of axes; written out, so that no index is
+    // computed (and no bounds check can panic).
+    let [rp, rm] = [f(1.0, 0.0, 0.0), f(-1.0, 0.0, 0.0)];
+    let [yp, ym] = [f(0.0, 1.0, 0.0), f(0.0, -1.0, 0.0)];
+    let [zp, zm] = [f(0.0, 0.0, 1.0), f(0.0, 0.0, -1.0)];
+    let gradient_per_m = [
+        (rp - rm) / (2.0 * d),
+        (yp - ym) / (2.0 * d),
+        (zp - zm) / (2.0 * d),
+    ];
+    let second = |p: f64, m: f64| (p - 2.0 * f0 + m) / (d * d);
+    // Mixed second derivatives from the axis points and (+, +), (-, -):
     // f_ij = (f(+,+) + f(-,-) - f(+i) - f(-i) - f(+j) - f(-j) + 2 f0) / (2 d^2).
-    let mixed = [(0, 1), (0, 2), (1, 2)].map(|(i, j)| {
-        let both = |s: f64| {
-            let mut o = [0.0; 3];
-            o[i] = s;
-            o[j] = s;
-            f(o[0], o[1], o[2])
-        };
-        (both(1.0) + both(-1.0) - on_axis[i][0] - on_axis[i][1] - on_axis[j][0] - on_axis[j][1]
-            + 2.0 * f0)
-            / (2.0 * d * d)
+    let mixed = |pp: f64, mm: f64, axis_i: f64, axis_j: f64| {
+        (pp + mm - axis_i - axis_j + 2.0 * f0) / (2.0 * d * d)
+    };
+    let ry = mixed(f(1.0, 1.0, 0.0), f(-1.0, -1.0, 0.0), rp + rm, yp + ym);
+    let rz = mixed(f(1.0, 0.0, 1.0), f(-1.0, 0.0, -1.0), rp + rm, zp + zm);
+    let yz = mixed(f(0.0, 1.0, 1.0), f(0.0, -1.0, -1.0), yp + ym, zp + zm);
+    let hessian_per_m2 = [second(rp, rm), second(yp, ym), second(zp, zm), ry, rz, yz];
+    let [later, earlier] = [1.0, -1.0].map(|s| {
+        math::ln(
+            th.density_eci(t_s + s * TIME_STEP_S, &centre_point)
+                .rho_kg_m3,
+        )
     });
-    let [later, earlier] = [1.0, -1.0]
-        .map(|s| math::ln(th.density_eci(t_s + s * TIME_STEP_S, &centre_point).rho_kg_m3));
     // The chief moves at v_x along x_hat and h / r along y_hat.
     let dln_dt = gradient_per_m[0] * x[1]
         + gradient_per_m[1] * (x[2] / r)
@@ -155,14 +156,7 @@ pub fn nrlmsise00_local_density(
         rho_kg_m3: rho,
         dln_rho_dt_per_s: dln_dt,
         gradient_per_m,
-        hessian_per_m2: [
-            diagonal[0],
-            diagonal[1],
-            diagonal[2],
-            mixed[0],
-            mixed[1],
-            mixed[2],
-        ],
+        hessian_per_m2,
     })
 }
 
@@ -219,7 +213,14 @@ mod tests {
                 days_in_year: 365.0,
             },
         };
-        let x = [crate::constants::R_EARTH_M + 60e3, 0.0, 5.0e10, 0.0, 0.0, 0.0];
+        let x = [
+            crate::constants::R_EARTH_M + 60e3,
+            0.0,
+            5.0e10,
+            0.0,
+            0.0,
+            0.0,
+        ];
         assert!(nrlmsise00_local_density(&th, 0.0, &x, false).is_err());
     }
 }

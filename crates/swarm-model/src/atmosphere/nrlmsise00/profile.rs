@@ -208,17 +208,19 @@ fn spline(x: &[f64; NODES], y: &[f64; NODES], slope_0: f64, slope_n: f64) -> [f6
     y2
 }
 
-/// The cubic spline's value at `x` (bisection for the interval, then the cubic).
+/// The cubic spline's value at `x` (bisection for the interval, then the cubic; the indices
+/// are clamped to the nodes, a no-op that lets the compiler drop the bounds checks).
 fn splint(xa: &[f64; NODES], ya: &[f64; NODES], y2a: &[f64; NODES], x: f64) -> f64 {
     let (mut lo, mut hi) = (0, NODES - 1);
     while hi - lo > 1 {
-        let k = (hi + lo) / 2;
+        let k = ((hi + lo) / 2).min(NODES - 1);
         if xa[k] > x {
             hi = k;
         } else {
             lo = k;
         }
     }
+    let (lo, hi) = (lo.min(NODES - 1), hi.min(NODES - 1));
     let h = xa[hi] - xa[lo];
     let a = (xa[hi] - x) / h;
     let b = (x - xa[lo]) / h;
@@ -228,8 +230,11 @@ fn splint(xa: &[f64; NODES], ya: &[f64; NODES], y2a: &[f64; NODES], x: f64) -> f
 /// The cubic spline's integral from `xa[0]` to `x`.
 fn splini(xa: &[f64; NODES], ya: &[f64; NODES], y2a: &[f64; NODES], x: f64) -> f64 {
     let mut total = 0.0;
-    let (mut lo, mut hi) = (0, 1);
-    while x > xa[lo] && hi < NODES {
+    for lo in 0..NODES - 1 {
+        let hi = lo + 1;
+        if !(x > xa[lo]) {
+            break;
+        }
         let xx = if hi < NODES - 1 { x.min(xa[hi]) } else { x };
         let h = xa[hi] - xa[lo];
         let a = (xa[hi] - xx) / h;
@@ -243,8 +248,6 @@ fn splini(xa: &[f64; NODES], ya: &[f64; NODES], y2a: &[f64; NODES], x: f64) -> f
                 * h
                 / 6.0)
             * h;
-        lo += 1;
-        hi += 1;
     }
     total
 }
