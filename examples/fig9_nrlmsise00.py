@@ -6,13 +6,14 @@ paper's reproduction uses (examples/drag.toml; issue 14, item 5).
     python3 examples/fig9_nrlmsise00.py --orbits 20 --deputies 100 --output /tmp/nrl.md
 
 Every run: examples/drag.toml (500 km circular chief, i = 45 deg, 500 deputies N(0, 0.5 km),
-seed 1, Eq. 41 once, the paper's femtosats with C_d = 2.2, continuous collision check) with
-the epoch 2025-03-01T12:00:00 UTC. NRLMSISE-00 runs under constant space weather: low
+seed 1, Eq. 41 once, the paper's femtosats with C_d = 2.2, continuous collision check, DOP853
+rtol 1e-10 / atol 1e-7 for chief and deputies) with the epoch 2025-03-01T12:00:00 UTC. NRLMSISE-00 runs under constant space weather: low
 activity F10.7 = F10.7a = 70 sfu, Ap = 4; high activity F10.7 = 230, F10.7a = 200 sfu,
 Ap = 30 (swarm_model::atmosphere::nrlmsise00::SpaceWeather::{LOW, HIGH}).
 
-Writes the table to docs/REPRODUCTION.nrlmsise00.md (or --output; examples/reproduce_tables.py
-appends it to docs/REPRODUCTION.md) and, with matplotlib, fig09_atmospheres.png into
+Writes the table, then the hand-written docs/REPRODUCTION.nrlmsise00.discussion.md, to
+docs/REPRODUCTION.nrlmsise00.md (or --output; examples/reproduce_tables.py appends it to
+docs/REPRODUCTION.md) and, with matplotlib, morgan_fig9_atmospheres.png into
 out/fig9_nrlmsise00/ (or --out).
 """
 
@@ -58,14 +59,26 @@ def run(
         drag__atmosphere=atmosphere,
         output__orbits=orbits,
         swarm__deputies=deputies,
+        # DOP853 with error control for the deputies too, as docs/REPRODUCTION.md's Section V
+        # runs: at high activity the swarm spreads over kilometres, and the Adams stepper's one
+        # step per sample meets its error bound after about 240 orbits.
+        integrator__deputy_stepper="method",
     )
     if weather is not None:
         s = s.replace(drag__space_weather=weather)
     start = time.perf_counter()
-    r = swarmrs.run(s)
+    try:
+        r = swarmrs.run(s)
+        ended = ""
+    except swarmrs.ReentryError as e:
+        # The femtosats decay; at high activity the swarm re-enters before the end: its
+        # curves up to then.
+        assert isinstance(e.partial, swarmrs.RunResult)
+        r = e.partial
+        ended = f", re-entered at orbit {e.t_s / r.summary['period_s']:.0f}"
     seconds = time.perf_counter() - start
-    print(f"{label}: {seconds:.1f} s", file=sys.stderr)
-    return dataclasses.replace(r, label=label), seconds
+    print(f"{label}: {seconds:.1f} s{ended}", file=sys.stderr)
+    return dataclasses.replace(r, label=label + ended), seconds
 
 
 def first_collision(cf: np.ndarray, orbits: np.ndarray) -> str:
@@ -86,7 +99,8 @@ def table(runs: list[tuple[swarmrs.RunResult, float]], orbits: float, deputies: 
         (
             f"Regenerate with `python3 examples/fig9_nrlmsise00.py` ({deputies} deputies, "
             f"{orbits:g} orbits, seed 1; about a minute). `examples/drag.toml` with the epoch "
-            f"{EPOCH} and `drag.atmosphere` as in the first column; the NRLMSISE-00 runs hold the "
+            f'{EPOCH}, DOP853 for the deputies (`integrator.deputy_stepper = "method"`), and '
+            "`drag.atmosphere` as in the first column; the NRLMSISE-00 runs hold the "
             'space weather constant (`[drag.space_weather]`). docs/MODELS.md ("NRLMSISE-00 in the '
             'dynamics") has the model and its validation.'
         ),
@@ -118,12 +132,15 @@ def figure(runs: list[tuple[swarmrs.RunResult, float]], out: Path) -> None:
     import matplotlib.pyplot as plt
 
     results = [r for r, _ in runs]
-    labels = [r.label or "" for r in results]
-    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.5))
+    # The legend's names: the table's first column without its parenthesis.
+    labels = [(r.label or "").replace(" (exponential_smooth)", "") for r in results]
+    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 5))
     swarmrs.plot.drift(results, labels=labels, log=True, ax=a)
     a.set_title("(a) mean drift")
+    a.legend(fontsize=7, loc="lower right")
     swarmrs.plot.collision_fraction(results, labels=labels, continuous=True, ax=b)
     b.set_title("(b) collision fraction, continuous check (X = 1 m)")
+    b.legend(fontsize=7, loc="upper left")
     s = results[0].summary
     fig.suptitle(
         f"Morgan et al. Fig. 9 (Eq. 41 once, J2 + drag) by atmosphere: {s['n_deputies']} "
@@ -132,7 +149,7 @@ def figure(runs: list[tuple[swarmrs.RunResult, float]], out: Path) -> None:
         fontsize=10,
     )
     fig.tight_layout()
-    path = out / "fig09_atmospheres.png"
+    path = out / "morgan_fig9_atmospheres.png"
     fig.savefig(path, dpi=120)
     plt.close(fig)
     print(f"wrote {path}", file=sys.stderr)
@@ -151,7 +168,11 @@ def main() -> None:
         run(atmosphere, weather, args.orbits, args.deputies, label)
         for label, atmosphere, weather in CASES
     ]
-    Path(args.output).write_text("\n".join(table(runs, args.orbits, args.deputies)) + "\n")
+    lines = table(runs, args.orbits, args.deputies)
+    discussion = ROOT / "docs" / "REPRODUCTION.nrlmsise00.discussion.md"
+    if discussion.exists():
+        lines += [""] + discussion.read_text().rstrip().split("\n")
+    Path(args.output).write_text("\n".join(lines) + "\n")
     print(f"wrote {args.output}", file=sys.stderr)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

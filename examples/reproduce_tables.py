@@ -244,6 +244,7 @@ SECTIONS = [
     ("REPRODUCTION.drag.md", "python3 examples/reproduce_drag.py"),
     ("REPRODUCTION.tracking.md", "swarm-cli track examples/tracking.toml (docs/TRACKING.md)"),
     ("REPRODUCTION.vadali.md", "python3 examples/vadali_reproduce.py"),
+    ("REPRODUCTION.nrlmsise00.md", "python3 examples/fig9_nrlmsise00.py"),
 ]
 
 

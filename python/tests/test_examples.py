@@ -33,6 +33,20 @@ def test_multiburn_figures_short(tmp_path: Path) -> None:
     ]
 
 
+def test_fig9_nrlmsise00_short(tmp_path: Path) -> None:
+    table = tmp_path / "fig9.md"
+    names = run_example(
+        "fig9_nrlmsise00.py", tmp_path, "--orbits", "3", "--deputies", "20", "--output", str(table)
+    )
+    assert names == ["morgan_fig9_atmospheres.png"]
+    rows = [line for line in table.read_text().splitlines() if line.startswith("| ")]
+    assert [r.split(" | ")[0] for r in rows[1:]] == [
+        "| smoothed Vallado table (exponential_smooth)",
+        "| NRLMSISE-00, low activity (F10.7 70, Ap 4)",
+        "| NRLMSISE-00, high activity (F10.7 230, Ap 30)",
+    ]
+
+
 def test_figure_gallery_short(tmp_path: Path) -> None:
     names = run_example("figure_gallery.py", tmp_path, "--orbits", "2", "--deputies", "20")
     assert names == [

@@ -512,3 +512,63 @@ fn steps_that_cannot_finish_are_refused_by_name() {
     // The smallest step named is allowed.
     plan("method = \"rk4\"\nstep_s = 0.0057", 10.0).unwrap();
 }
+
+/// `drag.atmosphere = "nrlmsise00"`: needs the epoch, checks the space weather's ranges, takes
+/// `[drag.space_weather]` only with NRLMSISE-00, builds the run's clock from the epoch, and is
+/// refused by `track`.
+#[test]
+fn nrlmsise00_needs_an_epoch_and_checks_the_space_weather() {
+    use crate::atmosphere::Atmosphere;
+    let nrl = |chief: &str, weather: &str| {
+        format!(
+            "[chief]\n{chief}\n{}[drag]\natmosphere = \"nrlmsise00\"\n{weather}",
+            swarm_run("j2_drag", "")
+        )
+    };
+    let epoch = "epoch = \"2024-12-31T18:00:00 UTC\"";
+    for (text, key, says) in [
+        (nrl("", ""), "drag.atmosphere", "needs chief.epoch"),
+        (
+            nrl(epoch, "[drag.space_weather]\nf107_sfu = 20.0\n"),
+            "drag.space_weather.f107_sfu",
+            "50 to 400",
+        ),
+        (
+            nrl(epoch, "[drag.space_weather]\nap = 401.0\n"),
+            "drag.space_weather.ap",
+            "0 to 400",
+        ),
+        (
+            nrl(epoch, "[drag.space_weather]\nf10 = 1.0\n"),
+            "drag.space_weather.f10",
+            "unknown field",
+        ),
+        (
+            nrl(epoch, "[drag.space_weather]\nap = 4.0\n")
+                .replace("\"nrlmsise00\"", "\"exponential\""),
+            "drag.space_weather",
+            "nrlmsise00",
+        ),
+    ] {
+        let e = err(&text);
+        assert_eq!(e.key, key, "{text}: {e}");
+        assert!(e.to_string().contains(says), "{text}: {e}");
+    }
+    // Without drag in the model the atmosphere is not used, and needs no epoch.
+    assert!(parse_scenario(&nrl("", "").replace("j2_drag", "j2")).is_ok());
+    let s = parse_scenario(&nrl(epoch, "[drag.space_weather]\nf107_sfu = 70.0\n")).unwrap();
+    let drag = s.drag.as_ref().unwrap();
+    let epoch = s.chief.run_epoch().unwrap().unwrap();
+    let Atmosphere::Nrlmsise00(th) = drag.atmosphere(Some(&epoch)).unwrap() else {
+        panic!("NRLMSISE-00")
+    };
+    // 2024 is a leap year: 31 December is day 366, and 18:00 is 0.75 of it.
+    assert_eq!(th.clock.day_of_year0, 366.75);
+    assert_eq!(th.clock.days_in_year, 366.0);
+    assert_eq!(
+        th.clock.earth_rotation_angle0_rad,
+        epoch.earth_rotation_angle_rad(0.0)
+    );
+    assert_eq!(th.weather.f107_sfu, 70.0);
+    assert_eq!(th.weather.f107a_sfu, 150.0);
+}

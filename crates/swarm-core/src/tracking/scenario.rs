@@ -748,6 +748,16 @@ mod tests {
             .unwrap_err()
     }
 
+    /// NRLMSISE-00 is refused, naming the key (the references take the frame without a time).
+    #[test]
+    fn nrlmsise00_is_refused() {
+        let e = err(
+            "[chief]\nepoch = \"2025-03-01T12:00:00 UTC\"\n[drag]\natmosphere = \"nrlmsise00\"\n",
+        );
+        assert_eq!(e.key, "drag.atmosphere");
+        assert!(e.to_string().contains("not available to `track`"), "{e}");
+    }
+
     /// An empty file is the nominal comparison: drag on and off, all three references, free and
     /// controlled with and without errors, one deputy.
     #[test]
