@@ -18,13 +18,13 @@ HIGH = {"f107_sfu": 230.0, "f107a_sfu": 200.0, "ap": 30.0}
 
 
 def _drag(deputies: int = 20, orbits: float = 2.0, **replace: object) -> swarmrs.Scenario:
-    return swarmrs.Scenario.load(EXAMPLES / "drag.toml").replace(
-        chief__epoch=EPOCH,
-        drag__atmosphere="nrlmsise00",
-        swarm__deputies=deputies,
-        output__orbits=orbits,
-        **replace,
-    )
+    keys: dict[str, object] = {
+        "chief__epoch": EPOCH,
+        "drag__atmosphere": "nrlmsise00",
+        "swarm__deputies": deputies,
+        "output__orbits": orbits,
+    }
+    return swarmrs.Scenario.load(EXAMPLES / "drag.toml").replace(**(keys | replace))
 
 
 def test_a_run_matches_the_cli(cli: str, tmp_path: Path) -> None:
@@ -39,14 +39,18 @@ def test_a_run_matches_the_cli(cli: str, tmp_path: Path) -> None:
 
 
 def test_the_atmosphere_changes_the_run() -> None:
-    """Low and high activity and the exponential table are three different atmospheres: the
-    swarm's drift differs (the numbers of examples/fig9_nrlmsise00.py, docs/REPRODUCTION.md)."""
-    exponential = swarmrs.run(_drag(drag__atmosphere="exponential_smooth"))
-    low = swarmrs.run(_drag(drag__space_weather={"f107_sfu": 70.0, "f107a_sfu": 70.0, "ap": 4.0}))
-    high = swarmrs.run(_drag(drag__space_weather=HIGH))
-    drifts = [r.summary["drift_rate_m_per_orbit"] for r in (exponential, low, high)]
-    assert len(set(drifts)) == 3
-    assert drifts[2] > drifts[1]  # ten times the density at high activity
+    """Over the first 10 orbits the density's variation along the orbit drives the drift
+    (docs/REPRODUCTION.md, "Fig. 9 under NRLMSISE-00"): measured with 20 deputies, 0.013
+    m/orbit with the table, 0.44 under NRLMSISE-00 at low activity and 4.1 at high."""
+    exponential = swarmrs.run(_drag(orbits=10.0, drag__atmosphere="exponential_smooth"))
+    low = swarmrs.run(
+        _drag(orbits=10.0, drag__space_weather={"f107_sfu": 70.0, "f107a_sfu": 70.0, "ap": 4.0})
+    )
+    high = swarmrs.run(_drag(orbits=10.0, drag__space_weather=HIGH))
+    drift = [r.summary["drift_rate_m_per_orbit"] for r in (exponential, low, high)]
+    assert drift[0] < 0.05
+    assert 0.2 < drift[1] < 1.0
+    assert 2.0 < drift[2] < 8.0
 
 
 def test_bad_input_names_the_key() -> None:
@@ -68,7 +72,7 @@ def test_propagate_agrees_with_the_inertial_truth() -> None:
     """Two deputies 1 km from the chief for two orbits at high activity: the relative model
     (deputies' density from the chief's local model) against the inertial formulation (the
     model at each spacecraft), the tests/relative_vs_inertial.rs comparison from Python.
-    Measured: 2.3e-5 m; bound 1e-3 m."""
+    Measured: 3.2e-6 m (the truth's integration at rtol 1e-12); bound 3e-5 m."""
     text = (
         f'[chief]\nepoch = "{EPOCH}"\n[dynamics]\nmodel = "j2_drag"\n'
         '[integrator]\nmethod = "dop853"\nrtol = 1e-12\natol = 1e-9\n'
@@ -83,4 +87,4 @@ def test_propagate_agrees_with_the_inertial_truth() -> None:
     relative = swarmrs.propagate(s)
     truth = swarmrs.propagate(s.replace(dynamics__formulation="inertial"))
     gap = np.abs(relative.states[..., :3] - truth.states[..., :3]).max()
-    assert gap < 1e-3, gap
+    assert gap < 3e-5, gap
