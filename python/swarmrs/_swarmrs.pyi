@@ -101,6 +101,7 @@ def write_oem(
     t_s: NDArray[np.float64],
     states: NDArray[np.float64],
 ) -> str: ...
+def iso_utc(epoch: str, t_s: NDArray[np.float64]) -> list[str]: ...
 def write_czml(
     path: str | os.PathLike[str],
     epoch: str,

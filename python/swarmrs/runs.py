@@ -8,12 +8,21 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
+import numpy as np
+
 from . import _swarmrs
 from ._arrays import Array, IntArray, as_name
 from .errors import IntegrationError
 from .scenario import Scenario
 
 __all__ = ["PropagationResult", "RunResult", "propagate", "run"]
+
+
+def _time_utc(epoch: str | None, t_s: Array | None) -> Array | None:
+    """The core's UTC labels of ``t_s`` after ``epoch`` as a numpy array of str."""
+    if epoch is None or t_s is None:
+        return None
+    return np.asarray(_swarmrs.iso_utc(epoch, np.asarray(t_s, dtype=np.float64)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -80,6 +89,14 @@ class RunResult:
         """The instant of t = 0 (``[chief] epoch``, ISO 8601 and time scale), or ``None``."""
         e = self.summary.get("epoch")
         return e if isinstance(e, str) else None
+
+    @property
+    def time_utc(self) -> Array | None:
+        """The UTC times of the samples ``t_s`` (ISO 8601 with ``Z``, to the nanosecond; the
+        files' ``time_utc`` column with ``output.time_utc``), or ``None`` without an epoch or
+        kept trajectories. ``numpy.datetime64(s.rstrip("Z"))`` reads one (but not a leap
+        second's 60)."""
+        return _time_utc(self.epoch, self.t_s)
 
 
 class _Bar(Protocol):
@@ -166,6 +183,12 @@ class PropagationResult:
     chief_steps: int
     epoch: str | None = None
     frame: str = "lvlh"
+
+    @property
+    def time_utc(self) -> Array | None:
+        """The UTC times of ``t_s``, as :attr:`RunResult.time_utc`; ``None`` without an
+        epoch."""
+        return _time_utc(self.epoch, self.t_s)
 
 
 def propagate(

@@ -128,3 +128,49 @@ def test_exports_that_cannot_be_made_raise_scenario_errors(tmp_path: Path) -> No
     written = swarmrs.export.write_oem_states(tmp_path / "x.oem", EPOCH, "X", t[:2], states[:2])
     (segment,) = _segments(written)
     assert segment.metadata["OBJECT_NAME"] == "X"
+
+
+def test_the_time_utc_column_is_astropys_utc(cli: str, tmp_path: Path) -> None:
+    """``output.time_utc = true`` adds ``time_utc`` after ``t_s`` to states and chief (CSV
+    and Parquet), the UTC instants ``epoch + t_s``: astropy's, to the microsecond, across the leap second of 2016-12-31T23:59:60 (issue 14, item 1). Python's ``time_utc`` is the same
+    column."""
+    pq = pytest.importorskip("pyarrow.parquet")
+    s = _scenario().replace(output__time_utc=True)
+    path = tmp_path / "s.toml"
+    path.write_text(s.to_toml())
+    for fmt in ["csv", "parquet"]:
+        out = tmp_path / fmt
+        subprocess.run(
+            [cli, "run", str(path), "--out", str(out), "--keep-trajectories", "--format", fmt],
+            check=True,
+            capture_output=True,
+        )
+        for name in ["states", "chief"]:
+            if fmt == "csv":
+                lines = (out / f"{name}.csv").read_text().splitlines()
+                assert lines[0].startswith("t_s,time_utc,")
+                rows = [line.split(",")[:2] for line in lines[1:]]
+                t_s = np.array([float(r[0]) for r in rows])
+                labels = [r[1] for r in rows]
+            else:
+                table = pq.read_table(out / f"{name}.parquet")
+                assert table.column_names[:2] == ["t_s", "time_utc"]
+                t_s = table.column("t_s").to_numpy()
+                labels = table.column("time_utc").to_pylist()
+            # The run spans the leap second: the labels after it are one second earlier than
+            # a count without it.
+            assert labels[0].startswith("2016-12-31") and labels[-1].startswith("2017-01-01")
+            t0 = astropy_time.Time(EPOCH.split()[0], scale="utc")
+            want = t0 + astropy_time.TimeDelta(t_s, format="sec")
+            assert all(label.endswith("Z") for label in labels)
+            got = astropy_time.Time([label[:-1] for label in labels], scale="utc")
+            assert np.max(np.abs((got - want).sec)) < 1e-6
+    r = swarmrs.run(s, keep_trajectories=True)
+    assert r.time_utc is not None and r.t_s is not None
+    chief = (tmp_path / "csv" / "chief.csv").read_text().splitlines()[1:]
+    assert list(r.time_utc) == [line.split(",")[1] for line in chief]
+    assert swarmrs.run(_scenario()).time_utc is None  # no trajectories kept
+    with pytest.raises(swarmrs.ScenarioError, match=r"^output\.time_utc.*chief\.epoch"):
+        swarmrs.Scenario.from_toml(short_nominal(deputies=4, orbits=0.1)).replace(
+            output__time_utc=True
+        )

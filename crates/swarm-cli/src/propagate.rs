@@ -89,6 +89,7 @@ fn execute(args: &PropagateArgs, plan: &PropagatePlan, exports: &Exports) -> Res
         out,
         plan.shared.trajectory_stride(),
         FrameConversion::new(args.frame.frame(), plan.shared.chief_dynamics),
+        plan.shared.time_labels(),
     )
     .map_err(&io_err)?;
     let oem = OemSink::for_plan(out, exports.oem.as_ref(), &plan.shared).map_err(&io_err)?;

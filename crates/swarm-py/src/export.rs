@@ -23,6 +23,21 @@ fn times(epoch: &str, t_s: &PyReadonlyArrayDyn<'_, f64>) -> PyResult<(RunEpoch, 
     Ok((epoch, t.to_vec()))
 }
 
+/// The UTC times `t_s` (n,) seconds after `epoch` (ISO 8601 with a time scale) as ISO 8601
+/// with a `Z`, to the nanosecond: the `time_utc` column of `output.time_utc`
+/// (`RunEpoch::iso_utc`, leap seconds as second 60).
+#[pyfunction]
+pub fn iso_utc(epoch: &str, t_s: PyReadonlyArrayDyn<'_, f64>) -> PyResult<Vec<String>> {
+    let (epoch, t) = times(epoch, &t_s)?;
+    if let Some(bad) = t.iter().find(|t| !t.is_finite()) {
+        return Err(argument(
+            "t_s",
+            format!("holds {bad}: times must be finite"),
+        ));
+    }
+    Ok(t.iter().map(|&t| epoch.iso_utc(t)).collect())
+}
+
 /// An export error as a Python exception: `ScenarioError` naming the argument, or
 /// `SwarmError` for a write that failed.
 fn export_error(py: Python<'_>, path: &std::path::Path, e: ExportError) -> PyErr {

@@ -49,6 +49,7 @@ fn _swarmrs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(runs::run, m)?)?;
     m.add_function(wrap_pyfunction!(runs::propagate, m)?)?;
     m.add_function(wrap_pyfunction!(export::write_oem, m)?)?;
+    m.add_function(wrap_pyfunction!(export::iso_utc, m)?)?;
     m.add_function(wrap_pyfunction!(export::write_czml, m)?)?;
     m.add_class::<formation::NativeFormationScenario>()?;
     m.add_function(wrap_pyfunction!(formation::run_formation, m)?)?;

@@ -2,6 +2,7 @@
 //! sweep table, written with the `arrow`/`parquet` crates (uncompressed: the files are read
 //! back by pyarrow, pandas and polars; the float columns hold the same f64 as the CSVs).
 
+use crate::run_folder::with_time_column;
 use arrow_array::{ArrayRef, Float64Array, Int64Array, RecordBatch, StringArray, UInt64Array};
 use arrow_schema::{DataType, Field, Schema};
 use parquet::arrow::ArrowWriter;
@@ -9,6 +10,7 @@ use std::fs::File;
 use std::io;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use swarm_core::epoch::RunEpoch;
 use swarm_core::propagation::{FrameConversion, SampleSink, SampleStride, SampleWindow, SinkError};
 
 /// The format of the per-sample series.
@@ -156,8 +158,11 @@ pub struct ParquetSink {
     chief: ParquetFile,
     stride: SampleStride,
     frame: FrameConversion,
+    /// The epoch of a `time_utc` column (`output.time_utc`).
+    time_utc: Option<RunEpoch>,
 }
 
+/// The schema of `columns`: f64, but the unsigned integer at `index` and the text `time_utc`.
 fn schema_of(columns: &[&str], index: Option<usize>) -> Arc<Schema> {
     let fields: Vec<Field> = columns
         .iter()
@@ -165,6 +170,8 @@ fn schema_of(columns: &[&str], index: Option<usize>) -> Arc<Schema> {
         .map(|(k, c)| {
             let t = if Some(k) == index {
                 DataType::UInt64
+            } else if *c == "time_utc" {
+                DataType::Utf8
             } else {
                 DataType::Float64
             };
@@ -179,13 +186,22 @@ impl ParquetSink {
     ///
     /// # Errors
     /// The I/O error.
-    pub fn create(dir: &Path, stride: SampleStride, frame: FrameConversion) -> io::Result<Self> {
-        let (states, chief) = (frame.state_columns(), frame.chief_columns());
+    pub fn create(
+        dir: &Path,
+        stride: SampleStride,
+        frame: FrameConversion,
+        time_utc: Option<RunEpoch>,
+    ) -> io::Result<Self> {
+        let labelled = time_utc.is_some();
+        let states = with_time_column(frame.state_columns(), labelled);
+        let chief = with_time_column(frame.chief_columns(), labelled);
+        let deputy = states.iter().position(|c| *c == "deputy");
         Ok(ParquetSink {
-            states: ParquetFile::create(dir, "states.parquet", schema_of(states, Some(1)))?,
-            chief: ParquetFile::create(dir, "chief.parquet", schema_of(chief, None))?,
+            states: ParquetFile::create(dir, "states.parquet", schema_of(&states, deputy))?,
+            chief: ParquetFile::create(dir, "chief.parquet", schema_of(&chief, None))?,
             stride,
             frame,
+            time_utc,
         })
     }
 
@@ -212,6 +228,9 @@ impl SampleSink for ParquetSink {
             .map(|_| Vec::with_capacity(n_t))
             .collect();
         let mut t_s = Vec::with_capacity(n_t * n);
+        // The `time_utc` labels of the chief's rows and of the states' rows.
+        let mut chief_label = Vec::new();
+        let mut label = Vec::new();
         let mut deputy = Vec::with_capacity(n_t * n);
         let mut state: Vec<Vec<f64>> = (0..6).map(|_| Vec::with_capacity(n_t * n)).collect();
         for k in 0..n_t {
@@ -222,6 +241,11 @@ impl SampleSink for ParquetSink {
             chief[0].push(w.t_s[k]);
             for (c, v) in chief[1..].iter_mut().zip(frame.chief_row(&w.chief[k])) {
                 c.push(v);
+            }
+            let at = self.time_utc.map(|e| e.iso_utc(w.t_s[k]));
+            if let Some(at) = &at {
+                chief_label.push(at.clone());
+                label.extend(std::iter::repeat_n(at.clone(), n));
             }
             for j in 0..n {
                 t_s.push(w.t_s[k]);
@@ -235,10 +259,12 @@ impl SampleSink for ParquetSink {
             // No sample of this window is kept (output.trajectory_every).
             return Ok(());
         }
-        let mut arrays: Vec<ArrayRef> = vec![
-            Arc::new(Float64Array::from(t_s)),
-            Arc::new(UInt64Array::from(deputy)),
-        ];
+        let labelled = self.time_utc.is_some();
+        let mut arrays: Vec<ArrayRef> = vec![Arc::new(Float64Array::from(t_s))];
+        if labelled {
+            arrays.push(Arc::new(StringArray::from(label)));
+        }
+        arrays.push(Arc::new(UInt64Array::from(deputy)));
         arrays.extend(
             state
                 .into_iter()
@@ -248,10 +274,13 @@ impl SampleSink for ParquetSink {
             RecordBatch::try_new(self.states.schema.clone(), arrays).map_err(io::Error::other)?;
         self.states.write(&b)?;
         self.states.flush()?;
-        let arrays: Vec<ArrayRef> = chief
+        let mut arrays: Vec<ArrayRef> = chief
             .into_iter()
             .map(|c| Arc::new(Float64Array::from(c)) as ArrayRef)
             .collect();
+        if labelled {
+            arrays.insert(1, Arc::new(StringArray::from(chief_label)));
+        }
         let b =
             RecordBatch::try_new(self.chief.schema.clone(), arrays).map_err(io::Error::other)?;
         self.chief.write(&b)?;

@@ -87,7 +87,24 @@ pub fn write_row(
     index: Option<usize>,
     values: &[f64],
 ) -> io::Result<()> {
+    write_labelled_row(w, t, None, index, values)
+}
+
+/// [`write_row`] with `label` (the sample's UTC time) after `t`, if given.
+///
+/// # Errors
+/// The I/O error.
+pub fn write_labelled_row(
+    w: &mut impl Write,
+    t: f64,
+    label: Option<&str>,
+    index: Option<usize>,
+    values: &[f64],
+) -> io::Result<()> {
     write!(w, "{t}")?;
+    if let Some(l) = label {
+        write!(w, ",{l}")?;
+    }
     if let Some(i) = index {
         write!(w, ",{i}")?;
     }

@@ -30,6 +30,15 @@ pub const PARQUET_METRICS_SAMPLE_BYTES: u64 = 48;
 pub const DEPUTY_ROW_BYTES: u64 = 242;
 /// A history.csv row of `track` (20 numbers): measured 356 B on examples/tracking.toml.
 pub const CSV_HISTORY_ROW_BYTES: u64 = 400;
+/// The `time_utc` column of a CSV row (`output.time_utc`): a comma and 30 characters, measured
+/// 31 B per row of states.csv and chief.csv.
+pub const CSV_TIME_UTC_BYTES: u64 = 31;
+/// The same column in states.parquet, where a window's deputies share each label: measured
+/// 0.21 B per row (200 deputies), rounded up.
+pub const PARQUET_STATE_TIME_UTC_BYTES: u64 = 1;
+/// The same column in chief.parquet: measured 41 B per row.
+pub const PARQUET_CHIEF_TIME_UTC_BYTES: u64 = 41;
+
 /// Above this size a command says how large its output will be before it starts.
 pub const WARN_OUTPUT_BYTES: u64 = 1 << 30;
 
@@ -71,6 +80,7 @@ pub fn run_output(plan: &RunPlan, files: RunFiles) -> OutputEstimate {
             CSV_METRICS_SAMPLE_BYTES,
         )
     };
+    let (state_row, chief_row) = with_time_utc(plan.shared.time_utc, parquet, state_row, chief_row);
     let states_bytes = if files.keep_trajectories {
         kept.saturating_mul(n).saturating_mul(state_row)
     } else {
@@ -102,12 +112,31 @@ pub fn sweep_output(plan: &SweepPlan, files: RunFiles) -> OutputEstimate {
 pub fn propagate_output(plan: &PropagatePlan) -> OutputEstimate {
     let samples = plan.shared.trajectory_stride().kept() as u64;
     let n = plan.problem.deputies0.len() as u64;
-    let states_bytes = samples
-        .saturating_mul(n)
-        .saturating_mul(CSV_STATE_ROW_BYTES);
+    let (state_row, chief_row) = with_time_utc(
+        plan.shared.time_utc,
+        false,
+        CSV_STATE_ROW_BYTES,
+        CSV_CHIEF_ROW_BYTES,
+    );
+    let states_bytes = samples.saturating_mul(n).saturating_mul(state_row);
     OutputEstimate {
-        total_bytes: states_bytes.saturating_add(samples.saturating_mul(CSV_CHIEF_ROW_BYTES)),
+        total_bytes: states_bytes.saturating_add(samples.saturating_mul(chief_row)),
         states_bytes,
+    }
+}
+
+/// The bytes of a states row and a chief row, with the `time_utc` column if `time_utc`.
+fn with_time_utc(time_utc: bool, parquet: bool, state_row: u64, chief_row: u64) -> (u64, u64) {
+    match (time_utc, parquet) {
+        (false, _) => (state_row, chief_row),
+        (true, false) => (
+            state_row + CSV_TIME_UTC_BYTES,
+            chief_row + CSV_TIME_UTC_BYTES,
+        ),
+        (true, true) => (
+            state_row + PARQUET_STATE_TIME_UTC_BYTES,
+            chief_row + PARQUET_CHIEF_TIME_UTC_BYTES,
+        ),
     }
 }
 

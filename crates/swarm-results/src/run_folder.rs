@@ -5,7 +5,7 @@
 use crate::columnar::{Format, ParquetSink};
 use crate::curve_files::CurveFiles;
 use crate::czml::CzmlSink;
-use crate::files::{write_row, write_whole, PendingFile};
+use crate::files::{write_labelled_row, write_row, write_whole, PendingFile};
 use crate::oem::{OemRequest, OemSink};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -40,23 +40,44 @@ pub struct CsvSink {
     stride: SampleStride,
     /// The frame they are written in.
     frame: FrameConversion,
+    /// The epoch of a `time_utc` column (`output.time_utc`).
+    time_utc: Option<RunEpoch>,
+}
+
+/// `columns` with `time_utc` after the first (`t_s`) if `labelled`.
+pub fn with_time_column(columns: &[&'static str], labelled: bool) -> Vec<&'static str> {
+    let mut c = columns.to_vec();
+    if labelled {
+        c.insert(1.min(c.len()), "time_utc");
+    }
+    c
 }
 
 impl CsvSink {
     /// Creates both files in `dir` with their headers; they will hold the samples of `stride`,
-    /// in the frame of `frame`.
+    /// in the frame of `frame`, with a `time_utc` column after `t_s` if `time_utc` gives the
+    /// epoch.
     ///
     /// # Errors
     /// The I/O error.
-    pub fn create(dir: &Path, stride: SampleStride, frame: FrameConversion) -> io::Result<Self> {
+    pub fn create(
+        dir: &Path,
+        stride: SampleStride,
+        frame: FrameConversion,
+        time_utc: Option<RunEpoch>,
+    ) -> io::Result<Self> {
         let mut s = CsvSink {
             states: PendingFile::create(dir, "states.csv")?,
             chief: PendingFile::create(dir, "chief.csv")?,
             stride,
             frame,
+            time_utc,
         };
-        writeln!(s.states.w(), "{}", frame.state_columns().join(","))?;
-        writeln!(s.chief.w(), "{}", frame.chief_columns().join(","))?;
+        let labelled = time_utc.is_some();
+        let states = with_time_column(frame.state_columns(), labelled);
+        writeln!(s.states.w(), "{}", states.join(","))?;
+        let chief = with_time_column(frame.chief_columns(), labelled);
+        writeln!(s.chief.w(), "{}", chief.join(","))?;
         Ok(s)
     }
 
@@ -84,10 +105,13 @@ impl SampleSink for CsvSink {
             }
             let t = w.t_s[k];
             let frame = self.frame.at(w.t_s[k], &w.chief[k])?;
-            write_row(self.chief.w(), t, None, &frame.chief_row(&w.chief[k]))?;
+            let label = self.time_utc.map(|e| e.iso_utc(t));
+            let label = label.as_deref();
+            let chief = frame.chief_row(&w.chief[k]);
+            write_labelled_row(self.chief.w(), t, label, None, &chief)?;
             let out = self.states.w();
             for j in 0..w.n_deputies() {
-                write_row(out, t, Some(j), &frame.deputy_row(w.deputy(k, j)))?;
+                write_labelled_row(out, t, label, Some(j), &frame.deputy_row(w.deputy(k, j)))?;
             }
         }
         Ok(())
@@ -112,12 +136,13 @@ impl TrajectorySink {
         format: Format,
         stride: SampleStride,
         frame: FrameConversion,
+        time_utc: Option<RunEpoch>,
     ) -> io::Result<Self> {
         Ok(match format {
-            Format::Csv => TrajectorySink::Csv(CsvSink::create(dir, stride, frame)?),
-            Format::Parquet => {
-                TrajectorySink::Parquet(Box::new(ParquetSink::create(dir, stride, frame)?))
-            }
+            Format::Csv => TrajectorySink::Csv(CsvSink::create(dir, stride, frame, time_utc)?),
+            Format::Parquet => TrajectorySink::Parquet(Box::new(ParquetSink::create(
+                dir, stride, frame, time_utc,
+            )?)),
         })
     }
 
@@ -277,6 +302,7 @@ pub fn run_into(
                 files.format,
                 plan.shared.trajectory_stride(),
                 FrameConversion::new(files.frame, plan.shared.chief_dynamics),
+                plan.shared.time_labels(),
             )?)
         } else {
             None

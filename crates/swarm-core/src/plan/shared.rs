@@ -96,6 +96,8 @@ pub struct SharedPlan {
     pub trajectory_every: u32,
     /// The instant of t = 0 (`chief.epoch`), if given.
     pub epoch: Option<RunEpoch>,
+    /// `output.time_utc`: the trajectories written carry a `time_utc` column.
+    pub time_utc: bool,
 }
 
 impl SharedPlan {
@@ -198,12 +200,19 @@ impl SharedPlan {
             samples_per_orbit: output.samples_per_orbit,
             trajectory_every: output.trajectory_every.unwrap_or(1),
             epoch,
+            time_utc: output.time_utc.unwrap_or(false),
         })
     }
 
     /// The end of the run [s].
     pub fn t_end_s(&self) -> f64 {
         self.times.end_s()
+    }
+
+    /// The epoch that labels the trajectories written with their UTC times, with
+    /// `output.time_utc` (validated to come with `chief.epoch`).
+    pub fn time_labels(&self) -> Option<RunEpoch> {
+        self.time_utc.then_some(self.epoch).flatten()
     }
 
     /// The samples a trajectory output keeps (`output.trajectory_every`).

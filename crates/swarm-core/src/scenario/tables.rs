@@ -546,6 +546,11 @@ pub struct OutputConfig<K: Kind = RunKind> {
     /// `propagate` and `sweep`; default: every sample). The metrics use every sample.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trajectory_every: Option<u32>,
+    /// Add a `time_utc` column (ISO 8601 in UTC, to the nanosecond) after `t_s` to the
+    /// trajectories written (states and chief, CSV or Parquet; `run`, `propagate` and `sweep`;
+    /// needs `chief.epoch`; default false).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_utc: Option<bool>,
     #[serde(skip)]
     kind: PhantomData<K>,
 }
@@ -559,6 +564,7 @@ impl<K: Kind> Default for OutputConfig<K> {
             history_orbits: K::history_orbits(),
             states: K::states(),
             trajectory_every: None,
+            time_utc: None,
             kind: PhantomData,
         }
     }
@@ -626,6 +632,11 @@ impl<K: Kind> OutputConfig<K> {
             (
                 "output.trajectory_every",
                 self.trajectory_every.is_some(),
+                K::TRAJECTORY_KEYS,
+            ),
+            (
+                "output.time_utc",
+                self.time_utc.is_some(),
                 K::TRAJECTORY_KEYS,
             ),
         ] {
@@ -942,6 +953,12 @@ pub fn validate_shared<K: Kind>(
     chief.validate()?;
     integrator.validate()?;
     output.validate()?;
+    if output.time_utc == Some(true) && chief.epoch.is_none() {
+        return Err(ScenarioError::new(
+            "output.time_utc",
+            "needs chief.epoch (the instant of t = 0), e.g. epoch = \"2025-03-01T12:00:00 UTC\"",
+        ));
+    }
     if let Some(d) = drag {
         d.validate()?;
         if dynamics.model.has_drag() {

@@ -572,3 +572,17 @@ fn nrlmsise00_needs_an_epoch_and_checks_the_space_weather() {
     assert_eq!(th.weather.f107_sfu, 70.0);
     assert_eq!(th.weather.f107a_sfu, 150.0);
 }
+
+/// `output.time_utc` needs the epoch, and belongs to the commands that write trajectories.
+#[test]
+fn time_utc_needs_an_epoch() {
+    let e = err(&swarm_run("j2", "[output]\ntime_utc = true\n"));
+    assert_eq!(e.key, "output.time_utc");
+    assert!(e.to_string().contains("needs chief.epoch"), "{e}");
+    let with_epoch = format!(
+        "[chief]\nepoch = \"2025-03-01T12:00:00 UTC\"\n{}",
+        swarm_run("j2", "[output]\ntime_utc = true\n")
+    );
+    let s = parse_scenario(&with_epoch).unwrap();
+    assert_eq!(s.output.time_utc, Some(true));
+}
