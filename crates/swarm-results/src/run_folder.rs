@@ -120,8 +120,8 @@ impl SampleSink for CsvSink {
 
 /// The sample streams of states and chief, in either format.
 pub enum TrajectorySink {
-    /// states.csv and chief.csv.
-    Csv(CsvSink),
+    /// states.csv and chief.csv (boxed, as the Parquet writers).
+    Csv(Box<CsvSink>),
     /// states.parquet and chief.parquet (boxed: the writers are large).
     Parquet(Box<ParquetSink>),
 }
@@ -139,7 +139,9 @@ impl TrajectorySink {
         time_utc: Option<RunEpoch>,
     ) -> io::Result<Self> {
         Ok(match format {
-            Format::Csv => TrajectorySink::Csv(CsvSink::create(dir, stride, frame, time_utc)?),
+            Format::Csv => {
+                TrajectorySink::Csv(Box::new(CsvSink::create(dir, stride, frame, time_utc)?))
+            }
             Format::Parquet => TrajectorySink::Parquet(Box::new(ParquetSink::create(
                 dir, stride, frame, time_utc,
             )?)),
@@ -149,7 +151,7 @@ impl TrajectorySink {
     /// Leaves the files under their `.partial` names; returns the paths.
     pub fn abandon(self) -> Vec<PathBuf> {
         match self {
-            TrajectorySink::Csv(c) => c.abandon().to_vec(),
+            TrajectorySink::Csv(c) => (*c).abandon().to_vec(),
             TrajectorySink::Parquet(p) => p.abandon(),
         }
     }
@@ -160,7 +162,7 @@ impl TrajectorySink {
     /// The I/O error.
     pub fn finish(self) -> io::Result<PathBuf> {
         match self {
-            TrajectorySink::Csv(c) => c.finish(),
+            TrajectorySink::Csv(c) => (*c).finish(),
             TrajectorySink::Parquet(p) => p.finish(),
         }
     }

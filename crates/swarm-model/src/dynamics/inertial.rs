@@ -34,7 +34,7 @@ pub fn acceleration_eci(
         let rho = match &d.atmosphere {
             Atmosphere::Nrlmsise00(th) => {
                 let at = th.density_eci(t_s, r);
-                if !(at.alt_m >= MIN_ALTITUDE_KM * 1e3) {
+                if at.alt_m.is_nan() || at.alt_m < MIN_ALTITUDE_KM * 1e3 {
                     return Err(DynamicsError::BelowSurface {
                         altitude_m: at.alt_m,
                     });

@@ -97,7 +97,7 @@ pub fn nrlmsise00_local_density(
     let r = x[0];
     let centre_point = axes[0].map(|c| r * c);
     let centre = th.density_eci(t_s, &centre_point);
-    if !(centre.alt_m >= MIN_ALTITUDE_KM * 1e3) {
+    if centre.alt_m.is_nan() || centre.alt_m < MIN_ALTITUDE_KM * 1e3 {
         return Err(BelowModel {
             alt_m: centre.alt_m,
         });

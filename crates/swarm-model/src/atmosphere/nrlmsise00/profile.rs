@@ -232,7 +232,7 @@ fn splini(xa: &[f64; NODES], ya: &[f64; NODES], y2a: &[f64; NODES], x: f64) -> f
     let mut total = 0.0;
     for lo in 0..NODES - 1 {
         let hi = lo + 1;
-        if !(x > xa[lo]) {
+        if x.is_nan() || x <= xa[lo] {
             break;
         }
         let xx = if hi < NODES - 1 { x.min(xa[hi]) } else { x };
