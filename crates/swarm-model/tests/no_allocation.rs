@@ -195,3 +195,44 @@ fn nrlmsise00_allocates_nothing() {
     assert_eq!(n, 0);
     assert!(sum > 0.0 && sum.is_finite());
 }
+
+/// The chief's frame with NRLMSISE-00 (its local model of the density, 15 evaluations) and
+/// a deputy's drag from it allocate nothing.
+#[test]
+fn nrlmsise00_frame_and_drag_allocate_nothing() {
+    use swarm_model::atmosphere::nrlmsise00::SpaceWeather;
+    use swarm_model::atmosphere::thermosphere::{EarthClock, Thermosphere};
+    let atmosphere = Atmosphere::Nrlmsise00(Thermosphere {
+        weather: SpaceWeather::LOW,
+        clock: EarthClock {
+            earth_rotation_angle0_rad: 0.5,
+            day_of_year0: 100.25,
+            days_in_year: 365.0,
+        },
+    });
+    let field = GravityField::earth(Gravity::J2);
+    let chief = ChiefDynamics {
+        field,
+        drag: Some(Drag::new(&DragProperties::MORGAN_FEMTOSAT, atmosphere)),
+    };
+    let model = RelativeModel {
+        field,
+        drag: Some(RelativeDrag {
+            atmosphere,
+            velocity: DragVelocity::Exact,
+        }),
+    };
+    let mut sum = 0.0;
+    let n = allocations(|| {
+        for k in 0..CALLS / 100 {
+            let x = [6.9e6, 1.0, 5.25e10, 0.2, 0.9, 1e-3 * k as f64];
+            let f = chief.frame_at(10.0 * k as f64, &x).unwrap();
+            let a = model
+                .acceleration(&f, 0.11, &[100.0, -200.0, 50.0, 0.0, 0.1, 0.0])
+                .unwrap();
+            sum += a[0] + a[1] + a[2];
+        }
+    });
+    assert_eq!(n, 0);
+    assert!(sum.is_finite());
+}

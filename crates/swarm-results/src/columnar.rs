@@ -182,7 +182,8 @@ fn schema_of(columns: &[&str], index: Option<usize>) -> Arc<Schema> {
 }
 
 impl ParquetSink {
-    /// Creates both files in `dir`, for the samples of `stride` in the frame of `frame`.
+    /// Creates both files in `dir`, for the samples of `stride` in the frame of `frame`, with
+    /// a `time_utc` text column after `t_s` if `time_utc` gives the epoch.
     ///
     /// # Errors
     /// The I/O error.

@@ -83,8 +83,8 @@ impl RelativeModel {
     /// compiler keeps them (square root and division included) in SIMD registers across deputies
     /// (AVX2 where the CPU has it): gravity and frame terms, and with drag the smoothed
     /// atmosphere's density (a table lookup without branches or `exp`) and Eq. 64. A group with
-    /// a deputy outside the density table (below the surface, above 1100 km, or the unsmoothed
-    /// table) takes its drag deputy by deputy. `y` and `dydt` hold `6 * half_b.len()` values;
+    /// a deputy outside the density table (below the surface, above 1100 km, the unsmoothed
+    /// table, or NRLMSISE-00's local model) takes its drag deputy by deputy. `y` and `dydt` hold `6 * half_b.len()` values;
     /// deputies beyond the shortest of the three are left alone.
     ///
     /// # Errors

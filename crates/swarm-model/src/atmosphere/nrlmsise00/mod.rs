@@ -16,8 +16,9 @@
 //! One evaluation computes nine thermospheric expansions of about ten cosines each (five
 //! lower-thermosphere ones more below 300 km) and a few dozen exponentials and powers: 6.2 us
 //! at 500 km and 8.6 us at 200 km on the project's machine (docs/BENCHMARKS.md section 15),
-//! too much for every deputy at every right-hand side of a large swarm; docs/MODELS.md
-//! ("NRLMSISE-00") has the plan for the dynamics.
+//! too much for every deputy at every right-hand side of a large swarm: the dynamics evaluate
+//! it around the chief instead ([`crate::dynamics::local_density`]; docs/MODELS.md,
+//! "NRLMSISE-00 in the dynamics").
 
 #[rustfmt::skip]
 mod coefficients;
