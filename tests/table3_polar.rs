@@ -34,8 +34,14 @@ fn table3_at_90_deg_drift_is_pinned() {
     for (seed, want) in [(1, 1.925958751625445e-3), (2, 1.9209176798628165e-3)] {
         let got = drift_rate(seed);
         println!("seed {seed}: {got:e} m/orbit");
-        assert!((got / want - 1.0).abs() < 1e-9, "seed {seed}: {got:e}, pinned {want:e}");
+        assert!(
+            (got / want - 1.0).abs() < 1e-9,
+            "seed {seed}: {got:e}, pinned {want:e}"
+        );
         assert!(got < 0.5 * 5.81e-3, "seed {seed}: {got:e}");
-        assert!((got - 2.02e-3).abs() < 3.0 * 0.063e-3, "seed {seed}: {got:e}");
+        assert!(
+            (got - 2.02e-3).abs() < 3.0 * 0.063e-3,
+            "seed {seed}: {got:e}"
+        );
     }
 }

@@ -35,9 +35,9 @@ enum Files {
     },
 }
 
-/// The Parquet writer's mini-batch (`write_batch_size`, 1024 rows by default): handing it rows
-/// in multiples of this cuts its pages where one batch of every row would, so a streamed file
-/// has the bytes of one written at the end.
+/// The rows handed to the Parquet files at a time while streaming (the files write a row
+/// group only when it is full or at the end, so a streamed file has the bytes of one written
+/// at the end whatever this is; `columnar`'s tests).
 const PARQUET_CHUNK_ROWS: usize = 1024;
 
 /// The collision_fraction columns of `points`: orbit, t_s, CF under the run's check and, with
