@@ -70,12 +70,16 @@ def run(
     try:
         r = swarmrs.run(s)
         ended = ""
-    except swarmrs.ReentryError as e:
-        # The femtosats decay; at high activity the swarm re-enters before the end: its
-        # curves up to then.
+    except swarmrs.IntegrationError as e:
+        # The femtosats decay; at high activity the swarm comes down before the end (a
+        # re-entry, or the step-size underflow of the dense air just before it): its curves up
+        # to then.
         assert isinstance(e.partial, swarmrs.RunResult)
         r = e.partial
-        ended = f", re-entered at orbit {e.t_s / r.summary['period_s']:.0f}"
+        how = "re-entered" if isinstance(e, swarmrs.ReentryError) else "ended"
+        ended = f", {how} at orbit {e.t_s / r.summary['period_s']:.0f}"
+        if how == "ended":
+            ended += f" ({type(e).__name__})"
     seconds = time.perf_counter() - start
     print(f"{label}: {seconds:.1f} s{ended}", file=sys.stderr)
     return dataclasses.replace(r, label=label + ended), seconds

@@ -290,7 +290,7 @@ fn nrlmsise00(weather: swarm_core::atmosphere::nrlmsise00::SpaceWeather) -> Atmo
 /// every spacecraft. Cases (a) and (b), deputies within 2 km with ballistic coefficients
 /// +-50 %, at low and high activity (F10.7 70 / 230). Measured (position, velocity):
 /// (a) low 9.7e-6 m, 1.7e-9 m/s (the truth's floor); (a) high 5.2e-4 m, 7.3e-8 m/s;
-/// (b) low 7.2e-4 m, 5.2e-8 m/s; (b) high 8.6e-3 m, 5.3e-7 m/s. What remains is the local
+/// (b) low 7.2e-4 m, 5.2e-8 m/s; (b) high 9.0e-3 m, 5.5e-7 m/s. What remains is the local
 /// model's third-order error (6e-8 of the density 2 km from a 500 km chief at high activity,
 /// `local_density`'s test), which the femtosat's large 1/2 C_d A/m turns into millimetres over
 /// ten orbits; the eccentric chief's perigee, 70 km lower, sees steeper gradients. The bounds

@@ -13,6 +13,7 @@
 
 use crate::atmosphere::nrlmsise00::MIN_ALTITUDE_KM;
 use crate::atmosphere::thermosphere::Thermosphere;
+use crate::frames::lvlh_to_eci_rotation;
 use crate::math;
 
 /// The density at the chief and the derivatives of `ln rho` about it, in the chief's LVLH
@@ -67,18 +68,11 @@ pub struct BelowModel {
     pub alt_m: f64,
 }
 
-/// The chief's position `r x_hat` in ECI and its LVLH axes `x_hat, y_hat, z_hat` for hybrid
-/// elements `x = [r, v_x, h, Omega, i, theta]` (Morgan Eq. 57).
+/// The chief's LVLH axes `x_hat, y_hat, z_hat` in ECI for hybrid elements
+/// `x = [r, v_x, h, Omega, i, theta]`: the columns of [`lvlh_to_eci_rotation`].
 #[inline]
 fn lvlh_axes(x: &[f64; 6]) -> [[f64; 3]; 3] {
-    let (so, co) = math::sin_cos(x[3]);
-    let (si, ci) = math::sin_cos(x[4]);
-    let (st, ct) = math::sin_cos(x[5]);
-    [
-        [co * ct - so * st * ci, so * ct + co * st * ci, st * si],
-        [-co * st - so * ct * ci, -so * st + co * ct * ci, ct * si],
-        [so * si, -co * si, ci],
-    ]
+    lvlh_to_eci_rotation(x[3], x[4], x[5]).into()
 }
 
 /// The NRLMSISE-00 density around a chief at hybrid state `x` `t_s` after the epoch, with
