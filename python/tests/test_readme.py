@@ -20,7 +20,6 @@ README = (ROOT / "README.md").read_text(encoding="utf-8")
 
 #: Commands shown in the README and not run by this file: where they run, or why not.
 ELSEWHERE: dict[str, str] = {
-    "cargo build --release --workspace": "the test command builds the workspace",
     "cargo build -p swarm-model --no-default-features": ".ci/run (the no_std build)",
     "cargo clippy --all-targets -D warnings": ".ci/run",
     "cargo fmt --check": ".ci/run",
